@@ -1,0 +1,40 @@
+#pragma once
+// The one thing the planning factors need from the world: signed distances from a robot sphere
+// centre to the obstacles near it, with gradients. Implemented by SceneDistance (exact, FCL, over
+// a DynamicScene) and later by adapters over plain OMPL validity checkers.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+namespace posh::scene {
+
+/// Signed distance of a point to one obstacle.
+struct ObstacleDistance {
+  std::size_t obstacle = 0;  ///< index into the scene's obstacles
+  double distance = 0.0;  ///< centre-to-surface [m]; negative inside the obstacle
+  /// d(distance)/d(point), unit length (z = 0 in 2D). Inside an obstacle it points out along the
+  /// shortest way out (the deepest-penetration direction).
+  Eigen::Vector3d gradient = Eigen::Vector3d::UnitX();
+};
+
+class DistanceSource {
+ public:
+  virtual ~DistanceSource() = default;
+
+  /// Every obstacle whose signed distance from p is below `cutoff` [m], evaluated with the
+  /// obstacle poses at time t [s]. `out` is cleared first; order is by obstacle index.
+  /// Implementations are not required to be thread-safe: one instance per thread.
+  virtual void distances(const Eigen::Vector3d& p, double cutoff, double t,
+                         std::vector<ObstacleDistance>& out) const = 0;
+
+  /// Smallest signed distance over all obstacles at time t; +infinity if there are none.
+  /// `nearest`, if given, receives that obstacle's entry.
+  virtual double minDistance(const Eigen::Vector3d& p, double t,
+                             ObstacleDistance* nearest = nullptr) const = 0;
+
+  /// Workspace dimension, 2 or 3.
+  virtual int dimension() const = 0;
+};
+
+}  // namespace posh::scene

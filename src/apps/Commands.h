@@ -1,0 +1,14 @@
+#pragma once
+// Subcommands of the `posh` tool. Each takes the arguments after its name and returns the
+// process exit code: 0 success, 1 runtime failure, 2 invalid input (bad file, bad option).
+
+#include <string>
+#include <vector>
+
+namespace posh::apps {
+
+using Args = std::vector<std::string>;
+
+int sceneCommand(const Args& args);  // posh scene validate|forest|draw ...
+
+}  // namespace posh::apps

@@ -1,0 +1,2 @@
+#include "Commands.h"
+int posh::apps::sceneCommand(const Args&) { return 0; }

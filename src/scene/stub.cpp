@@ -1,0 +1,1 @@
+int posh_stub() { return 0; }
