@@ -1,0 +1,96 @@
+#pragma once
+// The OMPL face of a DynamicScene: a RealVectorStateSpace over the workspace, a time-aware
+// validity checker with exact clearance, and a motion validator for moving obstacles.
+//
+//   auto scene = std::make_shared<posh::scene::DynamicScene>(loaded);
+//   ompl::base::SpaceInformationPtr si = posh::scene::makeSpaceInformation(scene);
+//   ompl::geometric::SimpleSetup ss(si);  // then set start/goal from the scene, solve ...
+//
+// The checker evaluates the scene at its current time(); an app that advances the scene and
+// calls solve() again plans against the moved obstacles.
+
+#include <memory>
+#include <mutex>
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateValidityChecker.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+
+#include "posh/scene/DynamicScene.h"
+#include "posh/scene/SceneDistance.h"
+
+namespace posh::scene {
+
+/// A RealVectorStateSpace of the scene's dimension with bounds = the workspace.
+std::shared_ptr<ompl::base::RealVectorStateSpace> makeStateSpace(const Scene& scene);
+
+/// State space + SceneValidityChecker + SceneMotionValidator, set up. The scene is shared.
+ompl::base::SpaceInformationPtr makeSpaceInformation(std::shared_ptr<DynamicScene> scene);
+
+/// Position of a RealVectorStateSpace state (z = 0 for 2D).
+Vec3 toPosition(const ompl::base::State* state, int dimension);
+/// Writes p into a RealVectorStateSpace state of the given dimension.
+void fromPosition(const Vec3& p, int dimension, ompl::base::State* state);
+
+/// Largest speed any obstacle of the scene can have [m/s] (0 for a static scene).
+double maxObstacleSpeed(const Scene& scene);
+
+/// Validity of a robot centre against a DynamicScene: inside the workspace bounds and at least
+/// the robot radius away from every obstacle surface. clearance() = min signed distance − radius
+/// (EXACT). Thread-safe: concurrent calls are serialised around one SceneDistance.
+class SceneValidityChecker : public ompl::base::StateValidityChecker {
+ public:
+  SceneValidityChecker(const ompl::base::SpaceInformationPtr& si,
+                       std::shared_ptr<const DynamicScene> scene);
+
+  bool isValid(const ompl::base::State* state) const override;
+  bool isValid(const ompl::base::State* state, double& dist) const override;
+  double clearance(const ompl::base::State* state) const override;
+
+  /// Validity / clearance [m] of position p at an explicit time t [s].
+  bool isValidAt(const Vec3& p, double t) const;
+  double clearanceAt(const Vec3& p, double t) const;
+
+  const DynamicScene& dynamicScene() const { return *scene_; }
+  /// The distance source behind the checker (exact FCL distances and gradients).
+  const SceneDistance& distance() const { return distance_; }
+  /// Lock held while using distance() from several threads.
+  std::mutex& mutex() const { return mutex_; }
+
+ private:
+  std::shared_ptr<const DynamicScene> scene_;
+  int dimension_;
+  SceneDistance distance_;
+  mutable std::mutex mutex_;
+};
+
+/// Checks a straight segment against obstacles that move while the robot traverses it: the
+/// robot starts at s1 at the scene's current time and moves to s2 at its maximum speed.
+/// Continuous check by conservative advancement: from a sample with clearance c the next sample
+/// is c / (v_robot + v_obstacle_max) later in time, so no collision deeper than `tolerance`
+/// between samples can be missed.
+class SceneMotionValidator : public ompl::base::MotionValidator {
+ public:
+  /// @param tolerance smallest time-step floor expressed in metres of closing motion [m].
+  SceneMotionValidator(const ompl::base::SpaceInformationPtr& si,
+                       std::shared_ptr<const SceneValidityChecker> checker,
+                       double tolerance = 1e-3);
+
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2) const override;
+  bool checkMotion(const ompl::base::State* s1, const ompl::base::State* s2,
+                   std::pair<ompl::base::State*, double>& lastValid) const override;
+
+  /// The same check on positions, starting at time t0 [s]; returns the fraction of the segment
+  /// that is valid (1 when all of it is).
+  double validFraction(const Vec3& a, const Vec3& b, double t0) const;
+
+ private:
+  std::shared_ptr<const SceneValidityChecker> checker_;
+  double tolerance_;
+  double robot_speed_;
+  double obstacle_speed_;
+};
+
+}  // namespace posh::scene

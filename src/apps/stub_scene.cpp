@@ -1,2 +1,0 @@
-#include "Commands.h"
-int posh::apps::sceneCommand(const Args&) { return 0; }

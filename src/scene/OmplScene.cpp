@@ -1,0 +1,153 @@
+#include "posh/scene/OmplScene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace posh::scene {
+
+namespace ob = ompl::base;
+
+std::shared_ptr<ob::RealVectorStateSpace> makeStateSpace(const Scene& scene) {
+  const int d = scene.dimension();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(d);
+  ob::RealVectorBounds bounds(d);
+  for (int k = 0; k < d; ++k) {
+    bounds.setLow(k, scene.workspace.lower[k]);
+    bounds.setHigh(k, scene.workspace.upper[k]);
+  }
+  space->setBounds(bounds);
+  return space;
+}
+
+ob::SpaceInformationPtr makeSpaceInformation(std::shared_ptr<DynamicScene> scene) {
+  auto si = std::make_shared<ob::SpaceInformation>(makeStateSpace(scene->scene()));
+  auto checker = std::make_shared<SceneValidityChecker>(si, scene);
+  si->setStateValidityChecker(checker);
+  si->setMotionValidator(std::make_shared<SceneMotionValidator>(si, checker));
+  si->setup();
+  return si;
+}
+
+Vec3 toPosition(const ob::State* state, int dimension) {
+  const auto* s = state->as<ob::RealVectorStateSpace::StateType>();
+  Vec3 p = Vec3::Zero();
+  for (int k = 0; k < dimension; ++k) p[k] = s->values[k];
+  return p;
+}
+
+void fromPosition(const Vec3& p, int dimension, ob::State* state) {
+  auto* s = state->as<ob::RealVectorStateSpace::StateType>();
+  for (int k = 0; k < dimension; ++k) s->values[k] = p[k];
+}
+
+double maxObstacleSpeed(const Scene& scene) {
+  double v = 0.0;
+  for (const auto& o : scene.obstacles) {
+    switch (o.motion.kind) {
+      case MotionKind::Static:
+        break;
+      case MotionKind::Bounce:
+        v = std::max(v, o.motion.velocity.norm());
+        break;
+      case MotionKind::RandomAcceleration:
+        v = std::max(v, o.motion.max_speed);
+        break;
+      case MotionKind::Waypoints:
+        v = std::max(v, o.motion.speed);
+        break;
+    }
+  }
+  return v;
+}
+
+// ---- SceneValidityChecker -------------------------------------------------------------------
+
+SceneValidityChecker::SceneValidityChecker(const ob::SpaceInformationPtr& si,
+                                           std::shared_ptr<const DynamicScene> scene)
+    : ob::StateValidityChecker(si),
+      scene_(std::move(scene)),
+      dimension_(scene_->scene().dimension()),
+      distance_(*scene_) {
+  specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
+}
+
+double SceneValidityChecker::clearanceAt(const Vec3& p, double t) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return distance_.minDistance(p, t) - scene_->scene().robot.radius;
+}
+
+bool SceneValidityChecker::isValidAt(const Vec3& p, double t) const {
+  return scene_->scene().workspace.contains(p) && clearanceAt(p, t) >= 0.0;
+}
+
+bool SceneValidityChecker::isValid(const ob::State* state) const {
+  return si_->satisfiesBounds(state) && clearance(state) >= 0.0;
+}
+
+bool SceneValidityChecker::isValid(const ob::State* state, double& dist) const {
+  dist = clearance(state);
+  return si_->satisfiesBounds(state) && dist >= 0.0;
+}
+
+double SceneValidityChecker::clearance(const ob::State* state) const {
+  return clearanceAt(toPosition(state, dimension_), scene_->time());
+}
+
+// ---- SceneMotionValidator -------------------------------------------------------------------
+
+SceneMotionValidator::SceneMotionValidator(const ob::SpaceInformationPtr& si,
+                                           std::shared_ptr<const SceneValidityChecker> checker,
+                                           double tolerance)
+    : ob::MotionValidator(si),
+      checker_(std::move(checker)),
+      tolerance_(tolerance),
+      robot_speed_(checker_->dynamicScene().scene().robot.max_speed),
+      obstacle_speed_(maxObstacleSpeed(checker_->dynamicScene().scene())) {}
+
+double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double t0) const {
+  const Workspace& ws = checker_->dynamicScene().scene().workspace;
+  // The workspace is a box, so a segment between two points inside it stays inside.
+  if (!ws.contains(a)) return 0.0;
+  const double length = (b - a).norm();  // [m]
+  const double duration = length / robot_speed_;  // [s]
+  // Robot and obstacles close in on each other at most this fast [m/s].
+  const double closing_speed = robot_speed_ + obstacle_speed_;
+  double tau = 0.0;  // time since t0 [s]
+  double last_valid = 0.0;
+  for (;;) {
+    const double s = duration > 0.0 ? tau / duration : 1.0;
+    const double c = checker_->clearanceAt(a + s * (b - a), t0 + tau);
+    if (!(c >= 0.0)) return last_valid;
+    last_valid = s;
+    if (tau >= duration) break;
+    tau = std::min(duration, tau + std::max(c, tolerance_) / closing_speed);
+  }
+  return ws.contains(b) ? 1.0 : last_valid;
+}
+
+bool SceneMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
+  const int d = checker_->dynamicScene().scene().dimension();
+  const bool ok = validFraction(toPosition(s1, d), toPosition(s2, d),
+                                checker_->dynamicScene().time()) >= 1.0;
+  if (ok) ++valid_;
+  else ++invalid_;
+  return ok;
+}
+
+bool SceneMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
+                                       std::pair<ob::State*, double>& lastValid) const {
+  const int d = checker_->dynamicScene().scene().dimension();
+  const double f =
+      validFraction(toPosition(s1, d), toPosition(s2, d), checker_->dynamicScene().time());
+  if (f >= 1.0) {
+    ++valid_;
+    return true;
+  }
+  if (lastValid.first != nullptr) si_->getStateSpace()->interpolate(s1, s2, f, lastValid.first);
+  lastValid.second = f;
+  ++invalid_;
+  return false;
+}
+
+}  // namespace posh::scene
