@@ -10,5 +10,6 @@ namespace posh::apps {
 using Args = std::vector<std::string>;
 
 int sceneCommand(const Args& args);  // posh scene validate|forest|draw ...
+int planCommand(const Args& args);   // posh plan SCENE --planner NAME ...
 
 }  // namespace posh::apps

@@ -1,11 +1,10 @@
 // posh scene validate|forest|draw
-#include <cmath>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <stdexcept>
 #include <string>
 
+#include "CliUtil.h"
 #include "Commands.h"
 #include "posh/scene/DynamicScene.h"
 #include "posh/scene/ForestGenerator.h"
@@ -28,29 +27,6 @@ const char* kSceneUsage =
 int usageError(const std::string& message) {
   std::cerr << "posh scene: " << message << "\n" << kSceneUsage;
   return 2;
-}
-
-// Parses a whole-string number; throws std::invalid_argument naming the option.
-double parseNumber(const std::string& option, const std::string& text) {
-  std::size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != text.size() || !std::isfinite(v)) {
-    throw std::invalid_argument(option + " expects a number, got '" + text + "'");
-  }
-  return v;
-}
-
-std::uint64_t parseCount(const std::string& option, const std::string& text) {
-  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
-      text.size() > 18) {
-    throw std::invalid_argument(option + " expects a non-negative integer, got '" + text + "'");
-  }
-  return std::stoull(text);
 }
 
 int validate(const Args& args) {
@@ -103,11 +79,7 @@ int forest(const Args& args) {
   if (output.empty()) {
     std::cout << yaml;
   } else {
-    std::ofstream f(output);
-    if (!f || !(f << yaml)) {
-      std::cerr << "posh scene forest: cannot write " << output << "\n";
-      return 1;
-    }
+    writeFile(output, yaml);
     std::cerr << "wrote " << output << ": " << scene::describe(s) << "\n";
   }
   return 0;

@@ -17,6 +17,7 @@ struct Subcommand {
 
 const Subcommand kSubcommands[] = {
     {"scene", "validate, generate and draw scene files", posh::apps::sceneCommand},
+    {"plan", "plan once at t = 0 with a planner chosen by name", posh::apps::planCommand},
 };
 
 void printUsage(std::ostream& os) {

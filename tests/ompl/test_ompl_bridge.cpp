@@ -92,7 +92,9 @@ class OmplBridge : public ::testing::Test {
  protected:
   void SetUp() override {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    ompl::RNG::setSeed(42);
+    // OMPL's seed can be set once per process, before any sampling.
+    static const bool seeded = (ompl::RNG::setSeed(42), true);
+    (void)seeded;
   }
 };
 
@@ -173,7 +175,7 @@ TEST_F(OmplBridge, RRTConnectAndRRTXstaticSolveAStaticScene) {
   for (const ob::PlannerPtr& planner :
        {ob::PlannerPtr(std::make_shared<og::RRTConnect>(si)),
         ob::PlannerPtr(std::make_shared<og::RRTXstatic>(si))}) {
-    const og::PathGeometric path = solveWith(dyn, planner, 2.0);
+    const og::PathGeometric path = solveWith(dyn, planner, 1.0);
     expectPathValid(path, *dyn);
   }
 }
@@ -186,7 +188,7 @@ TEST_F(OmplBridge, RRTConnectAndRRTXstaticSolveADynamicScene) {
     for (const ob::PlannerPtr& planner :
          {ob::PlannerPtr(std::make_shared<og::RRTConnect>(si)),
           ob::PlannerPtr(std::make_shared<og::RRTXstatic>(si))}) {
-      const og::PathGeometric path = solveWith(dyn, planner, 3.0);
+      const og::PathGeometric path = solveWith(dyn, planner, 1.0);
       expectPathValid(path, *dyn);
     }
   }

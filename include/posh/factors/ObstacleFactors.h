@@ -1,0 +1,165 @@
+#pragma once
+/// @file
+/// Obstacle hinge factors of GPMP2 (DESIGN.md §3): for a robot sphere of radius r and safety
+/// distance eps, one row per obstacle within the cut-off r + eps,
+///   e = (r + eps - d(p)) / sigma_obs,   de/dp = -grad d(p)^T / sigma_obs,
+/// at a support state (ObstacleFactor) or at a GP-interpolated point between two support states
+/// (InterpolatedObstacleFactor, chain rule through the constant Lambda/Psi position rows).
+///
+/// Distances come from a scene::DistanceSource through a shared ObstacleQuery, which the owner
+/// (the planner) retargets between solves: a new time after the scene advanced, another source.
+/// Evaluation is allocation-free after the first call per thread (a thread-local scratch buffer)
+/// but inherits the thread-safety of the DistanceSource (SceneDistance: one per thread).
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "posh/gp/GpMath.h"
+#include "posh/scene/DistanceSource.h"
+#include "posh/solver/Factor.h"
+
+namespace posh::factors {
+
+/// What every obstacle factor of one graph shares. Owned by the planner; factors keep a
+/// shared_ptr to it and read it at every evaluation.
+struct ObstacleQuery {
+  const scene::DistanceSource* source = nullptr;  ///< must outlive the factors' use
+  double robot_radius = 0.5;  ///< r [m]
+  double safety_distance = 0.2;  ///< eps [m]
+  double sigma = 0.1;  ///< sigma_obs [m]; weight 1 / sigma^2
+  double time = 0.0;  ///< scene time of the graph's root [s]
+  /// false (paper): every factor sees the obstacles at `time`. true: a factor at time offset s
+  /// after the root queries `time + s` (with a predicting DistanceSource: the predicted poses).
+  bool time_aware = false;
+
+  double cutoff() const { return robot_radius + safety_distance; }
+  double queryTime(double offset) const { return time_aware ? time + offset : time; }
+};
+
+namespace detail {
+/// Per-thread buffer for distance queries, so evaluate() does not allocate in steady state.
+inline std::vector<scene::ObstacleDistance>& distanceScratch() {
+  thread_local std::vector<scene::ObstacleDistance> scratch;
+  return scratch;
+}
+
+/// Keeps the `max_rows` deepest hits when a source reports more (never the case when max_rows
+/// is the obstacle count).
+inline int clampHits(std::vector<scene::ObstacleDistance>& hits, int max_rows) {
+  if (static_cast<int>(hits.size()) > max_rows) {
+    std::nth_element(hits.begin(), hits.begin() + max_rows, hits.end(),
+                     [](const auto& a, const auto& b) { return a.distance < b.distance; });
+    hits.resize(max_rows);
+  }
+  return static_cast<int>(hits.size());
+}
+}  // namespace detail
+
+namespace detail {
+/// Writes the hinge rows for position p. Jacobian rows w.r.t. a state are -grad^T / sigma on
+/// the position block; `lambda` (if given) maps that through the interpolation gain.
+template <int D>
+int writeHinge(const ObstacleQuery& q, const Eigen::Vector3d& p, double t, int max_rows,
+               int block_dim, double* error, double* j_i, double* j_j,
+               const gp::StateMatrix<D>* gain_i, const gp::StateMatrix<D>* gain_j) {
+  auto& hits = distanceScratch();
+  q.source->distances(p, q.cutoff(), t, hits);
+  const int rows = clampHits(hits, max_rows);
+  const double inv_sigma = 1.0 / q.sigma;
+  for (int r = 0; r < rows; ++r) {
+    const auto& h = hits[r];
+    error[r] = (q.cutoff() - h.distance) * inv_sigma;
+    const Eigen::Matrix<double, 1, D> de_dp = -inv_sigma * h.gradient.head<D>().transpose();
+    if (j_i) {
+      Eigen::Map<Eigen::Matrix<double, 1, 2 * D>> row(j_i + r * block_dim);
+      if (gain_i) row = de_dp * gain_i->template topRows<D>();
+      else row << de_dp, Eigen::Matrix<double, 1, D>::Zero();
+    }
+    if (j_j) {
+      Eigen::Map<Eigen::Matrix<double, 1, 2 * D>> row(j_j + r * block_dim);
+      row = de_dp * gain_j->template topRows<D>();
+    }
+  }
+  return rows;
+}
+}  // namespace detail
+
+/// What the two obstacle factors share: the query and the factor's time after the graph's root.
+class ObstacleFactorBase : public solver::Factor {
+ public:
+  ObstacleFactorBase(std::vector<solver::Key> keys, std::shared_ptr<const ObstacleQuery> query,
+                     double time_offset, int max_obstacles)
+      : solver::Factor(std::move(keys), std::max(1, max_obstacles)),
+        query_(std::move(query)),
+        time_offset_(time_offset) {}
+
+  /// Time of the factor's (first) state after the graph's root [s]; used when time-aware.
+  double timeOffset() const { return time_offset_; }
+  /// Set by the owner after the root moved (not during evaluation).
+  void setTimeOffset(double s) { time_offset_ = s; }
+  const ObstacleQuery& query() const { return *query_; }
+
+ protected:
+  std::shared_ptr<const ObstacleQuery> query_;
+  double time_offset_;
+};
+
+/// Hinge on the position of one support state [p; v] (p in R^D).
+template <int D>
+class ObstacleFactor final : public ObstacleFactorBase {
+ public:
+  /// @param time_offset time of this state after the graph's root [s] (used when time-aware).
+  /// @param max_obstacles most obstacles one query can report (the scene's obstacle count).
+  ObstacleFactor(solver::Key key, std::shared_ptr<const ObstacleQuery> query, double time_offset,
+                 int max_obstacles)
+      : ObstacleFactorBase({key}, std::move(query), time_offset, max_obstacles) {}
+
+  int evaluate(const double* const* x, int block_dim, double* error,
+               double* const* jacobians) const override {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    p.head<D>() = solver::ConstVectorMap<D>(x[0]);
+    return detail::writeHinge<D>(*query_, p, query_->queryTime(time_offset_), maxRows(),
+                                 block_dim, error, jacobians ? jacobians[0] : nullptr, nullptr,
+                                 nullptr, nullptr);
+  }
+};
+
+/// Hinge at the GP-interpolated point x(tau) = Lambda x_i + Psi x_j between two support states.
+template <int D>
+class InterpolatedObstacleFactor final : public ObstacleFactorBase {
+ public:
+  /// @param tau time after x_i [s], 0 < tau < dt; @param dt time from x_i to x_j [s].
+  /// @param time_offset time of x_i after the graph's root [s].
+  InterpolatedObstacleFactor(solver::Key key_i, solver::Key key_j,
+                             std::shared_ptr<const ObstacleQuery> query, double tau, double dt,
+                             double time_offset, int max_obstacles)
+      : ObstacleFactorBase({key_i, key_j}, std::move(query), time_offset, max_obstacles),
+        interpolator_(tau, dt) {}
+
+  int evaluate(const double* const* x, int block_dim, double* error,
+               double* const* jacobians) const override;
+
+  const gp::GpInterpolator<D>& interpolator() const { return interpolator_; }
+
+ private:
+  gp::GpInterpolator<D> interpolator_;
+};
+
+// ---- implementation -------------------------------------------------------------------------
+
+
+template <int D>
+int InterpolatedObstacleFactor<D>::evaluate(const double* const* x, int block_dim, double* error,
+                                            double* const* jacobians) const {
+  const gp::State<D> xi = solver::ConstVectorMap<2 * D>(x[0]);
+  const gp::State<D> xj = solver::ConstVectorMap<2 * D>(x[1]);
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  p.head<D>() = interpolator_.interpolate(xi, xj).template head<D>();
+  return detail::writeHinge<D>(*query_, p, query_->queryTime(time_offset_ + interpolator_.tau()),
+                               maxRows(), block_dim, error, jacobians ? jacobians[0] : nullptr,
+                               jacobians ? jacobians[1] : nullptr, &interpolator_.lambda(),
+                               &interpolator_.psi());
+}
+
+}  // namespace posh::factors

@@ -1,0 +1,104 @@
+#pragma once
+/// @file
+/// The topology of a GPMP-GRAPH / POSH trajectory graph (DESIGN.md §4), without any values or
+/// factors: a root (layer 0) and a goal (layer N) shared by N_I chains of support states at
+/// layers 1..N-1, edges pointing forward one layer, along chains and across adjacent chains.
+/// Supports the online operations: re-rooting + pruning what is unreachable, and collapsing to
+/// one path (GPMP-GRAPH after its first solve).
+///
+/// Node and edge indices are stable for the graph's lifetime (removed ones are flagged dead), so
+/// they can serve as solver keys. Not thread-safe.
+
+#include <cstddef>
+#include <vector>
+
+namespace posh::graph {
+
+struct GraphNode {
+  int layer = 0;  ///< 0 = root at construction; the goal is at layer N
+  int chain = -1;  ///< chain index, -1 for the shared root and goal
+  bool alive = true;
+  std::vector<int> out_edges;  ///< indices of edges leaving this node (alive or not)
+  std::vector<int> in_edges;
+};
+
+struct GraphEdge {
+  int from = -1;
+  int to = -1;
+  bool cross = false;  ///< between two chains (interconnection), else along a chain
+  bool alive = true;
+};
+
+class ChainGraph {
+ public:
+  /// @param chains N_I >= 1. @param layers N >= 2 (so each chain has N - 1 >= 1 nodes).
+  /// @param interconnect_ratio R_I in [0, 1]: the fraction of layers j at which adjacent chains
+  ///        c and c+1 get the cross edges (c, j) -> (c+1, j+1) and (c+1, j) -> (c, j+1).
+  /// @throws std::invalid_argument for out-of-range arguments.
+  ChainGraph(int chains, int layers, double interconnect_ratio);
+
+  int chains() const { return chains_; }
+  int layers() const { return layers_; }  ///< N, fixed at construction
+  int root() const { return root_; }
+  int goal() const { return goal_; }
+  const std::vector<GraphNode>& nodes() const { return nodes_; }
+  const std::vector<GraphEdge>& edges() const { return edges_; }
+  const GraphNode& node(int i) const { return nodes_[i]; }
+  const GraphEdge& edge(int i) const { return edges_[i]; }
+  /// Node of chain c at layer j (1 <= j <= N-1), or -1.
+  int chainNode(int chain, int layer) const;
+  std::size_t aliveNodeCount() const;
+  std::size_t aliveEdgeCount() const;
+
+  /// Alive nodes reachable from `from` along alive forward edges (including `from`), by DFS.
+  std::vector<int> reachableFrom(int from) const;
+
+  /// What an operation removed (indices of nodes and edges now dead).
+  struct Removed {
+    std::vector<int> nodes;
+    std::vector<int> edges;
+  };
+
+  /// Online step: `new_root` (a successor of the root) becomes the root; every node not
+  /// reachable forward from it, the old root included, is removed with its edges.
+  /// @throws std::invalid_argument if new_root is not an alive successor of the root.
+  Removed advanceRoot(int new_root);
+
+  /// Keeps only the nodes and edges of `path` (root ... goal, consecutive nodes joined by an
+  /// alive edge); everything else is removed. @throws std::invalid_argument for a bad path.
+  Removed collapseTo(const std::vector<int>& path);
+
+  /// Index of the alive edge from -> to, or -1.
+  int findEdge(int from, int to) const;
+
+ private:
+  Removed removeAllBut(const std::vector<char>& keep_node, const std::vector<char>* keep_edge);
+  int addEdge(int from, int to, bool cross);
+
+  int chains_;
+  int layers_;
+  int root_ = 0;
+  int goal_ = 0;
+  std::vector<GraphNode> nodes_;
+  std::vector<GraphEdge> edges_;
+  std::vector<int> chain_nodes_;  // chain * (N - 1) + (layer - 1) -> node
+};
+
+/// A path through the graph and what it costs.
+struct GraphPath {
+  std::vector<int> nodes;  ///< root ... goal; empty when the goal is unreachable
+  std::vector<int> edges;  ///< nodes.size() - 1 edges
+  double cost = 0.0;
+  bool feasible = false;  ///< every edge on it is feasible
+};
+
+/// Optimal path from the root to the goal of a layered DAG by dynamic programming in layer order
+/// (every edge goes from layer j to j+1, so this is exact: DESIGN.md §4 allows it in place of
+/// A*). Paths made only of feasible edges are preferred; if none reaches the goal, the cheapest
+/// path over all alive edges is returned with feasible = false.
+/// @param edge_cost cost of each edge (by edge index; dead edges ignored), finite.
+/// @param edge_feasible feasibility of each edge, same indexing.
+GraphPath bestPath(const ChainGraph& graph, const std::vector<double>& edge_cost,
+                   const std::vector<char>& edge_feasible);
+
+}  // namespace posh::graph

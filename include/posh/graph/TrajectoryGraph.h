@@ -1,0 +1,148 @@
+#pragma once
+/// @file
+/// The optimisable trajectory graph behind POSH, GPMP2 and GPMP-GRAPH (DESIGN.md §4): a
+/// ChainGraph whose nodes are GP support states [p; v] and whose factors are the start/goal
+/// priors, an obstacle hinge on every node, and on every edge a GP prior (Qc scaled by Q_I on
+/// cross edges) plus interpolated obstacle hinges. It optimises with sparse LM, extracts the best
+/// path, and performs the online step (re-root + prune + re-attach the start prior, warm start).
+///
+/// Knows nothing of OMPL or scenes: distances come from a scene::DistanceSource. Not
+/// thread-safe: one thread per graph (and per DistanceSource).
+
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "posh/factors/ObstacleFactors.h"
+#include "posh/graph/ChainGraph.h"
+#include "posh/scene/DistanceSource.h"
+#include "posh/solver/LevenbergMarquardt.h"
+#include "posh/solver/Problem.h"
+
+namespace posh::graph {
+
+/// Every setting of the graph planners, with the defaults the planners document.
+struct TrajectoryGraphSettings {
+  int chains = 4;  ///< N_I; 1 gives GPMP2
+  double interconnect_ratio = 0.5;  ///< R_I in [0, 1]
+  double interconnect_noise = 1.0;  ///< Q_I: Qc scale of cross-edge GP priors (> 0)
+  int support_states = 20;  ///< N: time steps from start to goal (N + 1 states per chain)
+  double dt = 0.5;  ///< time between support states [s]
+  int check_inter = 5;  ///< interpolated obstacle points per edge
+  double qc = 1.0;  ///< GP acceleration PSD, Qc = qc * I [m^2 s^-3]
+  double obstacle_sigma = 0.1;  ///< sigma_obs [m]
+  double safety_distance = 0.5;  ///< eps [m]
+  double robot_radius = 0.5;  ///< r [m]
+  double fix_sigma = 1e-4;  ///< start prior std dev
+  double goal_sigma = 1e-4;  ///< goal prior std dev
+  /// Largest minor radius of the initial half-ellipses, as a fraction of half the start-goal
+  /// distance; chains get radii evenly spread in [-ratio, ratio] (N_I = 1: the straight line).
+  double ellipse_ratio = 0.6;
+  bool time_aware = false;  ///< factors query obstacle poses at their own time (extension)
+  int max_obstacles = 1;  ///< most obstacles one distance query can return
+  /// Workspace box [m]; a state outside it makes its edge infeasible (z ignored in 2D).
+  Eigen::Vector3d lower = Eigen::Vector3d::Constant(-1e300);
+  Eigen::Vector3d upper = Eigen::Vector3d::Constant(1e300);
+  solver::LevenbergMarquardtOptions lm;  ///< should_stop is set per optimize() call
+};
+
+class TrajectoryGraph {
+ public:
+  /// @param dimension workspace dimension, 2 or 3. @param source outlives the graph.
+  /// @throws std::invalid_argument for invalid settings.
+  TrajectoryGraph(TrajectoryGraphSettings settings, int dimension,
+                  const scene::DistanceSource* source);
+  ~TrajectoryGraph();
+
+  /// Builds the graph from scratch. start_state is [p; v] (2D entries), goal a position (D).
+  /// `time` is the scene time the obstacles are read at [s]. `seeds`, if given, replace the
+  /// ellipse initialisation: one polyline of positions per chain, resampled to the layers.
+  void build(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal, double time,
+             const std::vector<std::vector<Eigen::VectorXd>>* seeds = nullptr);
+  bool built() const { return topology_ != nullptr; }
+
+  /// Optimises the whole graph from its current values (warm start). should_stop is checked
+  /// between LM iterations.
+  solver::LevenbergMarquardtSummary optimize(const std::function<bool()>& should_stop = {});
+
+  /// Evaluates every edge's cost and feasibility at the current values and returns the optimal
+  /// path (feasible paths preferred). Also stored as best().
+  const GraphPath& updateBestPath();
+  const GraphPath& best() const { return best_; }
+
+  /// Online step: the next node of best() becomes the root at `measured_state` ([p; v]); the
+  /// unreachable part is pruned; obstacle factors now read the scene at `time` [s].
+  /// @throws std::logic_error if there is no best path or the root is already the goal.
+  void commit(const Eigen::VectorXd& measured_state, double time);
+
+  /// Keeps only best() (GPMP-GRAPH after its first solve). @throws std::logic_error without one.
+  void collapseToBest();
+
+  /// Retargets the obstacle factors to read the scene at `time` [s] (no structural change).
+  void setTime(double time);
+  double time() const { return query_->time; }
+
+  const ChainGraph& topology() const { return *topology_; }
+  const solver::Problem& problem() const { return *problem_; }
+  const TrajectoryGraphSettings& settings() const { return settings_; }
+  int dimension() const { return dim_; }
+  /// Layer of the current root (the number of committed steps).
+  int rootLayer() const { return topology_->node(topology_->root()).layer; }
+  bool atGoal() const { return built() && topology_->root() == topology_->goal(); }
+
+  /// State [p; v] of a node at the current values.
+  Eigen::VectorXd state(int node) const;
+  double edgeCost(int edge) const { return edge_cost_[edge]; }
+  bool edgeFeasible(int edge) const { return edge_feasible_[edge] != 0; }
+
+  /// States along a path: every support state plus `per_edge` GP-interpolated states between
+  /// consecutive ones. Times (seconds after the root) go to `times` if given.
+  std::vector<Eigen::VectorXd> densePath(const GraphPath& path, int per_edge,
+                                         std::vector<double>* times = nullptr) const;
+
+  /// Total cost 0.5 sum ||e||^2 of the problem at the current values.
+  double totalCost() const { return problem_->cost(); }
+
+ private:
+  struct EdgeFactors {
+    solver::FactorId gp = solver::kInvalidFactorId;
+    std::vector<solver::FactorId> interpolated;
+  };
+  struct NodeFactors {
+    solver::FactorId obstacle = solver::kInvalidFactorId;
+    solver::FactorId prior = solver::kInvalidFactorId;  // start or goal prior
+  };
+
+  void addNodeFactors(int node);
+  void addEdgeFactors(int edge);
+  void refreshTimeOffsets();
+  double factorCost(solver::FactorId id) const;
+  bool collisionFree(const Eigen::VectorXd& state, double time_offset) const;
+  void initialValues(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal,
+                     const std::vector<std::vector<Eigen::VectorXd>>* seeds,
+                     std::vector<Eigen::VectorXd>& values) const;
+  Eigen::VectorXd interpolate(const Eigen::VectorXd& xi, const Eigen::VectorXd& xj,
+                              double tau) const;
+  void applyRemoval(const ChainGraph::Removed& removed);
+
+  TrajectoryGraphSettings settings_;
+  int dim_;
+  std::shared_ptr<factors::ObstacleQuery> query_;
+  std::unique_ptr<ChainGraph> topology_;
+  std::unique_ptr<solver::Problem> problem_;
+  std::unique_ptr<solver::LevenbergMarquardt> lm_;
+  std::vector<NodeFactors> node_factors_;
+  std::vector<EdgeFactors> edge_factors_;
+  // Obstacle factors by node / (edge, k), kept to retarget their time offsets after a step.
+  std::vector<std::shared_ptr<factors::ObstacleFactorBase>> node_obstacle_;
+  std::vector<std::vector<std::shared_ptr<factors::ObstacleFactorBase>>> edge_obstacle_;
+  std::vector<double> edge_cost_;
+  std::vector<char> edge_feasible_;
+  GraphPath best_;
+  // Scratch for cost evaluation (sized once per build).
+  mutable std::vector<double> error_scratch_;
+  mutable std::vector<scene::ObstacleDistance> hits_;
+};
+
+}  // namespace posh::graph

@@ -1,0 +1,141 @@
+#pragma once
+/// @file
+/// POSH, GPMP2 and GPMPGraph as OMPL geometric planners: thin adapters over
+/// graph::TrajectoryGraph (DESIGN.md §4). One code path, three behaviours:
+///  - POSH: the graph of N_I chains is kept; each online step prunes and re-optimises it.
+///  - GPMP2: one chain (straight-line initialisation), re-optimised every step.
+///  - GPMPGraph: the full graph at the first solve, then only its best path, as GPMP2.
+///
+/// Online replanning through the OMPL interface: after the app advances the DynamicScene, it
+/// replaces the ProblemDefinition's start with the measured state and calls solve() again; the
+/// planner then commits the step (re-root at the next node of its last best path, prune, warm
+/// start) instead of rebuilding. commitStep() does the same explicitly with a full [p; v] state.
+/// clear() forgets the graph, so the next solve() builds afresh.
+///
+/// The validity checker must be a posh::scene::SceneValidityChecker (exact FCL distances and
+/// gradients, time-aware). Other checkers are handled by DistanceSources built in setup().
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+
+#include <ompl/base/Planner.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include "posh/graph/TrajectoryGraph.h"
+
+namespace posh::planners {
+
+enum class GraphPlannerMode { POSH, GPMP2, GPMPGraph };
+
+class GraphPlanner : public ompl::base::Planner {
+ public:
+  GraphPlanner(const ompl::base::SpaceInformationPtr& si, GraphPlannerMode mode);
+  ~GraphPlanner() override;
+
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void clear() override;
+  void setup() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  GraphPlannerMode mode() const { return mode_; }
+
+  /// Online step with a full measured state [p; v] (2 * dimension entries): commits the step to
+  /// the next node of the last best path. The next solve() re-optimises the pruned graph.
+  /// @throws std::logic_error if there is no graph or no best path yet.
+  void commitStep(const Eigen::VectorXd& measured_state);
+
+  /// The graph after the last solve (nullptr before the first).
+  const graph::TrajectoryGraph* trajectoryGraph() const { return graph_.get(); }
+  /// Summary of the last LM solve.
+  const solver::LevenbergMarquardtSummary& lastSummary() const { return last_summary_; }
+  /// Dense states [p; v] of the last best path and their times after the root [s].
+  const std::vector<Eigen::VectorXd>& lastPathStates() const { return last_states_; }
+  const std::vector<double>& lastPathTimes() const { return last_times_; }
+  bool lastPathFeasible() const { return last_feasible_; }
+
+  // ---- parameters (declared for params().setParams; setters throw std::invalid_argument on
+  // out-of-range values, which OMPL reports as a failed setParam) -------------------------
+  void setChains(int n);
+  int getChains() const { return settings_.chains; }
+  void setInterconnectRatio(double r);
+  double getInterconnectRatio() const { return settings_.interconnect_ratio; }
+  void setInterconnectNoise(double q);
+  double getInterconnectNoise() const { return settings_.interconnect_noise; }
+  /// N time steps; 0 = take the scene's horizon (dt, layers) when the checker has a scene.
+  void setSupportStates(int n);
+  int getSupportStates() const { return support_states_; }
+  /// Total time from start to goal [s]; 0 = the scene's horizon duration (or 10 s).
+  void setTotalTime(double t);
+  double getTotalTime() const { return total_time_; }
+  void setCheckInter(int k);
+  int getCheckInter() const { return settings_.check_inter; }
+  void setQc(double qc);
+  double getQc() const { return settings_.qc; }
+  void setObstacleSigma(double s);
+  double getObstacleSigma() const { return settings_.obstacle_sigma; }
+  void setSafetyDistance(double e);
+  double getSafetyDistance() const { return settings_.safety_distance; }
+  void setEllipseRatio(double r);
+  double getEllipseRatio() const { return settings_.ellipse_ratio; }
+  void setLmMaxIterations(int n);
+  int getLmMaxIterations() const { return settings_.lm.max_iterations; }
+  void setLmRelativeTolerance(double tol);
+  double getLmRelativeTolerance() const { return settings_.lm.relative_tolerance; }
+  void setLmLambdaInitial(double l);
+  double getLmLambdaInitial() const { return settings_.lm.lambda_initial; }
+  void setLinearSolver(const std::string& name);
+  std::string getLinearSolver() const { return settings_.lm.linear_solver; }
+  void setTimeAware(bool on);
+  bool getTimeAware() const { return settings_.time_aware; }
+  /// Interpolated states per edge in the returned path.
+  void setPathDensity(int k);
+  int getPathDensity() const { return path_density_; }
+
+ private:
+  struct Context;  // distance source and scene access, made in setup()
+  ompl::base::PlannerStatus buildAndSolve(const ompl::base::PlannerTerminationCondition& ptc);
+  bool readStartAndGoal(Eigen::VectorXd& start, Eigen::VectorXd& goal,
+                        ompl::base::PlannerStatus& status);
+  ompl::base::PlannerStatus optimizeAndReport(const ompl::base::PlannerTerminationCondition& ptc);
+  double sceneTime() const;
+  void declareParameters();
+
+  GraphPlannerMode mode_;
+  graph::TrajectoryGraphSettings settings_;
+  int support_states_ = 0;
+  double total_time_ = 0.0;
+  int path_density_ = 5;
+  std::unique_ptr<Context> context_;
+  std::unique_ptr<graph::TrajectoryGraph> graph_;
+  Eigen::VectorXd last_start_;  // start position the graph's root was given
+  solver::LevenbergMarquardtSummary last_summary_;
+  std::vector<Eigen::VectorXd> last_states_;
+  std::vector<double> last_times_;
+  bool last_feasible_ = false;
+  bool collapsed_ = false;  // GPMPGraph: reduced to one chain already
+  int total_iterations_ = 0;
+};
+
+/// The paper's planner.
+class POSH : public GraphPlanner {
+ public:
+  explicit POSH(const ompl::base::SpaceInformationPtr& si)
+      : GraphPlanner(si, GraphPlannerMode::POSH) {}
+};
+
+/// GPMP2 (Mukadam et al.): one chain.
+class GPMP2 : public GraphPlanner {
+ public:
+  explicit GPMP2(const ompl::base::SpaceInformationPtr& si)
+      : GraphPlanner(si, GraphPlannerMode::GPMP2) {}
+};
+
+/// GPMP-GRAPH (Huang et al.) as the paper runs it online: full graph once, then its best chain.
+class GPMPGraph : public GraphPlanner {
+ public:
+  explicit GPMPGraph(const ompl::base::SpaceInformationPtr& si)
+      : GraphPlanner(si, GraphPlannerMode::GPMPGraph) {}
+};
+
+}  // namespace posh::planners

@@ -1,0 +1,120 @@
+#include "CliUtil.h"
+
+#include <fstream>
+#include <iomanip>
+#include <limits>
+
+namespace posh::apps {
+
+double parseNumber(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || !std::isfinite(v)) {
+    throw UsageError(option + " expects a number, got '" + text + "'");
+  }
+  return v;
+}
+
+std::uint64_t parseCount(const std::string& option, const std::string& text) {
+  if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+      text.size() > 18) {
+    throw UsageError(option + " expects a non-negative integer, got '" + text + "'");
+  }
+  return std::stoull(text);
+}
+
+std::pair<std::string, std::string> parseAssignment(const std::string& option,
+                                                    const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw UsageError(option + " expects key=value, got '" + text + "'");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+void JsonWriter::separator() {
+  if (after_key_) {
+    after_key_ = false;
+    return;
+  }
+  if (!first_.empty()) {
+    if (!first_.back()) out_ << ',';
+    first_.back() = false;
+  }
+}
+
+JsonWriter& JsonWriter::beginObject() {
+  separator();
+  out_ << '{';
+  first_.push_back(true);
+  return *this;
+}
+JsonWriter& JsonWriter::endObject() {
+  out_ << '}';
+  first_.pop_back();
+  return *this;
+}
+JsonWriter& JsonWriter::beginArray() {
+  separator();
+  out_ << '[';
+  first_.push_back(true);
+  return *this;
+}
+JsonWriter& JsonWriter::endArray() {
+  out_ << ']';
+  first_.pop_back();
+  return *this;
+}
+JsonWriter& JsonWriter::key(const std::string& k) {
+  value(k);
+  out_ << ':';
+  after_key_ = true;
+  return *this;
+}
+JsonWriter& JsonWriter::value(double v) {
+  separator();
+  if (std::isfinite(v)) {
+    out_ << std::setprecision(std::numeric_limits<double>::max_digits10) << v;
+  } else {
+    out_ << "null";
+  }
+  return *this;
+}
+JsonWriter& JsonWriter::value(std::int64_t v) {
+  separator();
+  out_ << v;
+  return *this;
+}
+JsonWriter& JsonWriter::value(bool v) {
+  separator();
+  out_ << (v ? "true" : "false");
+  return *this;
+}
+JsonWriter& JsonWriter::value(const std::string& v) {
+  separator();
+  out_ << '"';
+  for (unsigned char c : v) {
+    if (c == '"' || c == '\\') {
+      out_ << '\\' << c;
+    } else if (c < 0x20) {
+      out_ << "\\u" << std::hex << std::setw(4) << std::setfill('0') << static_cast<int>(c)
+           << std::dec << std::setfill(' ');
+    } else {
+      out_ << c;
+    }
+  }
+  out_ << '"';
+  return *this;
+}
+
+void writeFile(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  if (!f || !(f << text)) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace posh::apps

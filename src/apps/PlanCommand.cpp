@@ -1,0 +1,234 @@
+// posh plan SCENE --planner NAME [--set key=value ...] [--json FILE] [--svg FILE]
+#include <chrono>
+#include <limits>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include "CliUtil.h"
+#include "Commands.h"
+#include "posh/planners/GraphPlanner.h"
+#include "posh/planners/PlannerRegistry.h"
+#include "posh/scene/OmplScene.h"
+#include "posh/scene/SceneLoader.h"
+#include "posh/viz/SceneDrawing.h"
+
+namespace posh::apps {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+const char* kPlanUsage =
+    "usage: posh plan SCENE [--planner NAME] [--set key=value ...] [--time-limit SECONDS]\n"
+    "                 [--seed S] [--json FILE] [--svg FILE] [--verbose]\n"
+    "  Plans once at t = 0 and reports status, cost, whether the path is collision-free, LM\n"
+    "  iterations and time. --planner defaults to POSH; --time-limit to 5 s.\n"
+    "exit codes: 0 a path was found, 1 no path, 2 invalid input\n";
+
+struct PlanOptions {
+  std::string scene;
+  std::string planner = "POSH";
+  std::map<std::string, std::string> parameters;
+  double time_limit = 5.0;
+  std::uint64_t seed = 1;
+  std::string json, svg;
+  bool verbose = false;
+};
+
+PlanOptions parse(const Args& args) {
+  PlanOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--verbose") {
+      o.verbose = true;
+      continue;
+    }
+    if (a.rfind("--", 0) != 0) {
+      if (!o.scene.empty()) throw UsageError("plan takes one SCENE");
+      o.scene = a;
+      continue;
+    }
+    if (i + 1 >= args.size()) throw UsageError("option " + a + " needs a value");
+    const std::string& v = args[++i];
+    if (a == "--planner") o.planner = v;
+    else if (a == "--set") o.parameters.insert(parseAssignment(a, v));
+    else if (a == "--time-limit") o.time_limit = parseNumber(a, v);
+    else if (a == "--seed") o.seed = parseCount(a, v);
+    else if (a == "--json") o.json = v;
+    else if (a == "--svg") o.svg = v;
+    else throw UsageError("unknown option " + a);
+  }
+  if (o.scene.empty()) throw UsageError("plan needs a SCENE file");
+  if (!(o.time_limit > 0)) throw UsageError("--time-limit must be > 0");
+  return o;
+}
+
+// Smallest clearance [m] along the path at the scene's current time, sampled every 1 cm.
+double pathClearance(const og::PathGeometric& path, const scene::SceneValidityChecker& checker) {
+  const int d = checker.dynamicScene().scene().dimension();
+  double worst = std::numeric_limits<double>::infinity();
+  const double t = checker.dynamicScene().time();
+  for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
+    const scene::Vec3 a = scene::toPosition(path.getState(i), d);
+    const scene::Vec3 b = scene::toPosition(path.getState(i + 1), d);
+    const int samples = std::max(1, static_cast<int>((b - a).norm() / 0.01));
+    for (int k = 0; k <= samples; ++k) {
+      const scene::Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
+      double c = checker.clearanceAt(p, t);
+      if (!checker.dynamicScene().scene().workspace.contains(p)) c = std::min(c, -1.0);
+      worst = std::min(worst, c);
+    }
+  }
+  return worst;
+}
+
+void drawPlan(const std::string& file, const scene::DynamicScene& dyn,
+              const og::PathGeometric* path, const planners::GraphPlanner* graph_planner,
+              const std::string& title) {
+  viz::SvgCanvas canvas = viz::makeCanvas(dyn.scene());
+  viz::SceneDrawingOptions options;
+  options.title = title;
+  viz::drawScene(canvas, dyn, dyn.time(), options);
+  const int d = dyn.scene().dimension();
+  if (graph_planner && graph_planner->trajectoryGraph()) {
+    const auto& g = *graph_planner->trajectoryGraph();
+    for (std::size_t e = 0; e < g.topology().edges().size(); ++e) {
+      const auto& edge = g.topology().edge(e);
+      if (!edge.alive) continue;
+      graph::GraphPath single;
+      single.nodes = {edge.from, edge.to};
+      std::vector<Eigen::Vector2d> pts;
+      for (const auto& x : g.densePath(single, 6)) pts.push_back(x.head<2>());
+      canvas.polyline(pts, edge.cross ? "stroke=\"#9db7d6\" stroke-width=\"0.8\""
+                                      : "stroke=\"#4f7fb8\" stroke-width=\"1\"");
+    }
+  }
+  if (path) {
+    std::vector<Eigen::Vector2d> pts;
+    for (std::size_t i = 0; i < path->getStateCount(); ++i) {
+      pts.push_back(scene::toPosition(path->getState(i), d).head<2>());
+    }
+    canvas.polyline(pts, "stroke=\"#d62728\" stroke-width=\"2.5\"");
+  }
+  canvas.save(file);
+}
+
+}  // namespace
+
+int planCommand(const Args& args) {
+  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+    std::cout << kPlanUsage;
+    return 0;
+  }
+  PlanOptions o;
+  try {
+    o = parse(args);
+  } catch (const UsageError& e) {
+    std::cerr << "posh plan: " << e.what() << "\n" << kPlanUsage;
+    return 2;
+  }
+  std::shared_ptr<const scene::Scene> sc;
+  try {
+    sc = std::make_shared<const scene::Scene>(scene::loadScene(o.scene));
+  } catch (const scene::SceneError& e) {
+    std::cerr << "error " << e.what() << "\n";
+    return 2;
+  }
+  ompl::msg::setLogLevel(o.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
+  ompl::RNG::setSeed(o.seed);
+  auto dyn = std::make_shared<scene::DynamicScene>(sc);
+  const ob::SpaceInformationPtr si = scene::makeSpaceInformation(dyn);
+  ob::PlannerPtr planner;
+  try {
+    planner = planners::allocatePlanner(o.planner, si);
+    planners::applyParameters(*planner, o.parameters);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "posh plan: " << e.what() << "\n";
+    return 2;
+  }
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(si), goal(si);
+  scene::fromPosition(sc->start, sc->dimension(), start.get());
+  scene::fromPosition(sc->goal, sc->dimension(), goal.get());
+  pdef->setStartAndGoalStates(start, goal, 0.05);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const ob::PlannerStatus status = planner->solve(o.time_limit);
+  const double time_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+  const auto* gp = dynamic_cast<const planners::GraphPlanner*>(planner.get());
+  const auto& checker = dynamic_cast<const scene::SceneValidityChecker&>(
+      *si->getStateValidityChecker());
+  std::shared_ptr<og::PathGeometric> path;
+  if (pdef->hasSolution()) {
+    path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+  }
+  const double clearance = path ? pathClearance(*path, checker) : -1.0;
+  const bool collision_free = path && clearance >= 0.0;
+  const int iterations = gp ? gp->lastSummary().iterations : 0;
+  double cost = std::numeric_limits<double>::infinity();
+  if (gp && gp->trajectoryGraph() && !gp->trajectoryGraph()->best().nodes.empty()) {
+    cost = gp->trajectoryGraph()->best().cost;
+  } else if (path) {
+    cost = path->length();
+  }
+
+  std::cout << std::fixed << std::setprecision(3);
+  std::cout << "scene:          " << sc->name << "\n"
+            << "planner:        " << planner->getName() << "\n"
+            << "status:         " << status.asString() << "\n"
+            << "cost:           " << cost << (gp ? " (graph objective)" : " (path length, m)")
+            << "\n"
+            << "collision_free: " << (collision_free ? "yes" : "no")
+            << (path ? " (min clearance " + std::to_string(clearance) + " m)" : std::string())
+            << "\n"
+            << "iterations:     " << iterations << "\n"
+            << "time_ms:        " << time_ms << "\n";
+  if (gp) std::cout << "lm:             " << gp->lastSummary().report() << "\n";
+  if (path) std::cout << "path:           " << path->getStateCount() << " states, length "
+                      << path->length() << " m\n";
+
+  if (!o.json.empty()) {
+    JsonWriter j;
+    j.beginObject();
+    j.key("scene").value(sc->name);
+    j.key("planner").value(planner->getName());
+    j.key("status").value(status.asString());
+    j.key("cost").value(cost);
+    j.key("collision_free").value(collision_free);
+    j.key("iterations").value(iterations);
+    j.key("time_ms").value(time_ms);
+    j.key("path").beginArray();
+    if (path) {
+      for (std::size_t i = 0; i < path->getStateCount(); ++i) {
+        const scene::Vec3 p = scene::toPosition(path->getState(i), sc->dimension());
+        j.beginArray();
+        for (int k = 0; k < sc->dimension(); ++k) j.value(p[k]);
+        j.endArray();
+      }
+    }
+    j.endArray();
+    j.endObject();
+    writeFile(o.json, j.str() + "\n");
+    std::cout << "json:           " << o.json << "\n";
+  }
+  if (!o.svg.empty()) {
+    drawPlan(o.svg, *dyn, path.get(), gp, sc->name + " - " + planner->getName());
+    std::cout << "svg:            " << o.svg << "\n";
+  }
+  return path ? 0 : 1;
+}
+
+}  // namespace posh::apps

@@ -1,0 +1,198 @@
+#include "posh/graph/ChainGraph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace posh::graph {
+
+ChainGraph::ChainGraph(int chains, int layers, double interconnect_ratio)
+    : chains_(chains), layers_(layers) {
+  if (chains < 1) throw std::invalid_argument("ChainGraph: chains must be >= 1");
+  if (layers < 2) throw std::invalid_argument("ChainGraph: layers must be >= 2");
+  if (!(interconnect_ratio >= 0.0 && interconnect_ratio <= 1.0)) {
+    throw std::invalid_argument("ChainGraph: interconnect_ratio must be in [0, 1]");
+  }
+  const int inner = layers - 1;
+  nodes_.reserve(2 + static_cast<std::size_t>(chains) * inner);
+  root_ = 0;
+  nodes_.push_back({0, -1, true, {}, {}});
+  chain_nodes_.assign(static_cast<std::size_t>(chains) * inner, -1);
+  for (int c = 0; c < chains; ++c) {
+    for (int j = 1; j <= inner; ++j) {
+      chain_nodes_[c * inner + (j - 1)] = static_cast<int>(nodes_.size());
+      nodes_.push_back({j, c, true, {}, {}});
+    }
+  }
+  goal_ = static_cast<int>(nodes_.size());
+  nodes_.push_back({layers, -1, true, {}, {}});
+
+  for (int c = 0; c < chains; ++c) {
+    addEdge(root_, chainNode(c, 1), false);
+    for (int j = 1; j < inner; ++j) addEdge(chainNode(c, j), chainNode(c, j + 1), false);
+    addEdge(chainNode(c, inner), goal_, false);
+  }
+  // Cross edges at the layers j where floor(j * R_I) steps up: R_I = 1 every layer, 0.5 every
+  // other one, 0 none. Both ends must be chain nodes: 1 <= j and j + 1 <= N - 1.
+  for (int j = 1; j + 1 <= inner; ++j) {
+    if (std::floor(j * interconnect_ratio + 1e-9) <= std::floor((j - 1) * interconnect_ratio + 1e-9)) {
+      continue;
+    }
+    for (int c = 0; c + 1 < chains; ++c) {
+      addEdge(chainNode(c, j), chainNode(c + 1, j + 1), true);
+      addEdge(chainNode(c + 1, j), chainNode(c, j + 1), true);
+    }
+  }
+}
+
+int ChainGraph::addEdge(int from, int to, bool cross) {
+  const int e = static_cast<int>(edges_.size());
+  edges_.push_back({from, to, cross, true});
+  nodes_[from].out_edges.push_back(e);
+  nodes_[to].in_edges.push_back(e);
+  return e;
+}
+
+int ChainGraph::chainNode(int chain, int layer) const {
+  if (chain < 0 || chain >= chains_ || layer < 1 || layer > layers_ - 1) return -1;
+  return chain_nodes_[chain * (layers_ - 1) + (layer - 1)];
+}
+
+std::size_t ChainGraph::aliveNodeCount() const {
+  return static_cast<std::size_t>(
+      std::count_if(nodes_.begin(), nodes_.end(), [](const GraphNode& n) { return n.alive; }));
+}
+
+std::size_t ChainGraph::aliveEdgeCount() const {
+  return static_cast<std::size_t>(
+      std::count_if(edges_.begin(), edges_.end(), [](const GraphEdge& e) { return e.alive; }));
+}
+
+int ChainGraph::findEdge(int from, int to) const {
+  if (from < 0 || from >= static_cast<int>(nodes_.size())) return -1;
+  for (int e : nodes_[from].out_edges) {
+    if (edges_[e].alive && edges_[e].to == to) return e;
+  }
+  return -1;
+}
+
+std::vector<int> ChainGraph::reachableFrom(int from) const {
+  std::vector<int> result;
+  if (from < 0 || from >= static_cast<int>(nodes_.size()) || !nodes_[from].alive) return result;
+  std::vector<char> seen(nodes_.size(), 0);
+  std::vector<int> stack{from};
+  seen[from] = 1;
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    result.push_back(n);
+    for (int e : nodes_[n].out_edges) {
+      const GraphEdge& edge = edges_[e];
+      if (edge.alive && nodes_[edge.to].alive && !seen[edge.to]) {
+        seen[edge.to] = 1;
+        stack.push_back(edge.to);
+      }
+    }
+  }
+  return result;
+}
+
+ChainGraph::Removed ChainGraph::removeAllBut(const std::vector<char>& keep_node,
+                                             const std::vector<char>* keep_edge) {
+  Removed removed;
+  for (std::size_t e = 0; e < edges_.size(); ++e) {
+    GraphEdge& edge = edges_[e];
+    if (!edge.alive) continue;
+    const bool keep = keep_node[edge.from] && keep_node[edge.to] && (!keep_edge || (*keep_edge)[e]);
+    if (!keep) {
+      edge.alive = false;
+      removed.edges.push_back(static_cast<int>(e));
+    }
+  }
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    if (nodes_[n].alive && !keep_node[n]) {
+      nodes_[n].alive = false;
+      removed.nodes.push_back(static_cast<int>(n));
+    }
+  }
+  return removed;
+}
+
+ChainGraph::Removed ChainGraph::advanceRoot(int new_root) {
+  if (findEdge(root_, new_root) < 0 || !nodes_[new_root].alive) {
+    throw std::invalid_argument("ChainGraph::advanceRoot: node " + std::to_string(new_root) +
+                                " is not an alive successor of the root");
+  }
+  std::vector<char> keep(nodes_.size(), 0);
+  for (int n : reachableFrom(new_root)) keep[n] = 1;
+  root_ = new_root;
+  return removeAllBut(keep, nullptr);
+}
+
+ChainGraph::Removed ChainGraph::collapseTo(const std::vector<int>& path) {
+  if (path.size() < 2 || path.front() != root_ || path.back() != goal_) {
+    throw std::invalid_argument("ChainGraph::collapseTo: the path must run from root to goal");
+  }
+  std::vector<char> keep_node(nodes_.size(), 0), keep_edge(edges_.size(), 0);
+  for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    const int e = findEdge(path[i], path[i + 1]);
+    if (e < 0) throw std::invalid_argument("ChainGraph::collapseTo: nodes not joined by an edge");
+    keep_edge[e] = 1;
+  }
+  for (int n : path) keep_node[n] = 1;
+  return removeAllBut(keep_node, &keep_edge);
+}
+
+GraphPath bestPath(const ChainGraph& graph, const std::vector<double>& edge_cost,
+                   const std::vector<char>& edge_feasible) {
+  const auto& nodes = graph.nodes();
+  const auto& edges = graph.edges();
+  const double inf = std::numeric_limits<double>::infinity();
+  // Nodes in layer order: every alive edge goes from layer j to j + 1, so relaxing the edges of
+  // the nodes in increasing layer order visits each edge after its source is final.
+  std::vector<int> order;
+  order.reserve(nodes.size());
+  for (std::size_t n = 0; n < nodes.size(); ++n) {
+    if (nodes[n].alive) order.push_back(static_cast<int>(n));
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return nodes[a].layer < nodes[b].layer; });
+
+  std::vector<double> dist(nodes.size());
+  std::vector<int> via(nodes.size());
+  for (const bool feasible_only : {true, false}) {
+    std::fill(dist.begin(), dist.end(), inf);
+    std::fill(via.begin(), via.end(), -1);
+    dist[graph.root()] = 0.0;
+    for (int n : order) {
+      if (dist[n] == inf) continue;
+      for (int e : nodes[n].out_edges) {
+        const GraphEdge& edge = edges[e];
+        if (!edge.alive || !nodes[edge.to].alive) continue;
+        if (feasible_only && !edge_feasible[e]) continue;
+        const double d = dist[n] + edge_cost[e];
+        if (d < dist[edge.to]) {
+          dist[edge.to] = d;
+          via[edge.to] = e;
+        }
+      }
+    }
+    if (dist[graph.goal()] == inf) continue;
+    GraphPath path;
+    path.cost = dist[graph.goal()];
+    path.feasible = feasible_only;
+    for (int n = graph.goal(); n != graph.root(); n = edges[via[n]].from) {
+      path.nodes.push_back(n);
+      path.edges.push_back(via[n]);
+    }
+    path.nodes.push_back(graph.root());
+    std::reverse(path.nodes.begin(), path.nodes.end());
+    std::reverse(path.edges.begin(), path.edges.end());
+    return path;
+  }
+  return {};
+}
+
+}  // namespace posh::graph

@@ -1,0 +1,359 @@
+#include "posh/graph/TrajectoryGraph.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "posh/factors/GpPriorFactor.h"
+#include "posh/factors/PriorFactor.h"
+#include "posh/gp/GpMath.h"
+
+namespace posh::graph {
+
+using Eigen::VectorXd;
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("TrajectoryGraph: " + what);
+}
+
+// Positions of a polyline resampled at `count` + 1 equally spaced arc-length fractions.
+std::vector<VectorXd> resample(const std::vector<VectorXd>& poly, int count) {
+  std::vector<double> arc(poly.size(), 0.0);
+  for (std::size_t i = 1; i < poly.size(); ++i) arc[i] = arc[i - 1] + (poly[i] - poly[i - 1]).norm();
+  std::vector<VectorXd> out;
+  std::size_t seg = 0;
+  for (int k = 0; k <= count; ++k) {
+    const double s = arc.back() * k / count;
+    while (seg + 2 < poly.size() && arc[seg + 1] < s) ++seg;
+    const double len = arc[seg + 1] - arc[seg];
+    const double f = len > 0 ? std::clamp((s - arc[seg]) / len, 0.0, 1.0) : 0.0;
+    out.push_back(poly[seg] + f * (poly[seg + 1] - poly[seg]));
+  }
+  return out;
+}
+
+}  // namespace
+
+TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension,
+                                 const scene::DistanceSource* source)
+    : settings_(std::move(settings)), dim_(dimension) {
+  const auto& s = settings_;
+  require(dimension == 2 || dimension == 3, "dimension must be 2 or 3");
+  require(source != nullptr, "a distance source is required");
+  require(s.chains >= 1 && s.chains <= 64, "chains must be in [1, 64]");
+  require(s.support_states >= 2 && s.support_states <= 10000,
+          "support_states must be in [2, 10000]");
+  require(s.interconnect_ratio >= 0 && s.interconnect_ratio <= 1,
+          "interconnect_ratio must be in [0, 1]");
+  require(s.interconnect_noise > 0 && std::isfinite(s.interconnect_noise),
+          "interconnect_noise must be > 0");
+  require(s.dt > 0 && std::isfinite(s.dt), "dt must be > 0");
+  require(s.check_inter >= 0 && s.check_inter <= 100, "check_inter must be in [0, 100]");
+  require(s.qc > 0 && std::isfinite(s.qc), "qc must be > 0");
+  require(s.obstacle_sigma > 0 && std::isfinite(s.obstacle_sigma), "obstacle_sigma must be > 0");
+  require(s.safety_distance >= 0 && std::isfinite(s.safety_distance),
+          "safety_distance must be >= 0");
+  require(s.robot_radius >= 0 && std::isfinite(s.robot_radius), "robot_radius must be >= 0");
+  require(s.fix_sigma > 0 && s.goal_sigma > 0, "prior sigmas must be > 0");
+  require(s.ellipse_ratio >= 0 && std::isfinite(s.ellipse_ratio), "ellipse_ratio must be >= 0");
+  require(s.max_obstacles >= 1, "max_obstacles must be >= 1");
+  query_ = std::make_shared<factors::ObstacleQuery>();
+  query_->source = source;
+  query_->robot_radius = s.robot_radius;
+  query_->safety_distance = s.safety_distance;
+  query_->sigma = s.obstacle_sigma;
+  query_->time_aware = s.time_aware;
+  lm_ = std::make_unique<solver::LevenbergMarquardt>(s.lm);
+}
+
+TrajectoryGraph::~TrajectoryGraph() = default;
+
+void TrajectoryGraph::initialValues(const VectorXd& start_state, const VectorXd& goal,
+                                    const std::vector<std::vector<VectorXd>>* seeds,
+                                    std::vector<VectorXd>& values) const {
+  const int n = settings_.support_states;
+  const int d = dim_;
+  const VectorXd p0 = start_state.head(d);
+  const VectorXd axis = goal - p0;
+  const double half = 0.5 * axis.norm();
+  VectorXd u = axis.norm() > 1e-12 ? VectorXd(axis / axis.norm()) : VectorXd(VectorXd::Unit(d, 0));
+  // A direction normal to the start-goal axis (in the xy plane when there is one).
+  VectorXd normal = VectorXd::Zero(d);
+  normal[0] = -u[1];
+  normal[1] = u[0];
+  if (normal.norm() < 1e-9) normal = VectorXd::Unit(d, 0);
+  normal.normalize();
+  const double total = n * settings_.dt;
+  values.assign(topology_->nodes().size(), VectorXd::Zero(2 * d));
+  for (int c = 0; c < topology_->chains(); ++c) {
+    const int chains = topology_->chains();
+    const double b = chains == 1 ? 0.0
+                                 : settings_.ellipse_ratio * half *
+                                       (-1.0 + 2.0 * c / static_cast<double>(chains - 1));
+    std::vector<VectorXd> seed_points;
+    if (seeds != nullptr && c < static_cast<int>(seeds->size()) && (*seeds)[c].size() >= 2) {
+      seed_points = resample((*seeds)[c], n);
+    }
+    for (int j = 1; j < n; ++j) {
+      const int node = topology_->chainNode(c, j);
+      VectorXd p(d), v(d);
+      if (!seed_points.empty()) {
+        p = seed_points[j];
+        v = (seed_points[j + 1] - seed_points[j - 1]) / (2.0 * settings_.dt);
+      } else if (chains == 1) {
+        // GPMP2: the straight line at constant velocity.
+        p = p0 + axis * (static_cast<double>(j) / n);
+        v = axis / total;
+      } else {
+        // Half-ellipse from start to goal with minor radius b (b = 0: the straight line).
+        const double theta = M_PI * j / n;
+        const VectorXd mid = p0 + 0.5 * axis;
+        p = mid - half * std::cos(theta) * u + b * std::sin(theta) * normal;
+        v = (M_PI / total) * (half * std::sin(theta) * u + b * std::cos(theta) * normal);
+      }
+      values[node] << p, v;
+    }
+  }
+  values[topology_->root()] = start_state;
+  values[topology_->goal()] << goal, VectorXd::Zero(d);
+}
+
+void TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, double time,
+                            const std::vector<std::vector<VectorXd>>* seeds) {
+  require(start_state.size() == 2 * dim_ && start_state.allFinite(),
+          "start state must have 2 * dimension finite entries");
+  require(goal.size() == dim_ && goal.allFinite(), "goal must have dimension finite entries");
+  topology_ = std::make_unique<ChainGraph>(settings_.chains, settings_.support_states,
+                                           settings_.interconnect_ratio);
+  problem_ = std::make_unique<solver::Problem>(2 * dim_);
+  query_->time = time;
+  std::vector<VectorXd> values;
+  initialValues(start_state, goal, seeds, values);
+  for (std::size_t i = 0; i < values.size(); ++i) problem_->addVariable(i, values[i]);
+
+  node_factors_.assign(topology_->nodes().size(), {});
+  edge_factors_.assign(topology_->edges().size(), {});
+  node_obstacle_.assign(topology_->nodes().size(), nullptr);
+  edge_obstacle_.assign(topology_->edges().size(), {});
+  for (std::size_t n = 0; n < topology_->nodes().size(); ++n) addNodeFactors(static_cast<int>(n));
+  for (std::size_t e = 0; e < topology_->edges().size(); ++e) addEdgeFactors(static_cast<int>(e));
+  const int root = topology_->root();
+  node_factors_[root].prior = problem_->addFactor(
+      std::make_shared<factors::PriorFactor>(root, start_state, settings_.fix_sigma));
+  edge_cost_.assign(topology_->edges().size(), 0.0);
+  edge_feasible_.assign(topology_->edges().size(), 0);
+  error_scratch_.assign(std::max(2 * dim_, settings_.max_obstacles), 0.0);
+  best_ = {};
+}
+
+void TrajectoryGraph::addNodeFactors(int node) {
+  const int root = topology_->root();
+  if (node == root) return;  // the start prior pins it; see build() and commit()
+  const double offset = (topology_->node(node).layer - rootLayer()) * settings_.dt;
+  std::shared_ptr<factors::ObstacleFactorBase> f;
+  if (dim_ == 2) {
+    f = std::make_shared<factors::ObstacleFactor<2>>(node, query_, offset, settings_.max_obstacles);
+  } else {
+    f = std::make_shared<factors::ObstacleFactor<3>>(node, query_, offset, settings_.max_obstacles);
+  }
+  node_obstacle_[node] = f;
+  node_factors_[node].obstacle = problem_->addFactor(f);
+  if (node == topology_->goal()) {
+    VectorXd goal_state(2 * dim_);
+    goal_state << problem_->value(node).head(dim_), VectorXd::Zero(dim_);
+    node_factors_[node].prior = problem_->addFactor(
+        std::make_shared<factors::PriorFactor>(node, goal_state, settings_.goal_sigma));
+  }
+}
+
+void TrajectoryGraph::addEdgeFactors(int edge) {
+  const GraphEdge& e = topology_->edge(edge);
+  const double scale = e.cross ? settings_.interconnect_noise : 1.0;
+  const double dt = settings_.dt;
+  const double offset = (topology_->node(e.from).layer - rootLayer()) * dt;
+  EdgeFactors& ef = edge_factors_[edge];
+  if (dim_ == 2) {
+    ef.gp = problem_->addFactor(std::make_shared<factors::GpPriorFactor<2>>(
+        e.from, e.to, dt, settings_.qc * gp::SpaceMatrix<2>::Identity(), scale));
+  } else {
+    ef.gp = problem_->addFactor(std::make_shared<factors::GpPriorFactor<3>>(
+        e.from, e.to, dt, settings_.qc * gp::SpaceMatrix<3>::Identity(), scale));
+  }
+  for (int k = 1; k <= settings_.check_inter; ++k) {
+    const double tau = k * dt / (settings_.check_inter + 1);
+    std::shared_ptr<factors::ObstacleFactorBase> f;
+    if (dim_ == 2) {
+      f = std::make_shared<factors::InterpolatedObstacleFactor<2>>(
+          e.from, e.to, query_, tau, dt, offset, settings_.max_obstacles);
+    } else {
+      f = std::make_shared<factors::InterpolatedObstacleFactor<3>>(
+          e.from, e.to, query_, tau, dt, offset, settings_.max_obstacles);
+    }
+    edge_obstacle_[edge].push_back(f);
+    ef.interpolated.push_back(problem_->addFactor(f));
+  }
+}
+
+solver::LevenbergMarquardtSummary TrajectoryGraph::optimize(
+    const std::function<bool()>& should_stop) {
+  if (!built()) throw std::logic_error("TrajectoryGraph::optimize before build");
+  solver::LevenbergMarquardtOptions options = lm_->options();
+  options.should_stop = should_stop;
+  lm_->setOptions(options);
+  return lm_->optimize(*problem_);
+}
+
+double TrajectoryGraph::factorCost(solver::FactorId id) const {
+  if (id == solver::kInvalidFactorId) return 0.0;
+  const auto factor = problem_->factor(id);
+  const double* x[solver::Factor::kMaxKeys];
+  const auto& keys = factor->keys();
+  for (std::size_t k = 0; k < keys.size(); ++k) x[k] = problem_->value(keys[k]).data();
+  if (static_cast<int>(error_scratch_.size()) < factor->maxRows()) {
+    error_scratch_.resize(factor->maxRows());
+  }
+  const int rows = factor->evaluate(x, 2 * dim_, error_scratch_.data(), nullptr);
+  double sum = 0.0;
+  for (int r = 0; r < rows; ++r) sum += error_scratch_[r] * error_scratch_[r];
+  return 0.5 * sum;
+}
+
+bool TrajectoryGraph::collisionFree(const VectorXd& state, double time_offset) const {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  p.head(dim_) = state.head(dim_);
+  for (int k = 0; k < dim_; ++k) {
+    if (!(p[k] >= settings_.lower[k] && p[k] <= settings_.upper[k])) return false;
+  }
+  // Any obstacle closer than the robot radius is a collision (DESIGN.md §3: d < r).
+  query_->source->distances(p, settings_.robot_radius, query_->queryTime(time_offset), hits_);
+  return hits_.empty();
+}
+
+VectorXd TrajectoryGraph::interpolate(const VectorXd& xi, const VectorXd& xj, double tau) const {
+  if (dim_ == 2) {
+    return gp::interpolate<2>(xi, xj, tau, settings_.dt);
+  }
+  return gp::interpolate<3>(xi, xj, tau, settings_.dt);
+}
+
+const GraphPath& TrajectoryGraph::updateBestPath() {
+  if (!built()) throw std::logic_error("TrajectoryGraph::updateBestPath before build");
+  const double dt = settings_.dt;
+  for (std::size_t e = 0; e < topology_->edges().size(); ++e) {
+    const GraphEdge& edge = topology_->edge(e);
+    if (!edge.alive) continue;
+    const EdgeFactors& ef = edge_factors_[e];
+    double cost = factorCost(ef.gp);
+    for (auto id : ef.interpolated) cost += factorCost(id);
+    cost += factorCost(node_factors_[edge.to].obstacle);
+    cost += factorCost(node_factors_[edge.to].prior);
+    edge_cost_[e] = std::isfinite(cost) ? cost : 1e300;
+    // Feasible: the destination and every interpolated point are collision-free.
+    const VectorXd xi = state(edge.from), xj = state(edge.to);
+    const double offset = (topology_->node(edge.from).layer - rootLayer()) * dt;
+    bool ok = collisionFree(xj, offset + dt);
+    for (int k = 1; ok && k <= settings_.check_inter; ++k) {
+      const double tau = k * dt / (settings_.check_inter + 1);
+      ok = collisionFree(interpolate(xi, xj, tau), offset + tau);
+    }
+    edge_feasible_[e] = ok ? 1 : 0;
+  }
+  best_ = bestPath(*topology_, edge_cost_, edge_feasible_);
+  return best_;
+}
+
+void TrajectoryGraph::applyRemoval(const ChainGraph::Removed& removed) {
+  std::vector<solver::Key> keys(removed.nodes.begin(), removed.nodes.end());
+  problem_->removeVariables(keys);  // also removes every factor touching them
+  for (int n : removed.nodes) {
+    node_factors_[n] = {};
+    node_obstacle_[n] = nullptr;
+  }
+  for (int e : removed.edges) {
+    // Edges removed between two surviving nodes still own factors.
+    if (problem_->hasFactor(edge_factors_[e].gp)) problem_->removeFactor(edge_factors_[e].gp);
+    for (auto id : edge_factors_[e].interpolated) {
+      if (problem_->hasFactor(id)) problem_->removeFactor(id);
+    }
+    edge_factors_[e] = {};
+    edge_obstacle_[e].clear();
+  }
+}
+
+void TrajectoryGraph::refreshTimeOffsets() {
+  const int root_layer = rootLayer();
+  for (std::size_t n = 0; n < node_obstacle_.size(); ++n) {
+    if (node_obstacle_[n]) {
+      node_obstacle_[n]->setTimeOffset((topology_->node(n).layer - root_layer) * settings_.dt);
+    }
+  }
+  for (std::size_t e = 0; e < edge_obstacle_.size(); ++e) {
+    if (edge_obstacle_[e].empty()) continue;
+    const double offset = (topology_->node(topology_->edge(e).from).layer - root_layer) *
+                          settings_.dt;
+    for (auto& f : edge_obstacle_[e]) f->setTimeOffset(offset);
+  }
+}
+
+void TrajectoryGraph::commit(const VectorXd& measured_state, double time) {
+  if (!built() || best_.nodes.size() < 2) {
+    throw std::logic_error("TrajectoryGraph::commit needs a best path (call updateBestPath)");
+  }
+  require(measured_state.size() == 2 * dim_ && measured_state.allFinite(),
+          "measured state must have 2 * dimension finite entries");
+  const int next = best_.nodes[1];
+  const int old_root = topology_->root();
+  if (problem_->hasFactor(node_factors_[old_root].prior)) {
+    problem_->removeFactor(node_factors_[old_root].prior);
+  }
+  applyRemoval(topology_->advanceRoot(next));
+  // The new root is pinned to the measured state; its obstacle hinge would only fight the prior.
+  if (node_factors_[next].obstacle != solver::kInvalidFactorId) {
+    problem_->removeFactor(node_factors_[next].obstacle);
+    node_factors_[next].obstacle = solver::kInvalidFactorId;
+    node_obstacle_[next] = nullptr;
+  }
+  if (next == topology_->goal() && node_factors_[next].prior != solver::kInvalidFactorId) {
+    problem_->removeFactor(node_factors_[next].prior);
+  }
+  problem_->value(next) = measured_state;
+  node_factors_[next].prior = problem_->addFactor(
+      std::make_shared<factors::PriorFactor>(next, measured_state, settings_.fix_sigma));
+  query_->time = time;
+  refreshTimeOffsets();
+  best_ = {};
+}
+
+void TrajectoryGraph::collapseToBest() {
+  if (!built() || best_.nodes.size() < 2) {
+    throw std::logic_error("TrajectoryGraph::collapseToBest needs a best path");
+  }
+  applyRemoval(topology_->collapseTo(best_.nodes));
+}
+
+void TrajectoryGraph::setTime(double time) { query_->time = time; }
+
+VectorXd TrajectoryGraph::state(int node) const { return problem_->value(node); }
+
+std::vector<VectorXd> TrajectoryGraph::densePath(const GraphPath& path, int per_edge,
+                                                 std::vector<double>* times) const {
+  std::vector<VectorXd> out;
+  if (times) times->clear();
+  if (path.nodes.empty()) return out;
+  const double dt = settings_.dt;
+  for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
+    const VectorXd xi = state(path.nodes[i]), xj = state(path.nodes[i + 1]);
+    for (int k = 0; k <= per_edge; ++k) {
+      const double tau = k * dt / (per_edge + 1);
+      out.push_back(k == 0 ? xi : interpolate(xi, xj, tau));
+      if (times) times->push_back(i * dt + tau);
+    }
+  }
+  out.push_back(state(path.nodes.back()));
+  if (times) times->push_back((path.nodes.size() - 1) * dt);
+  return out;
+}
+
+}  // namespace posh::graph

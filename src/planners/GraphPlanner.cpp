@@ -1,0 +1,405 @@
+#include "posh/planners/GraphPlanner.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/util/Exception.h>
+
+#include "posh/scene/OmplScene.h"
+#include "posh/scene/SceneDistance.h"
+
+namespace posh::planners {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using Eigen::VectorXd;
+
+namespace {
+
+const char* modeName(GraphPlannerMode mode) {
+  switch (mode) {
+    case GraphPlannerMode::POSH: return "POSH";
+    case GraphPlannerMode::GPMP2: return "GPMP2";
+    case GraphPlannerMode::GPMPGraph: return "GPMPGraph";
+  }
+  return "POSH";
+}
+
+void check(bool ok, const std::string& message) {
+  if (!ok) throw std::invalid_argument(message);
+}
+
+}  // namespace
+
+struct GraphPlanner::Context {
+  int dimension = 2;
+  const scene::SceneValidityChecker* checker = nullptr;
+  std::unique_ptr<scene::SceneDistance> distance;
+  int obstacles = 1;
+  double horizon_duration = 0.0;
+  int horizon_layers = 0;
+  double robot_radius = 0.5;
+};
+
+GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, GraphPlannerMode mode)
+    : ob::Planner(si, modeName(mode)), mode_(mode) {
+  specs_.approximateSolutions = true;
+  specs_.optimizingPaths = false;
+  specs_.directed = true;
+  specs_.multithreaded = false;
+  if (mode_ == GraphPlannerMode::GPMP2) settings_.chains = 1;
+  declareParameters();
+  addPlannerProgressProperty("iterations INTEGER",
+                             [this] { return std::to_string(total_iterations_); });
+  addPlannerProgressProperty("best cost REAL", [this] {
+    return graph_ && !graph_->best().nodes.empty() ? std::to_string(graph_->best().cost)
+                                                   : std::string("inf");
+  });
+}
+
+GraphPlanner::~GraphPlanner() = default;
+
+void GraphPlanner::declareParameters() {
+  if (mode_ != GraphPlannerMode::GPMP2) {
+    declareParam<int>("chains", this, &GraphPlanner::setChains, &GraphPlanner::getChains, "1:16");
+    declareParam<double>("interconnect_ratio", this, &GraphPlanner::setInterconnectRatio,
+                         &GraphPlanner::getInterconnectRatio, "0.:.25:1.");
+    declareParam<double>("interconnect_noise", this, &GraphPlanner::setInterconnectNoise,
+                         &GraphPlanner::getInterconnectNoise, "0.1:0.1:10.");
+    declareParam<double>("ellipse_ratio", this, &GraphPlanner::setEllipseRatio,
+                         &GraphPlanner::getEllipseRatio, "0.:0.1:2.");
+  }
+  declareParam<int>("support_states", this, &GraphPlanner::setSupportStates,
+                    &GraphPlanner::getSupportStates, "0:200");
+  declareParam<double>("total_time", this, &GraphPlanner::setTotalTime,
+                       &GraphPlanner::getTotalTime, "0.:1.:100.");
+  declareParam<int>("check_inter", this, &GraphPlanner::setCheckInter,
+                    &GraphPlanner::getCheckInter, "0:20");
+  declareParam<double>("qc", this, &GraphPlanner::setQc, &GraphPlanner::getQc, "0.01:0.1:10.");
+  declareParam<double>("obstacle_sigma", this, &GraphPlanner::setObstacleSigma,
+                       &GraphPlanner::getObstacleSigma, "0.001:0.01:1.");
+  declareParam<double>("safety_distance", this, &GraphPlanner::setSafetyDistance,
+                       &GraphPlanner::getSafetyDistance, "0.:0.1:5.");
+  declareParam<int>("lm_max_iterations", this, &GraphPlanner::setLmMaxIterations,
+                    &GraphPlanner::getLmMaxIterations, "1:1000");
+  declareParam<double>("lm_relative_tolerance", this, &GraphPlanner::setLmRelativeTolerance,
+                       &GraphPlanner::getLmRelativeTolerance);
+  declareParam<double>("lm_lambda_initial", this, &GraphPlanner::setLmLambdaInitial,
+                       &GraphPlanner::getLmLambdaInitial);
+  declareParam<std::string>("linear_solver", this, &GraphPlanner::setLinearSolver,
+                            &GraphPlanner::getLinearSolver);
+  declareParam<bool>("time_aware", this, &GraphPlanner::setTimeAware, &GraphPlanner::getTimeAware,
+                     "0,1");
+  declareParam<int>("path_density", this, &GraphPlanner::setPathDensity,
+                    &GraphPlanner::getPathDensity, "0:50");
+}
+
+// ---- parameter setters ----------------------------------------------------------------------
+
+void GraphPlanner::setChains(int n) {
+  check(n >= 1 && n <= 64, "chains must be in [1, 64]");
+  check(mode_ != GraphPlannerMode::GPMP2 || n == 1, "GPMP2 has exactly one chain");
+  settings_.chains = n;
+}
+void GraphPlanner::setInterconnectRatio(double r) {
+  check(r >= 0 && r <= 1, "interconnect_ratio must be in [0, 1]");
+  settings_.interconnect_ratio = r;
+}
+void GraphPlanner::setInterconnectNoise(double q) {
+  check(q > 0 && std::isfinite(q), "interconnect_noise must be > 0");
+  settings_.interconnect_noise = q;
+}
+void GraphPlanner::setSupportStates(int n) {
+  check(n == 0 || (n >= 2 && n <= 10000), "support_states must be 0 (auto) or in [2, 10000]");
+  support_states_ = n;
+}
+void GraphPlanner::setTotalTime(double t) {
+  check(t >= 0 && std::isfinite(t), "total_time must be >= 0 (0 = auto)");
+  total_time_ = t;
+}
+void GraphPlanner::setCheckInter(int k) {
+  check(k >= 0 && k <= 100, "check_inter must be in [0, 100]");
+  settings_.check_inter = k;
+}
+void GraphPlanner::setQc(double qc) {
+  check(qc > 0 && std::isfinite(qc), "qc must be > 0");
+  settings_.qc = qc;
+}
+void GraphPlanner::setObstacleSigma(double s) {
+  check(s > 0 && std::isfinite(s), "obstacle_sigma must be > 0");
+  settings_.obstacle_sigma = s;
+}
+void GraphPlanner::setSafetyDistance(double e) {
+  check(e >= 0 && std::isfinite(e), "safety_distance must be >= 0");
+  settings_.safety_distance = e;
+}
+void GraphPlanner::setEllipseRatio(double r) {
+  check(r >= 0 && std::isfinite(r), "ellipse_ratio must be >= 0");
+  settings_.ellipse_ratio = r;
+}
+void GraphPlanner::setLmMaxIterations(int n) {
+  check(n >= 1, "lm_max_iterations must be >= 1");
+  settings_.lm.max_iterations = n;
+}
+void GraphPlanner::setLmRelativeTolerance(double tol) {
+  check(tol >= 0 && std::isfinite(tol), "lm_relative_tolerance must be >= 0");
+  settings_.lm.relative_tolerance = tol;
+}
+void GraphPlanner::setLmLambdaInitial(double l) {
+  check(l > 0 && std::isfinite(l), "lm_lambda_initial must be > 0");
+  settings_.lm.lambda_initial = l;
+}
+void GraphPlanner::setLinearSolver(const std::string& name) {
+  std::string valid;
+  for (const auto& n : solver::linearSolverNames()) {
+    if (n == name) {
+      settings_.lm.linear_solver = name;
+      return;
+    }
+    valid += (valid.empty() ? "" : ", ") + n;
+  }
+  throw std::invalid_argument("unknown linear_solver '" + name + "'; valid: " + valid);
+}
+void GraphPlanner::setTimeAware(bool on) { settings_.time_aware = on; }
+void GraphPlanner::setPathDensity(int k) {
+  check(k >= 0 && k <= 1000, "path_density must be in [0, 1000]");
+  path_density_ = k;
+}
+
+// ---- OMPL protocol --------------------------------------------------------------------------
+
+void GraphPlanner::setup() {
+  ob::Planner::setup();
+  context_.reset();
+  auto space = si_->getStateSpace();
+  const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(space.get());
+  if (rv == nullptr || (rv->getDimension() != 2 && rv->getDimension() != 3)) {
+    OMPL_ERROR("%s: needs a RealVectorStateSpace of dimension 2 or 3", getName().c_str());
+    setup_ = false;
+    return;
+  }
+  const auto* checker =
+      dynamic_cast<const scene::SceneValidityChecker*>(si_->getStateValidityChecker().get());
+  if (checker == nullptr) {
+    OMPL_ERROR("%s: the state validity checker must be a posh::scene::SceneValidityChecker",
+               getName().c_str());
+    setup_ = false;
+    return;
+  }
+  auto ctx = std::make_unique<Context>();
+  ctx->dimension = static_cast<int>(rv->getDimension());
+  ctx->checker = checker;
+  scene::SceneDistanceOptions options;
+  if (settings_.time_aware) options.poses = scene::SceneDistanceOptions::Poses::Predicted;
+  ctx->distance = std::make_unique<scene::SceneDistance>(checker->dynamicScene(), options);
+  const scene::Scene& sc = checker->dynamicScene().scene();
+  ctx->obstacles = std::max<int>(1, static_cast<int>(sc.obstacles.size()));
+  ctx->horizon_duration = sc.horizon.duration;
+  ctx->horizon_layers = sc.horizon.layers();
+  ctx->robot_radius = sc.robot.radius;
+  context_ = std::move(ctx);
+}
+
+void GraphPlanner::clear() {
+  ob::Planner::clear();
+  graph_.reset();
+  last_states_.clear();
+  last_times_.clear();
+  last_feasible_ = false;
+  collapsed_ = false;
+  total_iterations_ = 0;
+  last_summary_ = {};
+}
+
+double GraphPlanner::sceneTime() const { return context_->checker->dynamicScene().time(); }
+
+bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::PlannerStatus& status) {
+  const int d = context_->dimension;
+  // The most recent start on the ProblemDefinition: an online app replaces it every step, so
+  // PlannerInputStates' "already seen" bookkeeping is not used.
+  if (pdef_->getStartStateCount() == 0) {
+    OMPL_ERROR("%s: no start state", getName().c_str());
+    status = ob::PlannerStatus::INVALID_START;
+    return false;
+  }
+  const ob::State* s = pdef_->getStartState(pdef_->getStartStateCount() - 1);
+  if (!si_->satisfiesBounds(s) || !si_->isValid(s)) {
+    OMPL_ERROR("%s: the start state is invalid (in collision or outside the bounds)",
+               getName().c_str());
+    status = ob::PlannerStatus::INVALID_START;
+    return false;
+  }
+  start = scene::toPosition(s, d).head(d);
+  const ob::GoalPtr& g = pdef_->getGoal();
+  if (!g) {
+    status = ob::PlannerStatus::INVALID_GOAL;
+    return false;
+  }
+  ob::State* goal_state = si_->allocState();
+  bool have = false;
+  if (auto* gs = dynamic_cast<ob::GoalState*>(g.get())) {
+    si_->copyState(goal_state, gs->getState());
+    have = true;
+  } else if (auto* region = dynamic_cast<ob::GoalSampleableRegion*>(g.get())) {
+    if (region->canSample()) {
+      region->sampleGoal(goal_state);
+      have = true;
+    }
+  }
+  if (!have) {
+    si_->freeState(goal_state);
+    OMPL_ERROR("%s: the goal must be a GoalState or a sampleable goal region", getName().c_str());
+    status = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+    return false;
+  }
+  const bool valid = si_->satisfiesBounds(goal_state) && si_->isValid(goal_state);
+  goal = scene::toPosition(goal_state, d).head(d);
+  si_->freeState(goal_state);
+  if (!valid) {
+    OMPL_ERROR("%s: the goal state is invalid (in collision or outside the bounds)",
+               getName().c_str());
+    status = ob::PlannerStatus::INVALID_GOAL;
+    return false;
+  }
+  return true;
+}
+
+ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  if (!context_) return ob::PlannerStatus::CRASH;
+  VectorXd start, goal;
+  ob::PlannerStatus status;
+  if (!readStartAndGoal(start, goal, status)) return status;
+
+  const bool online = graph_ && graph_->built() && !graph_->atGoal() &&
+                      graph_->best().nodes.size() >= 2;
+  if (online && (start - last_start_).norm() > 1e-12) {
+    // The app moved the start: commit the step to the next node of the last best path, keeping
+    // that node's planned velocity (OMPL states carry positions only).
+    VectorXd measured = graph_->state(graph_->best().nodes[1]);
+    measured.head(context_->dimension) = start;
+    commitStep(measured);
+  } else if (!graph_ || (start - last_start_).norm() > 1e-12 || graph_->atGoal()) {
+    graph::TrajectoryGraphSettings s = settings_;
+    const double horizon = total_time_ > 0 ? total_time_
+                           : context_->horizon_duration > 0 ? context_->horizon_duration
+                                                            : 10.0;
+    s.support_states = support_states_ > 0 ? support_states_
+                       : context_->horizon_layers >= 2 ? context_->horizon_layers
+                                                       : 20;
+    s.dt = horizon / s.support_states;
+    if (mode_ == GraphPlannerMode::GPMP2) s.chains = 1;
+    s.robot_radius = context_->robot_radius;
+    s.max_obstacles = context_->obstacles;
+    const auto* rv = si_->getStateSpace()->as<ob::RealVectorStateSpace>();
+    for (int k = 0; k < context_->dimension; ++k) {
+      s.lower[k] = rv->getBounds().low[k];
+      s.upper[k] = rv->getBounds().high[k];
+    }
+    try {
+      graph_ = std::make_unique<graph::TrajectoryGraph>(s, context_->dimension,
+                                                         context_->distance.get());
+    } catch (const std::invalid_argument& e) {
+      OMPL_ERROR("%s: %s", getName().c_str(), e.what());
+      return ob::PlannerStatus::ABORT;
+    }
+    VectorXd start_state = VectorXd::Zero(2 * context_->dimension);
+    start_state.head(context_->dimension) = start;
+    graph_->build(start_state, goal, sceneTime());
+    collapsed_ = false;
+    last_start_ = start;
+  }
+  return optimizeAndReport(ptc);
+}
+
+void GraphPlanner::commitStep(const VectorXd& measured_state) {
+  if (!graph_ || graph_->best().nodes.size() < 2) {
+    throw std::logic_error(getName() + "::commitStep: no best path to step along");
+  }
+  graph_->commit(measured_state, sceneTime());
+  last_start_ = measured_state.head(context_->dimension);
+}
+
+ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCondition& ptc) {
+  graph_->setTime(sceneTime());
+  last_summary_ = graph_->optimize([&ptc] { return static_cast<bool>(ptc); });
+  total_iterations_ += last_summary_.iterations;
+  const graph::GraphPath& best = graph_->updateBestPath();
+  if (best.nodes.empty()) return ob::PlannerStatus::ABORT;
+  if (mode_ == GraphPlannerMode::GPMPGraph && !collapsed_) {
+    graph_->collapseToBest();
+    collapsed_ = true;
+  }
+  last_feasible_ = best.feasible;
+  last_states_ = graph_->densePath(best, path_density_, &last_times_);
+  const bool timed_out = last_summary_.termination == solver::TerminationReason::terminated;
+  if (!best.feasible && timed_out && last_summary_.iterations == 0) {
+    return ob::PlannerStatus::TIMEOUT;
+  }
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  const int d = context_->dimension;
+  ob::State* st = si_->allocState();
+  for (const auto& x : last_states_) {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    p.head(d) = x.head(d);
+    scene::fromPosition(p, d, st);
+    path->append(st);
+  }
+  si_->freeState(st);
+  const auto& callback = pdef_->getIntermediateSolutionCallback();
+  if (callback) {
+    std::vector<const ob::State*> states(path->getStates().begin(), path->getStates().end());
+    callback(this, states, ob::Cost(best.cost));
+  }
+  ob::PlannerSolution solution(path);
+  solution.setPlannerName(getName());
+  if (!best.feasible) solution.setApproximate(path->length());
+  pdef_->addSolutionPath(solution);
+  return best.feasible ? ob::PlannerStatus::EXACT_SOLUTION
+                       : ob::PlannerStatus::APPROXIMATE_SOLUTION;
+}
+
+void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
+  ob::Planner::getPlannerData(data);
+  if (!graph_ || !graph_->built()) return;
+  const auto& topo = graph_->topology();
+  const int d = context_ ? context_->dimension : 2;
+  std::vector<ob::State*> states(topo.nodes().size(), nullptr);
+  for (std::size_t n = 0; n < topo.nodes().size(); ++n) {
+    const auto& node = topo.node(n);
+    if (!node.alive) continue;
+    ob::State* s = si_->allocState();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    p.head(d) = graph_->state(static_cast<int>(n)).head(d);
+    scene::fromPosition(p, d, s);
+    states[n] = s;
+    // Tag = chain index + 1 (0 for the shared root and goal).
+    ob::PlannerDataVertex v(s, node.chain + 1);
+    if (static_cast<int>(n) == topo.root()) data.addStartVertex(v);
+    else if (static_cast<int>(n) == topo.goal()) data.addGoalVertex(v);
+    else data.addVertex(v);
+  }
+  for (std::size_t e = 0; e < topo.edges().size(); ++e) {
+    const auto& edge = topo.edge(e);
+    if (!edge.alive) continue;
+    data.addEdge(ob::PlannerDataVertex(states[edge.from], topo.node(edge.from).chain + 1),
+                 ob::PlannerDataVertex(states[edge.to], topo.node(edge.to).chain + 1),
+                 ob::PlannerDataEdge(), ob::Cost(graph_->edgeCost(static_cast<int>(e))));
+  }
+  // PlannerData keeps state pointers; let it own copies so ours can go.
+  data.decoupleFromPlanner();
+  for (ob::State* s : states) {
+    if (s) si_->freeState(s);
+  }
+  data.properties["iterations INTEGER"] = std::to_string(total_iterations_);
+  data.properties["cost REAL"] =
+      graph_->best().nodes.empty() ? "inf" : std::to_string(graph_->best().cost);
+  data.properties["feasible BOOLEAN"] = last_feasible_ ? "1" : "0";
+}
+
+}  // namespace posh::planners
