@@ -1,0 +1,135 @@
+#pragma once
+/// @file
+/// Levenberg-Marquardt over a sparse Problem (DESIGN.md §3).
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "posh/solver/LinearSolver.h"
+#include "posh/solver/Problem.h"
+
+namespace posh::solver {
+
+/// How lambda scales the damping term added to J^T J.
+enum class DampingMode {
+  /// lambda * diag(J^T J), each entry clamped to [min_diagonal, max_diagonal] (Marquardt):
+  /// invariant to the scaling of each unknown, which matters when 1e-4 priors (weight 1e8) and
+  /// GP priors (weight ~1e2) share a system.
+  Marquardt,
+  /// lambda * I (Levenberg).
+  Identity,
+};
+
+/// How lambda changes after a step.
+enum class LambdaPolicy {
+  /// Accepted step: lambda *= lambda_down (floored at lambda_min); rejected: lambda *= lambda_up.
+  Fixed,
+  /// Nielsen (1999): accepted: lambda *= max(1/3, 1 - (2 rho - 1)^3), nu = 2; rejected:
+  /// lambda *= nu, nu *= 2. Adapts to the gain ratio rho instead of a fixed factor.
+  Nielsen,
+};
+
+/// Why optimize() stopped.
+enum class TerminationReason {
+  converged_relative,  ///< an accepted step decreased the cost by less than relative_tolerance
+  converged_absolute,  ///< cost <= absolute_tolerance
+  converged_gradient,  ///< max |J^T e| <= gradient_tolerance
+  converged_step,      ///< step norm <= step_tolerance * (|x| + step_tolerance)
+  max_iterations,      ///< max_iterations step attempts made
+  terminated,          ///< should_stop returned true
+  lambda_overflow,     ///< lambda exceeded lambda_max without finding a decreasing step
+  invalid_initial,     ///< the initial cost is not finite; values left unchanged
+  no_variables,        ///< the problem has nothing to optimise
+};
+
+/// Stable lowercase name, e.g. "converged_relative".
+std::string toString(TerminationReason reason);
+
+/// Options with the defaults used by the planners. Plain struct, copyable.
+struct LevenbergMarquardtOptions {
+  double lambda_initial = 1e-5;  ///< initial damping (as in the POSH paper)
+  DampingMode damping = DampingMode::Marquardt;
+  LambdaPolicy lambda_policy = LambdaPolicy::Fixed;
+  double lambda_up = 10.0;            ///< factor on a rejected step / failed factorisation (Fixed)
+  double lambda_down = 0.1;           ///< factor on an accepted step (Fixed)
+  double lambda_min = 1e-12;          ///< lambda never goes below this
+  double lambda_max = 1e10;           ///< exceeding it ends with lambda_overflow
+  double min_diagonal = 1e-6;         ///< Marquardt: lower clamp of diag(J^T J) (makes H + D PD)
+  double max_diagonal = 1e32;         ///< Marquardt: upper clamp of diag(J^T J)
+  int max_iterations = 100;           ///< step attempts (accepted or rejected), >= 0
+  double relative_tolerance = 1e-5;   ///< stop when (F_old - F_new) / F_old < this
+  double absolute_tolerance = 0.0;    ///< stop when the cost F <= this
+  double gradient_tolerance = 1e-10;  ///< stop when max |J^T e| <= this
+  double step_tolerance = 1e-12;      ///< stop when |dx| <= tol * (|x| + tol)
+  /// Checked before every step attempt; returning true ends with `terminated`, keeping the best
+  /// values found so far. Must be cheap; called from the optimising thread.
+  std::function<bool()> should_stop;
+  /// Back-end name for makeLinearSolver().
+  std::string linear_solver = defaultLinearSolverName();
+  bool record_history = true;  ///< fill Summary::cost_history
+};
+
+/// What optimize() did. Times are wall-clock seconds.
+struct LevenbergMarquardtSummary {
+  int iterations = 0;             ///< step attempts (each one linear solve attempt)
+  int accepted_steps = 0;         ///< attempts that decreased the cost
+  int failed_factorizations = 0;  ///< attempts whose damped system was not PD
+  double initial_cost = 0.0;
+  double final_cost = 0.0;
+  double final_lambda = 0.0;
+  double time_linearize = 0.0;  ///< evaluating factors with Jacobians and assembling H, g
+  double time_analyze = 0.0;    ///< symbolic analysis (only when the pattern changed)
+  double time_factorize = 0.0;  ///< numeric factorisation
+  double time_solve = 0.0;      ///< triangular solves
+  double time_evaluate = 0.0;   ///< cost-only evaluations of trial points
+  double time_total = 0.0;
+  bool pattern_rebuilt = false;  ///< the normal-equation pattern was (re)built by this call
+  bool analyzed = false;         ///< the symbolic analysis was (re)done by this call
+  TerminationReason termination = TerminationReason::max_iterations;
+  /// Cost at the start and after every accepted step (non-increasing by construction).
+  std::vector<double> cost_history;
+
+  bool converged() const;
+  /// One-line human-readable report.
+  std::string report() const;
+};
+
+/// Sparse Levenberg-Marquardt. Minimises sum 0.5 ||e_k||^2 of a Problem starting from (warm
+/// start) and writing back to the problem's current values. A step is accepted only when the
+/// cost decreases and is finite, so values never become NaN and the cost never rises; a damped
+/// system that is not positive definite raises lambda and retries.
+///
+/// Keeps the linear back-end and its symbolic analysis between optimize() calls: re-optimising
+/// the same Problem after only values changed redoes numeric work only. Not thread-safe; use one
+/// instance per thread (different instances on different Problems are independent).
+class LevenbergMarquardt {
+ public:
+  /// @throws std::invalid_argument for an unknown options.linear_solver.
+  explicit LevenbergMarquardt(LevenbergMarquardtOptions options = {});
+
+  const LevenbergMarquardtOptions& options() const { return options_; }
+  /// Replace the options (re-creates the back-end if its name changed).
+  void setOptions(LevenbergMarquardtOptions options);
+
+  /// Optimise `problem` in place.
+  LevenbergMarquardtSummary optimize(Problem& problem);
+
+  /// Symbolic analyses done by this optimiser so far (one per new pattern).
+  std::size_t analyses() const { return analyses_; }
+
+ private:
+  LevenbergMarquardtOptions options_;
+  std::unique_ptr<LinearSolver> linear_solver_;
+  std::uint64_t analyzed_pattern_ = 0;
+  std::size_t analyses_ = 0;
+  // Work vectors, resized only when the problem size changes.
+  Eigen::VectorXd damping_, step_, rhs_, trial_;
+};
+
+}  // namespace posh::solver

@@ -1,0 +1,111 @@
+#pragma once
+/// @file
+/// Sparse Gauss-Newton normal equations J^T J dx = -J^T e with a cached pattern.
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "posh/solver/Factor.h"
+
+namespace posh::solver {
+
+class Problem;
+
+/// Assembles H = J^T J (upper triangle only, compressed column storage) and g = J^T e for a
+/// Problem. The sparsity pattern, each factor's slots in H's valuePtr(), and every error and
+/// Jacobian buffer are computed once per problem structure (sync()); linearize() then performs no
+/// heap allocation. The pattern always contains every variable's full diagonal block, so a
+/// variable no factor touches yields a zero (damped: positive) diagonal, never a missing column.
+///
+/// Owned by its Problem (Problem::normalEquations()). Not thread-safe.
+class NormalEquations {
+ public:
+  explicit NormalEquations(const Problem& problem);
+  NormalEquations(const NormalEquations&) = delete;
+  NormalEquations& operator=(const NormalEquations&) = delete;
+
+  /// Rebuild the pattern and buffers if the problem's structure changed since the last build.
+  /// @return true if it rebuilt.
+  bool sync();
+
+  /// Number of unknowns (numVariables * blockDim) of the current pattern.
+  int dimension() const { return dimension_; }
+
+  /// Evaluate every factor with Jacobians at x (slot order, dimension() doubles), fill H and g.
+  /// Damping previously set is cleared (H holds the plain J^T J). @return the cost
+  /// sum 0.5 ||e_k||^2 (may be non-finite if a factor returns non-finite values).
+  /// @throws std::logic_error if a factor reports more rows than its maxRows().
+  double linearize(const Eigen::VectorXd& x);
+
+  /// Cost at x without Jacobians; does not touch H or g.
+  double evaluateCost(const Eigen::VectorXd& x);
+
+  /// Upper triangle of J^T J + diag(damping) (see setDamping), compressed column storage.
+  const Eigen::SparseMatrix<double>& matrix() const { return matrix_; }
+  /// J^T e from the last linearize().
+  const Eigen::VectorXd& gradient() const { return gradient_; }
+  /// Diagonal of the undamped J^T J from the last linearize().
+  const Eigen::VectorXd& hessianDiagonal() const { return hessian_diagonal_; }
+
+  /// Set matrix()'s diagonal to hessianDiagonal() + damping (damping has dimension() entries).
+  /// Only the diagonal is rewritten, so trying another LM lambda costs O(n), not O(nnz).
+  void setDamping(const Eigen::VectorXd& damping);
+
+  /// Identifier of the current pattern, unique over the process lifetime; a linear solver's
+  /// symbolic analysis is valid as long as this does not change.
+  std::uint64_t patternId() const { return pattern_id_; }
+  /// How many times the pattern has been built.
+  std::size_t patternBuilds() const { return pattern_builds_; }
+
+  /// Use the fixed-size assembly kernels for block sizes 2, 4, 6 (default true). Off forces the
+  /// dynamic-size kernel; exists so bench/solver.cpp can measure what fixed sizes buy.
+  void setFixedSizeKernels(bool enabled) { fixed_size_kernels_ = enabled; }
+
+ private:
+  struct FactorLayout {
+    const Factor* factor = nullptr;
+    int num_keys = 0;
+    int max_rows = 0;
+    std::array<int, Factor::kMaxKeys> slots{};
+    std::size_t error_offset = 0;     // into errors_
+    std::size_t jacobian_offset = 0;  // into jacobians_; block k at + k * max_rows * dim
+    std::size_t pair_begin = 0;       // into pairs_
+    int num_pairs = 0;
+  };
+  struct PairLayout {
+    int lo = 0;                     // index into the factor's keys of the block row (smaller slot)
+    int hi = 0;                     // index of the block column (larger or equal slot)
+    std::size_t column_starts = 0;  // into column_starts_: blockDim entries, one per column
+  };
+
+  void rebuild();
+  template <int N>
+  double linearizeImpl(const Eigen::VectorXd& x);
+
+  const Problem& problem_;
+  std::uint64_t synced_version_ = 0;
+  std::uint64_t pattern_id_ = 0;
+  std::size_t pattern_builds_ = 0;
+  int block_dim_ = 0;
+  int dimension_ = 0;
+  bool fixed_size_kernels_ = true;
+
+  std::vector<FactorLayout> layouts_;
+  std::vector<PairLayout> pairs_;
+  std::vector<int> column_starts_;   // valuePtr offset of a block's entries in one column
+  std::vector<int> diagonal_index_;  // valuePtr offset of each diagonal entry
+  std::vector<double> errors_;
+  std::vector<double> jacobians_;
+  Eigen::MatrixXd block_scratch_;  // for block sizes without a fixed-size kernel
+
+  Eigen::SparseMatrix<double> matrix_;
+  Eigen::VectorXd gradient_;
+  Eigen::VectorXd hessian_diagonal_;
+};
+
+}  // namespace posh::solver

@@ -1,0 +1,230 @@
+#include "posh/solver/LevenbergMarquardt.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace posh::solver {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+}  // namespace
+
+std::string toString(TerminationReason reason) {
+  switch (reason) {
+    case TerminationReason::converged_relative:
+      return "converged_relative";
+    case TerminationReason::converged_absolute:
+      return "converged_absolute";
+    case TerminationReason::converged_gradient:
+      return "converged_gradient";
+    case TerminationReason::converged_step:
+      return "converged_step";
+    case TerminationReason::max_iterations:
+      return "max_iterations";
+    case TerminationReason::terminated:
+      return "terminated";
+    case TerminationReason::lambda_overflow:
+      return "lambda_overflow";
+    case TerminationReason::invalid_initial:
+      return "invalid_initial";
+    case TerminationReason::no_variables:
+      return "no_variables";
+  }
+  return "unknown";
+}
+
+bool LevenbergMarquardtSummary::converged() const {
+  return termination == TerminationReason::converged_relative ||
+         termination == TerminationReason::converged_absolute ||
+         termination == TerminationReason::converged_gradient ||
+         termination == TerminationReason::converged_step;
+}
+
+std::string LevenbergMarquardtSummary::report() const {
+  std::ostringstream os;
+  os << "LM: " << toString(termination) << ", " << iterations << " iterations (" << accepted_steps
+     << " accepted), cost " << initial_cost << " -> " << final_cost << ", " << time_total * 1e3
+     << " ms (linearize " << time_linearize * 1e3 << ", factorize " << time_factorize * 1e3
+     << ", solve " << time_solve * 1e3 << ")";
+  return os.str();
+}
+
+LevenbergMarquardt::LevenbergMarquardt(LevenbergMarquardtOptions options)
+    : options_(std::move(options)), linear_solver_(makeLinearSolver(options_.linear_solver)) {}
+
+void LevenbergMarquardt::setOptions(LevenbergMarquardtOptions options) {
+  if (options.linear_solver != options_.linear_solver) {
+    linear_solver_ = makeLinearSolver(options.linear_solver);
+    analyzed_pattern_ = 0;
+  }
+  options_ = std::move(options);
+}
+
+LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
+  const auto t_start = Clock::now();
+  const LevenbergMarquardtOptions& o = options_;
+  LevenbergMarquardtSummary s;
+
+  const std::size_t builds_before = problem.patternBuilds();
+  NormalEquations& ne = problem.normalEquations();
+  s.pattern_rebuilt = problem.patternBuilds() != builds_before;
+  const int n = ne.dimension();
+  if (n == 0) {
+    s.initial_cost = s.final_cost = problem.cost();
+    s.termination = TerminationReason::no_variables;
+    s.time_total = secondsSince(t_start);
+    return s;
+  }
+  Eigen::VectorXd& x = problem.valueData();
+  if (damping_.size() != n) {
+    damping_.resize(n);
+    step_.resize(n);
+    rhs_.resize(n);
+    trial_.resize(n);
+  }
+
+  auto t0 = Clock::now();
+  double cost = ne.linearize(x);
+  s.time_linearize += secondsSince(t0);
+  s.initial_cost = s.final_cost = cost;
+  if (!std::isfinite(cost)) {
+    s.termination = TerminationReason::invalid_initial;
+    s.time_total = secondsSince(t_start);
+    return s;
+  }
+  if (o.record_history) s.cost_history.push_back(cost);
+
+  if (ne.patternId() != analyzed_pattern_) {
+    t0 = Clock::now();
+    linear_solver_->analyzePattern(ne.matrix());
+    s.time_analyze += secondsSince(t0);
+    analyzed_pattern_ = ne.patternId();
+    ++analyses_;
+    s.analyzed = true;
+  }
+
+  // Convergence tests that depend only on the current linearisation point.
+  auto convergedHere = [&](double c) {
+    if (c <= o.absolute_tolerance) {
+      s.termination = TerminationReason::converged_absolute;
+      return true;
+    }
+    if (ne.gradient().lpNorm<Eigen::Infinity>() <= o.gradient_tolerance) {
+      s.termination = TerminationReason::converged_gradient;
+      return true;
+    }
+    return false;
+  };
+
+  double lambda = std::max(o.lambda_initial, o.lambda_min);
+  double nu = 2.0;
+  // Raise lambda after a rejected step or a failed factorisation; false on overflow.
+  auto raiseLambda = [&]() {
+    if (o.lambda_policy == LambdaPolicy::Nielsen) {
+      lambda *= nu;
+      nu *= 2.0;
+    } else {
+      lambda *= o.lambda_up;
+    }
+    if (!(lambda <= o.lambda_max)) {
+      s.termination = TerminationReason::lambda_overflow;
+      return false;
+    }
+    return true;
+  };
+
+  bool done = convergedHere(cost);
+  while (!done) {
+    if (s.iterations >= o.max_iterations) {
+      s.termination = TerminationReason::max_iterations;
+      break;
+    }
+    if (o.should_stop && o.should_stop()) {
+      s.termination = TerminationReason::terminated;
+      break;
+    }
+    ++s.iterations;
+
+    if (o.damping == DampingMode::Marquardt)
+      damping_ = lambda * ne.hessianDiagonal().cwiseMax(o.min_diagonal).cwiseMin(o.max_diagonal);
+    else
+      damping_.setConstant(lambda);
+    ne.setDamping(damping_);
+
+    t0 = Clock::now();
+    const bool factorized = linear_solver_->factorize(ne.matrix());
+    s.time_factorize += secondsSince(t0);
+    bool solved = false;
+    if (factorized) {
+      rhs_ = -ne.gradient();
+      t0 = Clock::now();
+      solved = linear_solver_->solve(rhs_, step_);
+      s.time_solve += secondsSince(t0);
+    }
+    if (!solved) {
+      // Not positive definite (or numerically broken): more damping makes it PD eventually.
+      ++s.failed_factorizations;
+      if (!raiseLambda()) break;
+      continue;
+    }
+
+    if (step_.norm() <= o.step_tolerance * (x.norm() + o.step_tolerance)) {
+      s.termination = TerminationReason::converged_step;
+      break;
+    }
+
+    trial_ = x + step_;
+    t0 = Clock::now();
+    const double trial_cost = ne.evaluateCost(trial_);
+    s.time_evaluate += secondsSince(t0);
+    // Model decrease of the damped quadratic: 0.5 * (dx^T D dx - g^T dx) > 0 for a PD system.
+    const double predicted =
+        0.5 * (step_.dot(damping_.cwiseProduct(step_)) - step_.dot(ne.gradient()));
+
+    if (std::isfinite(trial_cost) && trial_cost < cost) {
+      // An inexact solve can make the model decrease non-positive; then trust the actual one.
+      const double rho = predicted > 0.0 ? (cost - trial_cost) / predicted : 1.0;
+      const double relative_decrease = (cost - trial_cost) / cost;
+      x = trial_;
+      ++s.accepted_steps;
+      if (o.lambda_policy == LambdaPolicy::Nielsen) {
+        const double t = 2.0 * rho - 1.0;
+        lambda *= std::max(1.0 / 3.0, 1.0 - t * t * t);
+        nu = 2.0;
+      } else {
+        lambda *= o.lambda_down;
+      }
+      lambda = std::max(lambda, o.lambda_min);
+      t0 = Clock::now();
+      cost = ne.linearize(x);
+      s.time_linearize += secondsSince(t0);
+      if (o.record_history) s.cost_history.push_back(cost);
+      if (relative_decrease < o.relative_tolerance) {
+        s.termination = TerminationReason::converged_relative;
+        break;
+      }
+      done = convergedHere(cost);
+    } else {
+      // Both the model and the actual cost say no meaningful decrease is left: converged (this
+      // is what ends a problem that is already at its optimum up to rounding).
+      if (std::isfinite(trial_cost) && std::abs(cost - trial_cost) <= o.relative_tolerance * cost &&
+          predicted <= o.relative_tolerance * cost) {
+        s.termination = TerminationReason::converged_relative;
+        break;
+      }
+      if (!raiseLambda()) break;
+    }
+  }
+
+  s.final_cost = cost;
+  s.final_lambda = lambda;
+  s.time_total = secondsSince(t_start);
+  return s;
+}
+
+}  // namespace posh::solver

@@ -1,0 +1,233 @@
+#include "posh/solver/NormalEquations.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "posh/solver/Problem.h"
+
+namespace posh::solver {
+
+namespace {
+// Process-wide so that a pattern id never repeats, even across Problem instances that happen to
+// reuse an address: linear solvers key their symbolic analysis on it.
+std::atomic<std::uint64_t> next_pattern_id{1};
+}  // namespace
+
+NormalEquations::NormalEquations(const Problem& problem) : problem_(problem) {}
+
+bool NormalEquations::sync() {
+  if (synced_version_ == problem_.structureVersion()) return false;
+  rebuild();
+  synced_version_ = problem_.structureVersion();
+  return true;
+}
+
+void NormalEquations::rebuild() {
+  const Values& values = problem_.values_;
+  const int n = values.blockDim();
+  const int num_vars = static_cast<int>(values.size());
+  block_dim_ = n;
+  dimension_ = num_vars * n;
+
+  // Block rows present in each block column (upper triangle: row slot <= column slot). Every
+  // diagonal block is present so the matrix never lacks a column.
+  std::vector<std::vector<int>> column_rows(static_cast<std::size_t>(num_vars));
+  for (int s = 0; s < num_vars; ++s) column_rows[static_cast<std::size_t>(s)].push_back(s);
+
+  layouts_.clear();
+  layouts_.reserve(problem_.factors_.size());
+  std::size_t error_size = 0, jacobian_size = 0, num_pairs = 0;
+  for (const auto& entry : problem_.factors_) {
+    FactorLayout L;
+    L.factor = entry.factor.get();
+    L.num_keys = static_cast<int>(L.factor->keys().size());
+    L.max_rows = L.factor->maxRows();
+    for (int k = 0; k < L.num_keys; ++k)
+      L.slots[static_cast<std::size_t>(k)] =
+          values.slot(L.factor->keys()[static_cast<std::size_t>(k)]);
+    L.error_offset = error_size;
+    L.jacobian_offset = jacobian_size;
+    L.pair_begin = num_pairs;
+    L.num_pairs = L.num_keys * (L.num_keys + 1) / 2;
+    error_size += static_cast<std::size_t>(L.max_rows);
+    jacobian_size += static_cast<std::size_t>(L.num_keys) * static_cast<std::size_t>(L.max_rows) *
+                     static_cast<std::size_t>(n);
+    num_pairs += static_cast<std::size_t>(L.num_pairs);
+    for (int a = 0; a < L.num_keys; ++a)
+      for (int b = a + 1; b < L.num_keys; ++b) {
+        const int sa = L.slots[static_cast<std::size_t>(a)];
+        const int sb = L.slots[static_cast<std::size_t>(b)];
+        column_rows[static_cast<std::size_t>(std::max(sa, sb))].push_back(std::min(sa, sb));
+      }
+    layouts_.push_back(L);
+  }
+  for (auto& rows : column_rows) {
+    std::sort(rows.begin(), rows.end());
+    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  }
+
+  // Compressed column storage of the upper triangle. Column c of block column b holds, for each
+  // off-diagonal block row a < b, the n entries a*n..a*n+n-1, then the diagonal block's c+1
+  // entries b*n..b*n+c (the diagonal block is last because rows are sorted).
+  std::size_t nnz = 0;
+  for (int b = 0; b < num_vars; ++b) {
+    const std::size_t off = column_rows[static_cast<std::size_t>(b)].size() - 1;
+    nnz += static_cast<std::size_t>(n) * (off * static_cast<std::size_t>(n)) +
+           static_cast<std::size_t>(n * (n + 1) / 2);
+  }
+  matrix_ = Eigen::SparseMatrix<double>(dimension_, dimension_);
+  matrix_.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+  int* outer = matrix_.outerIndexPtr();
+  int* inner = matrix_.innerIndexPtr();
+  diagonal_index_.assign(static_cast<std::size_t>(dimension_), 0);
+  int pos = 0;
+  for (int b = 0; b < num_vars; ++b) {
+    const auto& rows = column_rows[static_cast<std::size_t>(b)];
+    for (int c = 0; c < n; ++c) {
+      const int col = b * n + c;
+      outer[col] = pos;
+      for (std::size_t i = 0; i + 1 < rows.size(); ++i)
+        for (int r = 0; r < n; ++r) inner[pos++] = rows[i] * n + r;
+      for (int r = 0; r <= c; ++r) inner[pos++] = b * n + r;
+      diagonal_index_[static_cast<std::size_t>(col)] = pos - 1;
+    }
+  }
+  outer[dimension_] = pos;
+  std::fill(matrix_.valuePtr(), matrix_.valuePtr() + nnz, 0.0);
+
+  // Where each factor's Jacobian-product blocks land in valuePtr.
+  pairs_.assign(num_pairs, PairLayout{});
+  column_starts_.assign(num_pairs * static_cast<std::size_t>(n), 0);
+  for (const FactorLayout& L : layouts_) {
+    std::size_t p = L.pair_begin;
+    for (int a = 0; a < L.num_keys; ++a)
+      for (int b = a; b < L.num_keys; ++b, ++p) {
+        PairLayout& P = pairs_[p];
+        const int sa = L.slots[static_cast<std::size_t>(a)];
+        const int sb = L.slots[static_cast<std::size_t>(b)];
+        P.lo = sa <= sb ? a : b;
+        P.hi = sa <= sb ? b : a;
+        const int lo_slot = std::min(sa, sb), hi_slot = std::max(sa, sb);
+        const auto& rows = column_rows[static_cast<std::size_t>(hi_slot)];
+        const int rank =
+            static_cast<int>(std::lower_bound(rows.begin(), rows.end(), lo_slot) - rows.begin());
+        P.column_starts = p * static_cast<std::size_t>(n);
+        for (int c = 0; c < n; ++c)
+          column_starts_[P.column_starts + static_cast<std::size_t>(c)] =
+              outer[hi_slot * n + c] + rank * n;
+      }
+  }
+
+  errors_.assign(error_size, 0.0);
+  jacobians_.assign(jacobian_size, 0.0);
+  block_scratch_.setZero(n, n);
+  gradient_.setZero(dimension_);
+  hessian_diagonal_.setZero(dimension_);
+  pattern_id_ = next_pattern_id.fetch_add(1);
+  ++pattern_builds_;
+}
+
+template <int N>
+double NormalEquations::linearizeImpl(const Eigen::VectorXd& x) {
+  using JacobianBlock = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor>>;
+  const int n = block_dim_;
+  double* values = matrix_.valuePtr();
+  std::fill(values, values + matrix_.nonZeros(), 0.0);
+  gradient_.setZero();
+  double cost = 0.0;
+  for (const FactorLayout& L : layouts_) {
+    const double* xs[Factor::kMaxKeys];
+    double* js[Factor::kMaxKeys];
+    for (int k = 0; k < L.num_keys; ++k) {
+      xs[k] = x.data() + L.slots[static_cast<std::size_t>(k)] * n;
+      js[k] = jacobians_.data() + L.jacobian_offset +
+              static_cast<std::size_t>(k) * static_cast<std::size_t>(L.max_rows * n);
+    }
+    double* e = errors_.data() + L.error_offset;
+    const int rows = L.factor->evaluate(xs, n, e, js);
+    if (rows < 0 || rows > L.max_rows)
+      throw std::logic_error("Factor returned " + std::to_string(rows) + " rows, maxRows() is " +
+                             std::to_string(L.max_rows));
+    if (rows == 0) continue;
+    const Eigen::Map<const Eigen::VectorXd> ev(e, rows);
+    cost += 0.5 * ev.squaredNorm();
+    for (int k = 0; k < L.num_keys; ++k) {
+      const JacobianBlock J(js[k], rows, n);
+      gradient_.segment(L.slots[static_cast<std::size_t>(k)] * n, n).noalias() +=
+          J.transpose().lazyProduct(ev);
+    }
+    for (int p = 0; p < L.num_pairs; ++p) {
+      const PairLayout& P = pairs_[L.pair_begin + static_cast<std::size_t>(p)];
+      const JacobianBlock Jlo(js[P.lo], rows, n);
+      const JacobianBlock Jhi(js[P.hi], rows, n);
+      const int* starts = column_starts_.data() + P.column_starts;
+      const bool diagonal = P.lo == P.hi;
+      // lazyProduct: coefficient-based, never allocates, fastest for these tiny blocks.
+      if constexpr (N == Eigen::Dynamic) {
+        block_scratch_.noalias() = Jlo.transpose().lazyProduct(Jhi);
+        for (int c = 0; c < n; ++c) {
+          double* col = values + starts[c];
+          const int rmax = diagonal ? c + 1 : n;
+          for (int r = 0; r < rmax; ++r) col[r] += block_scratch_(r, c);
+        }
+      } else {
+        const Eigen::Matrix<double, N, N> B = Jlo.transpose().lazyProduct(Jhi);
+        for (int c = 0; c < N; ++c) {
+          double* col = values + starts[c];
+          const int rmax = diagonal ? c + 1 : N;
+          for (int r = 0; r < rmax; ++r) col[r] += B(r, c);
+        }
+      }
+    }
+  }
+  for (int i = 0; i < dimension_; ++i)
+    hessian_diagonal_[i] = values[diagonal_index_[static_cast<std::size_t>(i)]];
+  return cost;
+}
+
+double NormalEquations::linearize(const Eigen::VectorXd& x) {
+  sync();
+  if (x.size() != dimension_)
+    throw std::invalid_argument("NormalEquations::linearize: x has the wrong size");
+  switch (fixed_size_kernels_ ? block_dim_ : 0) {
+    case 2:
+      return linearizeImpl<2>(x);
+    case 4:
+      return linearizeImpl<4>(x);
+    case 6:
+      return linearizeImpl<6>(x);
+    default:
+      return linearizeImpl<Eigen::Dynamic>(x);
+  }
+}
+
+double NormalEquations::evaluateCost(const Eigen::VectorXd& x) {
+  sync();
+  if (x.size() != dimension_)
+    throw std::invalid_argument("NormalEquations::evaluateCost: x has the wrong size");
+  const int n = block_dim_;
+  double cost = 0.0;
+  for (const FactorLayout& L : layouts_) {
+    const double* xs[Factor::kMaxKeys];
+    for (int k = 0; k < L.num_keys; ++k)
+      xs[k] = x.data() + L.slots[static_cast<std::size_t>(k)] * n;
+    double* e = errors_.data() + L.error_offset;
+    const int rows = L.factor->evaluate(xs, n, e, nullptr);
+    if (rows < 0 || rows > L.max_rows)
+      throw std::logic_error("Factor returned " + std::to_string(rows) + " rows, maxRows() is " +
+                             std::to_string(L.max_rows));
+    cost += 0.5 * Eigen::Map<const Eigen::VectorXd>(e, rows).squaredNorm();
+  }
+  return cost;
+}
+
+void NormalEquations::setDamping(const Eigen::VectorXd& damping) {
+  double* values = matrix_.valuePtr();
+  for (int i = 0; i < dimension_; ++i)
+    values[diagonal_index_[static_cast<std::size_t>(i)]] = hessian_diagonal_[i] + damping[i];
+}
+
+}  // namespace posh::solver

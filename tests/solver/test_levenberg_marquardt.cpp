@@ -1,0 +1,315 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <memory>
+#include <random>
+
+#include "SolverTestFactors.h"
+#include "posh/solver/LevenbergMarquardt.h"
+#include "posh/solver/Problem.h"
+
+namespace {
+
+using namespace posh::solver;
+using namespace posh::solver::testing;
+
+void expectHistoryNonIncreasing(const LevenbergMarquardtSummary& s) {
+  ASSERT_EQ(s.cost_history.size(), static_cast<std::size_t>(s.accepted_steps) + 1);
+  for (std::size_t i = 1; i < s.cost_history.size(); ++i)
+    EXPECT_LE(s.cost_history[i], s.cost_history[i - 1]) << "step " << i;
+  EXPECT_EQ(s.cost_history.front(), s.initial_cost);
+  EXPECT_EQ(s.cost_history.back(), s.final_cost);
+}
+
+// Random linear least squares on a chain of 3-blocks, with unary and binary factors.
+void buildLinearProblem(Problem& p, std::mt19937& rng) {
+  std::normal_distribution<double> g;
+  const int n = p.blockDim();
+  const int num = 6;
+  for (Key k = 0; k < num; ++k)
+    p.addVariable(k, Eigen::VectorXd::NullaryExpr(n, [&] { return g(rng); }));
+  auto rnd = [&](int r, int c) {
+    return Eigen::MatrixXd::NullaryExpr(r, c, [&] { return g(rng); });
+  };
+  for (Key k = 0; k < num; ++k) {
+    p.addFactor(std::make_shared<LinearFactor>(std::vector<Key>{k},
+                                               std::vector<Eigen::MatrixXd>{rnd(n, n)}, rnd(n, 1)));
+    if (k + 1 < num)
+      p.addFactor(std::make_shared<LinearFactor>(
+          std::vector<Key>{k + 1, k}, std::vector<Eigen::MatrixXd>{rnd(n + 1, n), rnd(n + 1, n)},
+          rnd(n + 1, 1)));
+  }
+}
+
+TEST(LevenbergMarquardt, LinearProblemSolvedInOneStep) {
+  std::mt19937 rng(3);
+  Problem p(3);
+  buildLinearProblem(p, rng);
+  Eigen::MatrixXd J;
+  Eigen::VectorXd e;
+  denseJacobian(p, J, e);
+  // e(x) = e0 + J (x - x0): the dense normal-equation optimum.
+  const Eigen::VectorXd x0 = p.values().data();
+  const Eigen::VectorXd xstar = x0 - (J.transpose() * J).ldlt().solve(J.transpose() * e);
+  const double cost_star = 0.5 * (e + J * (xstar - x0)).squaredNorm();
+
+  LevenbergMarquardtOptions o;
+  o.lambda_initial = 1e-15;  // Gauss-Newton in effect
+  o.lambda_min = 1e-15;
+  LevenbergMarquardt lm(o);
+  const auto s = lm.optimize(p);
+  ASSERT_GE(s.accepted_steps, 1);
+  EXPECT_NEAR(s.cost_history[1], cost_star, 1e-9 * (1.0 + cost_star));
+  EXPECT_LT((p.values().data() - xstar).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_TRUE(s.converged()) << toString(s.termination);
+  EXPECT_LE(s.iterations, 3);
+  expectHistoryNonIncreasing(s);
+}
+
+class RosenbrockTest : public ::testing::TestWithParam<std::tuple<DampingMode, LambdaPolicy>> {};
+
+TEST_P(RosenbrockTest, ConvergesToOptimumAndNeverRaisesCost) {
+  Problem p(2);
+  p.addVariable(0, Eigen::Vector2d(-1.2, 1.0));
+  p.addFactor(std::make_shared<RosenbrockFactor>(0));
+  LevenbergMarquardtOptions o;
+  o.damping = std::get<0>(GetParam());
+  o.lambda_policy = std::get<1>(GetParam());
+  o.relative_tolerance = 1e-14;
+  o.absolute_tolerance = 1e-20;
+  o.max_iterations = 200;
+  LevenbergMarquardt lm(o);
+  const auto s = lm.optimize(p);
+  EXPECT_TRUE(s.converged()) << s.report();
+  EXPECT_NEAR(p.value(0)[0], 1.0, 1e-6);
+  EXPECT_NEAR(p.value(0)[1], 1.0, 1e-6);
+  EXPECT_LT(s.final_cost, 1e-12);
+  expectHistoryNonIncreasing(s);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Modes, RosenbrockTest,
+    ::testing::Combine(::testing::Values(DampingMode::Marquardt, DampingMode::Identity),
+                       ::testing::Values(LambdaPolicy::Fixed, LambdaPolicy::Nielsen)));
+
+// Three unknown 2D points located by exact ranges to four anchors (pinned by tight priors) and
+// to each other: the optimum is the truth with zero cost.
+struct RangeProblem {
+  std::vector<Eigen::Vector2d> truth;
+  void build(Problem& p) {
+    const std::vector<Eigen::Vector2d> anchors{{0, 0}, {10, 0}, {10, 10}, {0, 10}};
+    truth = {{2, 3}, {7, 4}, {5, 8}};
+    for (std::size_t a = 0; a < anchors.size(); ++a) {
+      p.addVariable(100 + a, anchors[a]);
+      p.addFactor(std::make_shared<TestPrior>(100 + a, anchors[a], 1e-3));
+    }
+    const std::vector<Eigen::Vector2d> guess{{3, 1}, {8, 6}, {4, 6}};
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      p.addVariable(i, guess[i]);
+      for (std::size_t a = 0; a < anchors.size(); ++a)
+        p.addFactor(std::make_shared<RangeFactor>(i, 100 + a, (truth[i] - anchors[a]).norm(), 0.1));
+      for (std::size_t j = 0; j < i; ++j)
+        p.addFactor(std::make_shared<RangeFactor>(i, j, (truth[i] - truth[j]).norm(), 0.1));
+    }
+  }
+};
+
+TEST(LevenbergMarquardt, RangeLocalisationConverges) {
+  Problem p(2);
+  RangeProblem rp;
+  rp.build(p);
+  LevenbergMarquardtOptions o;
+  o.relative_tolerance = 1e-12;
+  LevenbergMarquardt lm(o);
+  const auto s = lm.optimize(p);
+  EXPECT_TRUE(s.converged()) << s.report();
+  for (std::size_t i = 0; i < rp.truth.size(); ++i)
+    EXPECT_LT((p.value(i) - rp.truth[i]).norm(), 1e-6) << i;
+  expectHistoryNonIncreasing(s);
+}
+
+TEST(LevenbergMarquardt, BackEndsAgreeOnTheSolution) {
+  // Same problems, same options, different back-ends: the iterates must agree (a fixed number of
+  // iterations compares whole trajectories, not just optima).
+  std::vector<std::vector<Eigen::VectorXd>> solutions;  // [back-end][problem]
+  for (const std::string& name : linearSolverNames()) {
+    LevenbergMarquardtOptions o;
+    o.linear_solver = name;
+    o.relative_tolerance = 0.0;
+    o.max_iterations = 8;
+    LevenbergMarquardt lm(o);
+    solutions.emplace_back();
+    Problem linear(3);
+    std::mt19937 rng(11);
+    buildLinearProblem(linear, rng);
+    lm.optimize(linear);
+    solutions.back().push_back(linear.values().data());
+    Problem ranges(2);
+    RangeProblem rp;
+    rp.build(ranges);
+    lm.optimize(ranges);
+    solutions.back().push_back(ranges.values().data());
+  }
+  for (std::size_t b = 1; b < solutions.size(); ++b)
+    for (std::size_t i = 0; i < solutions[b].size(); ++i)
+      EXPECT_LT((solutions[b][i] - solutions[0][i]).cwiseAbs().maxCoeff(), 1e-8)
+          << linearSolverNames()[b] << " problem " << i;
+}
+
+TEST(LevenbergMarquardt, UnconstrainedVariableDoesNotBreakTheSolve) {
+  Problem p(2);
+  p.addVariable(0, Eigen::Vector2d(-1.2, 1.0));
+  p.addVariable(1, Eigen::Vector2d(3.0, 4.0));  // no factor touches it: zero block in J^T J
+  p.addFactor(std::make_shared<RosenbrockFactor>(0));
+  for (const std::string& name : linearSolverNames()) {
+    p.value(0) = Eigen::Vector2d(-1.2, 1.0);
+    LevenbergMarquardtOptions o;
+    o.linear_solver = name;
+    o.relative_tolerance = 1e-12;
+    LevenbergMarquardt lm(o);
+    const auto s = lm.optimize(p);
+    EXPECT_TRUE(p.values().data().allFinite()) << name;
+    EXPECT_EQ(p.value(1), Eigen::Vector2d(3.0, 4.0)) << name;
+    EXPECT_NEAR(p.value(0)[0], 1.0, 1e-4) << name;
+    expectHistoryNonIncreasing(s);
+  }
+}
+
+TEST(LevenbergMarquardt, NonPositiveDefiniteSystemRaisesLambdaAndRetries) {
+  // One range between two free points: J^T J has rank 1 in 4 unknowns. With lambda * I at
+  // lambda = 1e-300 the damped matrix is numerically singular, so the first factorisations fail.
+  for (const std::string& name : linearSolverNames()) {
+    Problem p(2);
+    p.addVariable(0, Eigen::Vector2d(0.0, 0.0));
+    p.addVariable(1, Eigen::Vector2d(1.0, 0.0));
+    p.addFactor(std::make_shared<RangeFactor>(0, 1, 2.0, 1.0));
+    LevenbergMarquardtOptions o;
+    o.linear_solver = name;
+    o.damping = DampingMode::Identity;
+    o.lambda_initial = o.lambda_min = 1e-300;
+    o.lambda_up = 1e10;
+    LevenbergMarquardt lm(o);
+    const auto s = lm.optimize(p);
+    EXPECT_GT(s.failed_factorizations, 0) << name;
+    EXPECT_TRUE(p.values().data().allFinite()) << name;
+    EXPECT_TRUE(std::isfinite(s.final_cost));
+    EXPECT_NEAR((p.value(0) - p.value(1)).norm(), 2.0, 1e-4) << name << " " << s.report();
+    expectHistoryNonIncreasing(s);
+  }
+}
+
+TEST(LevenbergMarquardt, NanFactorsNeverLeakIntoValues) {
+  Problem p(2);
+  p.addVariable(0, Eigen::Vector2d(1.0, 2.0));
+  p.addFactor(std::make_shared<NanFactor>(0, 2));
+  LevenbergMarquardt lm;
+  const auto s = lm.optimize(p);
+  EXPECT_EQ(s.termination, TerminationReason::invalid_initial);
+  EXPECT_EQ(p.value(0), Eigen::Vector2d(1.0, 2.0));
+  EXPECT_EQ(s.iterations, 0);
+}
+
+TEST(LevenbergMarquardt, NonFiniteTrialCostsAreRejected) {
+  // 10 (sqrt(x) - 1) from x = 9: the Gauss-Newton step jumps to x = -3 where the cost is NaN.
+  Problem p(2);
+  p.addVariable(0, Eigen::Vector2d(9.0, 0.0));
+  p.addFactor(std::make_shared<SqrtFactor>(0));
+  p.addFactor(std::make_shared<TestPrior>(0, Eigen::Vector2d::Zero(), 1.0));
+  LevenbergMarquardtOptions o;
+  o.damping = DampingMode::Identity;
+  o.lambda_initial = 1e-8;
+  LevenbergMarquardt lm(o);
+  const auto s = lm.optimize(p);
+  EXPECT_TRUE(p.values().data().allFinite());
+  EXPECT_TRUE(std::isfinite(s.final_cost));
+  EXPECT_GT(s.iterations, s.accepted_steps);  // at least one rejection
+  EXPECT_GT(p.value(0)[0], 0.5);
+  expectHistoryNonIncreasing(s);
+}
+
+TEST(LevenbergMarquardt, ShouldStopIsHonouredBetweenIterations) {
+  Problem p(2);
+  p.addVariable(0, Eigen::Vector2d(-1.2, 1.0));
+  p.addFactor(std::make_shared<RosenbrockFactor>(0));
+  int calls = 0;
+  LevenbergMarquardtOptions o;
+  o.relative_tolerance = 0.0;
+  o.should_stop = [&calls] { return ++calls >= 3; };
+  LevenbergMarquardt lm(o);
+  const auto s = lm.optimize(p);
+  EXPECT_EQ(s.termination, TerminationReason::terminated);
+  EXPECT_EQ(s.iterations, 2);
+  EXPECT_EQ(calls, 3);
+  EXPECT_LE(s.final_cost, s.initial_cost);
+  EXPECT_EQ(toString(s.termination), "terminated");
+}
+
+TEST(LevenbergMarquardt, RemoveAndAddVariablesResolvesAndRebuildsPatternOnlyThen) {
+  // Linear chain x_{k+1} - x_k = d_k with a prior on x_0: the optimum is the running sum.
+  const int n = 2;
+  auto between = [n](Key a, Key b, const Eigen::Vector2d& d) {
+    return std::make_shared<LinearFactor>(
+        std::vector<Key>{a, b},
+        std::vector<Eigen::MatrixXd>{-Eigen::MatrixXd::Identity(n, n),
+                                     Eigen::MatrixXd::Identity(n, n)},
+        d);
+  };
+  Problem p(n);
+  p.addVariable(0, Eigen::Vector2d::Zero());
+  p.addFactor(std::make_shared<TestPrior>(0, Eigen::Vector2d(1, 1), 1e-4));
+  for (Key k = 1; k <= 4; ++k) {
+    p.addVariable(k, Eigen::Vector2d::Zero());
+    p.addFactor(between(k - 1, k, Eigen::Vector2d(1.0, 0.5)));
+  }
+  LevenbergMarquardt lm;
+  auto s = lm.optimize(p);
+  EXPECT_TRUE(s.pattern_rebuilt);
+  EXPECT_TRUE(s.analyzed);
+  EXPECT_NEAR(p.value(4)[0], 5.0, 1e-6);
+  EXPECT_EQ(p.patternBuilds(), 1u);
+
+  // Re-optimising after only a value change reuses pattern and analysis.
+  p.value(3) = Eigen::Vector2d(-7.0, 2.0);
+  s = lm.optimize(p);
+  EXPECT_FALSE(s.pattern_rebuilt);
+  EXPECT_FALSE(s.analyzed);
+  EXPECT_EQ(p.patternBuilds(), 1u);
+  EXPECT_EQ(lm.analyses(), 1u);
+  EXPECT_NEAR(p.value(3)[0], 4.0, 1e-6);
+
+  // Replace x_4 by a branch 3 -> 10 -> 11 with different offsets.
+  EXPECT_EQ(p.removeVariable(4), 1u);
+  p.addVariable(10, Eigen::Vector2d::Zero());
+  p.addVariable(11, Eigen::Vector2d::Zero());
+  p.addFactor(between(3, 10, Eigen::Vector2d(-2.0, 0.0)));
+  p.addFactor(between(10, 11, Eigen::Vector2d(0.0, 3.0)));
+  s = lm.optimize(p);
+  EXPECT_TRUE(s.pattern_rebuilt);
+  EXPECT_TRUE(s.analyzed);
+  EXPECT_EQ(p.patternBuilds(), 2u);
+  EXPECT_EQ(lm.analyses(), 2u);
+  EXPECT_FALSE(p.hasVariable(4));
+  EXPECT_NEAR(p.value(10)[0], 2.0, 1e-6);
+  EXPECT_NEAR(p.value(11)[0], 2.0, 1e-6);
+  EXPECT_NEAR(p.value(11)[1], 1.0 + 1.5 + 3.0, 1e-6);
+  expectHistoryNonIncreasing(s);
+}
+
+TEST(LevenbergMarquardt, EmptyProblemAndUnknownBackEnd) {
+  Problem p(4);
+  LevenbergMarquardt lm;
+  EXPECT_EQ(lm.optimize(p).termination, TerminationReason::no_variables);
+  LevenbergMarquardtOptions o;
+  o.linear_solver = "umfpack";
+  try {
+    LevenbergMarquardt bad(o);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cholmod_supernodal"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("eigen_ldlt"), std::string::npos);
+  }
+}
+
+}  // namespace

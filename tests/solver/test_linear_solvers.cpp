@@ -1,0 +1,81 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <random>
+
+#include "posh/solver/LinearSolver.h"
+
+namespace {
+
+using namespace posh::solver;
+
+// Upper triangle of a random SPD block-tridiagonal matrix with an extra "root" block coupled to
+// every block (the shape of a multi-chain graph).
+Eigen::SparseMatrix<double> randomSpdUpper(int blocks, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g;
+  const int dim = blocks * n;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(3 * dim, dim);
+  for (int b = 0; b < blocks; ++b) {
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < n; ++c) {
+        J(b * n + r, b * n + c) = g(rng) + (r == c ? 3.0 : 0.0);
+        if (b + 1 < blocks) J(dim + b * n + r, (b + 1) * n + c) = g(rng);
+        if (b + 1 < blocks) J(dim + b * n + r, b * n + c) = g(rng);
+        if (b > 0) J(2 * dim + b * n + r, c) = 0.1 * g(rng);
+      }
+  }
+  const Eigen::MatrixXd H = J.transpose() * J;
+  const Eigen::SparseMatrix<double> full = H.sparseView();
+  return full.triangularView<Eigen::Upper>();
+}
+
+TEST(LinearSolver, FactoryKnowsEveryNameAndRejectsOthers) {
+  for (const auto& name : linearSolverNames()) EXPECT_EQ(makeLinearSolver(name)->name(), name);
+  EXPECT_THROW(makeLinearSolver("qr"), std::invalid_argument);
+  const auto names = linearSolverNames();
+  EXPECT_NE(std::find(names.begin(), names.end(), defaultLinearSolverName()), names.end());
+}
+
+TEST(LinearSolver, BackEndsMatchDenseSolveAndReuseAnalysis) {
+  const Eigen::SparseMatrix<double> A = randomSpdUpper(30, 4, 5);
+  const Eigen::MatrixXd dense = Eigen::MatrixXd(A).selfadjointView<Eigen::Upper>();
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -1.0, 2.0);
+  const Eigen::VectorXd ref = dense.llt().solve(b);
+  for (const auto& name : linearSolverNames()) {
+    auto s = makeLinearSolver(name);
+    s->analyzePattern(A);
+    Eigen::VectorXd x;
+    ASSERT_TRUE(s->factorize(A)) << name;
+    ASSERT_TRUE(s->solve(b, x)) << name;
+    EXPECT_LT((x - ref).cwiseAbs().maxCoeff(), 1e-10) << name;
+    // New values, same pattern: numeric factorisation only.
+    Eigen::SparseMatrix<double> A2 = A;
+    for (int i = 0; i < A2.outerSize(); ++i) A2.coeffRef(i, i) += 1.0;
+    const Eigen::MatrixXd dense2 = Eigen::MatrixXd(A2).selfadjointView<Eigen::Upper>();
+    ASSERT_TRUE(s->factorize(A2)) << name;
+    ASSERT_TRUE(s->solve(b, x)) << name;
+    EXPECT_LT((x - dense2.llt().solve(b)).cwiseAbs().maxCoeff(), 1e-10) << name;
+  }
+}
+
+TEST(LinearSolver, IndefiniteMatrixFailsCleanly) {
+  Eigen::SparseMatrix<double> A = randomSpdUpper(5, 4, 9);
+  for (const auto& name : linearSolverNames()) {
+    auto s = makeLinearSolver(name);
+    s->analyzePattern(A);
+    Eigen::SparseMatrix<double> bad = A;
+    bad.coeffRef(7, 7) = -50.0;
+    EXPECT_FALSE(s->factorize(bad)) << name;
+    Eigen::VectorXd x;
+    EXPECT_FALSE(s->solve(Eigen::VectorXd::Ones(A.rows()), x)) << name;
+    Eigen::SparseMatrix<double> nan = A;
+    nan.coeffRef(3, 3) = std::nan("");
+    EXPECT_FALSE(s->factorize(nan)) << name;
+    EXPECT_TRUE(s->factorize(A)) << name;  // recovers
+    EXPECT_TRUE(s->solve(Eigen::VectorXd::Ones(A.rows()), x)) << name;
+  }
+}
+
+}  // namespace
