@@ -13,8 +13,10 @@ namespace posh::scene {
 struct ObstacleDistance {
   std::size_t obstacle = 0;  ///< index into the scene's obstacles
   double distance = 0.0;  ///< centre-to-surface [m]; negative inside the obstacle
-  /// d(distance)/d(point), unit length (z = 0 in 2D). Inside an obstacle it points out along the
-  /// shortest way out (the deepest-penetration direction).
+  /// d(distance)/d(point) (z = 0 in 2D): unit length for exact sources; inside an obstacle it
+  /// points out along the shortest way out (the deepest-penetration direction). Sources that
+  /// interpolate or difference (grid fields, clearance-only checkers) give their own derivative,
+  /// close to unit length.
   Eigen::Vector3d gradient = Eigen::Vector3d::UnitX();
 };
 

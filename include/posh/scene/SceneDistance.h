@@ -4,10 +4,12 @@
 //  - broadphase: an FCL dynamic AABB tree over the obstacles (AABBs recomputed after every
 //    transform change, as setTransform does not refresh them); a custom callback gathers every
 //    obstacle within the cut-off instead of stopping at the first penetrating pair;
-//  - narrowphase: FCL's exact closed forms for separated sphere-{sphere, box, cylinder, capsule}
-//    pairs; penetrating pairs and convex polygons use exact geometric routines, so there is no
-//    GJK/EPA tolerance error and no GST_INDEP abort for any shape pair.
-// 2D obstacles are extruded along z; results are projected to the plane.
+//  - narrowphase: exact closed-form point-to-shape geometry (box, disc/sphere, cylinder, capsule,
+//    convex polygon), separated and penetrating, so there is no GJK/EPA tolerance error and no
+//    GST_INDEP abort for any shape pair; optionally FCL's own closed forms for the separated
+//    sphere-{sphere, box, cylinder, capsule} pairs (SceneDistanceOptions::narrowphase).
+// 2D obstacles are extruded along z; results are projected to the plane (the z component of a
+// query point is ignored, gradients have z = 0 exactly).
 //
 // Not thread-safe (it caches the obstacle transforms of the last queried time): one per thread.
 
@@ -24,11 +26,25 @@ struct SceneDistanceOptions {
   /// Obstacle poses: the true motion at the queried time (default, what a simulator knows), or
   /// the constant-velocity prediction from the scene's current time (what a planner may know).
   enum class Poses { True, Predicted } poses = Poses::True;
+  /// Point-to-obstacle routine. Exact (default): closed-form geometry of our own for every shape,
+  /// separated or penetrating (measured fastest, see bench/distance.cpp). FclClosedForm: FCL's
+  /// fcl::distance with a tiny probe sphere for the separated sphere-{sphere, box, cylinder,
+  /// capsule} pairs (FCL's own closed forms), the exact routines for everything else. Both agree
+  /// to rounding; the FCL path exists to cross-check and benchmark FCL.
+  enum class Narrowphase { Exact, FclClosedForm } narrowphase = Narrowphase::Exact;
+  /// With moving obstacles: after the query time changes, the broadphase tree is refitted only
+  /// once this many queries have been made at the new time; until then those queries test every
+  /// obstacle (exact either way: results are identical). Refitting costs ~0.2 us per moving
+  /// obstacle, as much as tens of brute-force queries, so alternating query times (predicted
+  /// poses, one time per factor layer) would otherwise pay it on every query. 0: refit at once.
+  int broadphase_refresh_after = 64;
 };
 
 class SceneDistance final : public DistanceSource {
  public:
-  /// Keeps a reference to `scene`, which must outlive this object.
+  /// Keeps a reference to `scene`, which must outlive this object. Throws std::invalid_argument
+  /// if an obstacle's shape kind does not match the workspace dimension or a polygon has fewer
+  /// than 3 vertices or a zero-length edge.
   explicit SceneDistance(const DynamicScene& scene, SceneDistanceOptions options = {});
   ~SceneDistance() override;
 

@@ -1,0 +1,514 @@
+// SceneDistance: exact signed distances and gradients from a robot sphere centre to the
+// obstacles of a DynamicScene, with FCL 0.7's broadphase and its defects worked around
+// (DESIGN.md §7).
+//
+// Why the pieces are as they are:
+//  - FCL's signed distance (libccd GJK/EPA) is inexact (0.14 m errors at the default tolerance)
+//    and slow when penetrating; GST_INDEP aborts the process for several penetrating pairs. The
+//    robot is a sphere, so d(p) is a point-to-shape distance, which has exact closed forms for all
+//    our shapes (distance_geometry.h). They are also the fastest option we measured.
+//  - FCL's broadphase signed-distance query stops at the first penetrating pair (FCL issue 403),
+//    so we only use the tree's AABB-overlap traversal (collide with a query object) and gather
+//    every overlapping obstacle in our own callback; the exact routine then filters by cut-off.
+//  - CollisionObject::computeAABB() uses the bounding sphere of the local AABB whenever the
+//    rotation is not the identity: for a rotated 2D obstacle extruded to +-1 km along z, the AABB
+//    would become +-1 km in x and y too and the tree would return every obstacle. We therefore
+//    set each object's world AABB ourselves, exactly (tight), after every transform change, and
+//    then call manager.update() (setTransform alone refreshes nothing). The 2D AABBs are thin in z
+//    (kAabbHalfHeight2D) because FCL's tree builder splits along the longest extent.
+//  - Re-inserting moved leaves costs ~0.2 us per moving obstacle, while the exact routines cost
+//    15-50 ns per obstacle and a bounding-ball test rejects far ones in ~2 ns. So after a time
+//    change the tree is refitted lazily (options.broadphase_refresh_after), and minDistance scans
+//    linearly up to kMinDistanceTreeAbove obstacles. Every path is exact, so results never
+//    depend on which one ran (tests/distance checks bit equality).
+
+#include "posh/scene/SceneDistance.h"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <fcl/narrowphase/distance.h>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <stdexcept>
+
+#include "distance_geometry.h"
+
+namespace posh::scene {
+
+namespace {
+
+// Half height of the z extrusion of 2D obstacles [m]. Only the FCL objects see it (their AABBs
+// and the optional FCL narrowphase); the exact 2D routines work in the plane. 1 km is far above
+// any cut-off, so a probe in the z = 0 plane never sees the caps.
+constexpr double kExtrusionHalfHeight = 1.0e3;
+
+// Radius of the probe sphere for the optional FCL narrowphase [m]. FCL needs a sphere, not a
+// point; the distance to its centre is FCL's distance + this radius. Points closer than this to
+// a surface fall back to the exact routines.
+constexpr double kProbeRadius = 1.0e-6;
+
+// Half height of the broadphase AABBs of 2D obstacles [m]. Not the extrusion height: FCL's tree
+// builder splits along the longest extent, and a 2 km z extent shared by every obstacle made the
+// 2D tree spatially useless (measured: 200 obstacles, 1.7 us per query). Every 2D query box is
+// centred on z = 0, so any z range containing 0 keeps the overlap test exact in x and y.
+constexpr double kAabbHalfHeight2D = 1.0;
+
+// Extra half width of the broadphase query box [m], so that rounding in the AABBs never drops
+// an obstacle whose exact distance is just below the cut-off.
+constexpr double kQueryMargin = 1.0e-6;
+
+// First query radius of minDistance's growing-radius broadphase search [m]; grows x4.
+constexpr double kMinDistanceInitialRadius = 2.0;
+
+// minDistance uses the tree only above this many obstacles: a linear scan with bounding-ball
+// pruning against the best so far was measured as fast as the growing-radius tree search at 200
+// obstacles and faster below (bench/distance.cpp, minDistance/*).
+constexpr std::size_t kMinDistanceTreeAbove = 200;
+
+// A CollisionObject whose world AABB we can set exactly (aabb is a protected member in FCL 0.7).
+class BroadphaseObject : public fcl::CollisionObjectd {
+ public:
+  explicit BroadphaseObject(const std::shared_ptr<fcl::CollisionGeometryd>& geometry)
+      : fcl::CollisionObjectd(geometry) {}
+  void setWorldAABB(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+    aabb.min_ = lo;
+    aabb.max_ = hi;
+  }
+};
+
+// Broadphase callback: collect the index of every tree object whose AABB overlaps the query.
+// `cdata` is the candidate vector, reserved to the obstacle count, so push_back never allocates.
+bool gatherCandidate(fcl::CollisionObjectd* tree_object, fcl::CollisionObjectd* /*query*/,
+                     void* cdata) {
+  auto* candidates = static_cast<std::vector<std::size_t>*>(cdata);
+  candidates->push_back(
+      static_cast<std::size_t>(reinterpret_cast<std::uintptr_t>(tree_object->getUserData())));
+  return false;  // never "done": we want all of them
+}
+
+}  // namespace
+
+struct SceneDistance::Impl {
+  // One obstacle: its geometry for the exact routines, its FCL object, and its pose at the
+  // cached time.
+  struct Body {
+    ShapeKind kind = ShapeKind::Circle;
+    double radius = 0.0;                             // circle, sphere, cylinder, capsule [m]
+    double half_length = 0.0;                        // cylinder, capsule [m]
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box half extents [m]
+    int edge_begin = 0, edge_count = 0;              // polygon edges in `edges`
+    double bound = 0.0;  // radius of a ball about the reference point containing the shape [m]
+    bool moving = false;
+    bool fcl_closed_form = false;  // FCL has a closed-form sphere-vs-this distance
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();  // world position of the reference point
+    Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // obstacle frame -> world
+    std::shared_ptr<fcl::CollisionGeometryd> geometry;
+    std::unique_ptr<BroadphaseObject> object;
+  };
+
+  int dim = 2;
+  SceneDistanceOptions options;
+  std::vector<Body> bodies;
+  std::vector<detail::PolygonEdge> edges;
+  std::vector<fcl::CollisionObjectd*> moving_objects;
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> manager;  // destroyed before bodies
+  std::unique_ptr<BroadphaseObject> query;
+  std::shared_ptr<fcl::Sphered> probe;  // optional FCL narrowphase
+  std::vector<std::size_t> candidates;  // reused per query
+  // Cache key: the last time the moving obstacles were placed at (NaN: never), and for predicted
+  // poses the scene time the prediction was made from.
+  double cached_t = std::numeric_limits<double>::quiet_NaN();
+  double cached_scene_time = std::numeric_limits<double>::quiet_NaN();
+  bool tree_stale = false;  // moving objects' AABBs changed since the last tree refit
+  int queries_since_move = 0;
+
+  ~Impl() { manager.reset(); }
+
+  void updateWorldAABB(Body& b) const {
+    const Eigen::Vector3d& c = b.center;
+    const Eigen::Matrix3d& R = b.rotation;
+    Eigen::Vector3d ext = Eigen::Vector3d::Zero();
+    switch (b.kind) {
+      case ShapeKind::Circle:
+        ext = Eigen::Vector3d(b.radius, b.radius, kAabbHalfHeight2D);
+        break;
+      case ShapeKind::Box2D: {
+        const Eigen::Matrix2d A = R.topLeftCorner<2, 2>().cwiseAbs();
+        ext << A * b.half.head<2>(), kAabbHalfHeight2D;
+        break;
+      }
+      case ShapeKind::Polygon: {
+        Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+        Eigen::Vector2d hi = -lo;
+        for (int k = 0; k < b.edge_count; ++k) {
+          const Eigen::Vector2d v = R.topLeftCorner<2, 2>() * edges[b.edge_begin + k].a;
+          lo = lo.cwiseMin(v);
+          hi = hi.cwiseMax(v);
+        }
+        b.object->setWorldAABB(Eigen::Vector3d(c.x() + lo.x(), c.y() + lo.y(), -kAabbHalfHeight2D),
+                               Eigen::Vector3d(c.x() + hi.x(), c.y() + hi.y(), kAabbHalfHeight2D));
+        return;
+      }
+      case ShapeKind::Sphere:
+        ext = Eigen::Vector3d::Constant(b.radius);
+        break;
+      case ShapeKind::Box3D:
+        ext = R.cwiseAbs() * b.half;
+        break;
+      case ShapeKind::Cylinder:
+      case ShapeKind::Capsule: {
+        const Eigen::Vector3d axis = R.col(2);
+        for (int i = 0; i < 3; ++i) {
+          // Extent of a disc of radius r with normal `axis` along world axis i is
+          // r * sqrt(1 - axis_i^2); a capsule's end caps are balls instead.
+          const double disc = b.kind == ShapeKind::Cylinder
+                                  ? b.radius * std::sqrt(std::max(0.0, 1.0 - axis[i] * axis[i]))
+                                  : b.radius;
+          ext[i] = b.half_length * std::abs(axis[i]) + disc;
+        }
+        break;
+      }
+    }
+    if (dim == 2) {
+      b.object->setWorldAABB(Eigen::Vector3d(c.x() - ext.x(), c.y() - ext.y(), -ext.z()),
+                             Eigen::Vector3d(c.x() + ext.x(), c.y() + ext.y(), ext.z()));
+    } else {
+      b.object->setWorldAABB(c - ext, c + ext);
+    }
+  }
+
+  void place(Body& b, const ObstaclePose& pose) const {
+    b.center = pose.translation;
+    b.rotation = pose.rotation;
+    if (dim == 2) b.center.z() = 0.0;
+    fcl::Transform3d tf = fcl::Transform3d::Identity();
+    tf.linear() = b.rotation;
+    tf.translation() = b.center;
+    b.object->setTransform(tf);
+    updateWorldAABB(b);
+  }
+
+  // Exact signed distance from p (already projected to the plane in 2D) to body i.
+  void evaluate(std::size_t i, const Eigen::Vector3d& p, ObstacleDistance& od) const {
+    const Body& b = bodies[i];
+    od.obstacle = i;
+    if (options.narrowphase == SceneDistanceOptions::Narrowphase::FclClosedForm &&
+        b.fcl_closed_form && evaluateFcl(b, p, od)) {
+      return;
+    }
+    const Eigen::Vector3d w = p - b.center;
+    switch (b.kind) {
+      case ShapeKind::Circle: {
+        // A disc is rotation invariant: work in world axes directly.
+        Eigen::Vector2d g;
+        od.distance = detail::pointBall<2>(w.head<2>(), b.radius, g);
+        od.gradient << g, 0.0;
+        return;
+      }
+      case ShapeKind::Box2D:
+      case ShapeKind::Polygon: {
+        const Eigen::Matrix2d R = b.rotation.topLeftCorner<2, 2>();
+        const Eigen::Vector2d q = R.transpose() * w.head<2>();
+        Eigen::Vector2d g;
+        od.distance = b.kind == ShapeKind::Box2D
+                          ? detail::pointBox<2>(q, b.half.head<2>(), g)
+                          : detail::pointPolygon(q, edges.data() + b.edge_begin, b.edge_count, g);
+        od.gradient << R * g, 0.0;
+        return;
+      }
+      case ShapeKind::Sphere:
+        od.distance = detail::pointBall<3>(w, b.radius, od.gradient);
+        return;
+      case ShapeKind::Box3D:
+      case ShapeKind::Cylinder:
+      case ShapeKind::Capsule: {
+        const Eigen::Vector3d q = b.rotation.transpose() * w;
+        Eigen::Vector3d g;
+        if (b.kind == ShapeKind::Box3D) {
+          od.distance = detail::pointBox<3>(q, b.half, g);
+        } else if (b.kind == ShapeKind::Cylinder) {
+          od.distance = detail::pointCylinder(q, b.radius, b.half_length, g);
+        } else {
+          od.distance = detail::pointCapsule(q, b.radius, b.half_length, g);
+        }
+        od.gradient = b.rotation * g;
+        return;
+      }
+    }
+  }
+
+  // True if body i certainly has d(p) >= cutoff: outside its bounding ball by at least the
+  // cut-off (d >= |p - c| - bound), or a cut-off below -bound (no point is that deep). Exact, so
+  // it cannot change a result; it only skips work (brute force, AABB false positives).
+  bool beyond(std::size_t i, const Eigen::Vector3d& p, double cutoff) const {
+    const Body& b = bodies[i];
+    const double reach = cutoff + b.bound;
+    if (!(reach > 0.0)) return true;
+    return (p - b.center).squaredNorm() >= reach * reach;
+  }
+
+  // FCL's closed form for a separated probe sphere; false when FCL reports contact (then the
+  // exact routine answers). FCL 0.7 returns the nearest points in the world frame for these
+  // shape pairs (verified against the analytic values in tests/distance).
+  bool evaluateFcl(const Body& b, const Eigen::Vector3d& p, ObstacleDistance& od) const {
+    fcl::Transform3d probe_tf = fcl::Transform3d::Identity();
+    probe_tf.translation() = p;
+    const fcl::DistanceRequestd request(true /*nearest points*/, false /*unsigned*/);
+    fcl::DistanceResultd result;
+    fcl::distance(b.geometry.get(), b.object->getTransform(), probe.get(), probe_tf, request,
+                  result);
+    if (!(result.min_distance > 0.0)) return false;
+    Eigen::Vector3d diff = p - result.nearest_points[0];
+    if (dim == 2) diff.z() = 0.0;
+    const double n = diff.norm();
+    if (!(n > 0.0)) return false;
+    od.distance = result.min_distance + kProbeRadius;
+    od.gradient = diff / n;
+    return true;
+  }
+
+  void ensurePoses(const DynamicScene& scene, double t) {
+    const bool predicted = options.poses == SceneDistanceOptions::Poses::Predicted;
+    const double scene_time = predicted ? scene.time() : 0.0;
+    if (t == cached_t && scene_time == cached_scene_time) return;
+    cached_t = t;
+    cached_scene_time = scene_time;
+    if (moving_objects.empty()) return;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      if (!bodies[i].moving) continue;
+      place(bodies[i], predicted ? scene.predictedPose(i, t) : scene.pose(i, t));
+    }
+    // The objects' AABBs are current; the tree is refitted lazily (useTree()).
+    tree_stale = true;
+    queries_since_move = 0;
+  }
+
+  // Whether this query may use the tree; refits it once enough queries were made at this time.
+  bool useTree() {
+    if (!manager) return false;
+    if (!tree_stale) return true;
+    if (queries_since_move++ < options.broadphase_refresh_after) return false;
+    manager->update(moving_objects);  // re-inserts the moved leaves, then rebalances a little
+    tree_stale = false;
+    return true;
+  }
+
+  // Indices (sorted) of the obstacles whose AABB overlaps the cube of half width `radius`
+  // (+ margin) around p.
+  void gather(const Eigen::Vector3d& p, double radius) {
+    candidates.clear();
+    const Eigen::Vector3d half = Eigen::Vector3d::Constant(radius + kQueryMargin);
+    query->setWorldAABB(p - half, p + half);
+    manager->collide(query.get(), &candidates, &gatherCandidate);
+    std::sort(candidates.begin(), candidates.end());
+  }
+};
+
+SceneDistance::SceneDistance(const DynamicScene& scene, SceneDistanceOptions options)
+    : scene_(scene), impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  const Scene& s = scene.scene();
+  m.dim = s.dimension();
+  if (m.dim != 2 && m.dim != 3)
+    throw std::invalid_argument("SceneDistance: dimension must be 2 or 3");
+  m.options = options;
+  const std::size_t n = s.obstacles.size();
+  m.bodies.resize(n);
+  std::vector<fcl::CollisionObjectd*> all_objects;
+  all_objects.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Obstacle& o = s.obstacles[i];
+    const Shape& shape = o.shape;
+    Impl::Body& b = m.bodies[i];
+    b.kind = shape.kind;
+    b.moving = o.isMoving();
+    const bool shape_is_2d = shape.kind == ShapeKind::Circle || shape.kind == ShapeKind::Box2D ||
+                             shape.kind == ShapeKind::Polygon;
+    if (shape_is_2d != (m.dim == 2)) {
+      throw std::invalid_argument("SceneDistance: obstacle '" + o.name + "' has shape " +
+                                  toString(shape.kind) + " in a " + std::to_string(m.dim) +
+                                  "D scene");
+    }
+    switch (shape.kind) {
+      case ShapeKind::Circle:
+        b.radius = shape.radius;
+        b.bound = shape.radius;
+        b.geometry = std::make_shared<fcl::Cylinderd>(shape.radius, 2.0 * kExtrusionHalfHeight);
+        b.fcl_closed_form = true;
+        break;
+      case ShapeKind::Box2D:
+        b.half = Eigen::Vector3d(0.5 * shape.size.x(), 0.5 * shape.size.y(), kExtrusionHalfHeight);
+        b.bound = b.half.head<2>().norm();
+        b.geometry =
+            std::make_shared<fcl::Boxd>(shape.size.x(), shape.size.y(), 2.0 * kExtrusionHalfHeight);
+        b.fcl_closed_form = true;
+        break;
+      case ShapeKind::Polygon: {
+        const auto& v = shape.vertices;
+        const int count = static_cast<int>(v.size());
+        if (count < 3) {
+          throw std::invalid_argument("SceneDistance: polygon '" + o.name +
+                                      "' has fewer than 3 vertices");
+        }
+        // The contract says CCW; accept CW too (reverse), as a scene built in code may slip.
+        double area2 = 0.0;
+        for (int k = 0; k < count; ++k) {
+          const Eigen::Vector2d& a = v[k];
+          const Eigen::Vector2d& c = v[(k + 1) % count];
+          area2 += a.x() * c.y() - a.y() * c.x();
+        }
+        std::vector<Eigen::Vector2d> ccw(v.begin(), v.end());
+        if (area2 < 0.0) std::reverse(ccw.begin(), ccw.end());
+        b.edge_begin = static_cast<int>(m.edges.size());
+        b.edge_count = count;
+        for (int k = 0; k < count; ++k) {
+          detail::PolygonEdge edge;
+          edge.a = ccw[k];
+          b.bound = std::max(b.bound, ccw[k].norm());
+          edge.e = ccw[(k + 1) % count] - ccw[k];
+          const double len = edge.e.norm();
+          if (!(len > 0.0)) {
+            throw std::invalid_argument("SceneDistance: polygon '" + o.name +
+                                        "' has a zero-length edge");
+          }
+          edge.n = Eigen::Vector2d(edge.e.y(), -edge.e.x()) / len;
+          edge.inv_len2 = 1.0 / (len * len);
+          m.edges.push_back(edge);
+        }
+        // FCL prism: bottom ring 0..n-1 at -H, top ring n..2n-1 at +H; faces outward.
+        auto verts = std::make_shared<std::vector<Eigen::Vector3d>>();
+        for (int k = 0; k < count; ++k)
+          verts->emplace_back(ccw[k].x(), ccw[k].y(), -kExtrusionHalfHeight);
+        for (int k = 0; k < count; ++k)
+          verts->emplace_back(ccw[k].x(), ccw[k].y(), kExtrusionHalfHeight);
+        auto faces = std::make_shared<std::vector<int>>();
+        faces->push_back(count);
+        for (int k = count - 1; k >= 0; --k) faces->push_back(k);
+        faces->push_back(count);
+        for (int k = 0; k < count; ++k) faces->push_back(count + k);
+        for (int k = 0; k < count; ++k) {
+          const int k1 = (k + 1) % count;
+          faces->insert(faces->end(), {4, k, k1, count + k1, count + k});
+        }
+        b.geometry = std::make_shared<fcl::Convexd>(verts, count + 2, faces);
+        break;
+      }
+      case ShapeKind::Sphere:
+        b.radius = shape.radius;
+        b.bound = shape.radius;
+        b.geometry = std::make_shared<fcl::Sphered>(shape.radius);
+        b.fcl_closed_form = true;
+        break;
+      case ShapeKind::Box3D:
+        b.half = 0.5 * shape.size;
+        b.bound = b.half.norm();
+        b.geometry = std::make_shared<fcl::Boxd>(shape.size.x(), shape.size.y(), shape.size.z());
+        b.fcl_closed_form = true;
+        break;
+      case ShapeKind::Cylinder:
+      case ShapeKind::Capsule:
+        b.radius = shape.radius;
+        b.half_length = 0.5 * shape.length;
+        b.bound = shape.kind == ShapeKind::Cylinder ? std::hypot(b.radius, b.half_length)
+                                                    : b.radius + b.half_length;
+        if (shape.kind == ShapeKind::Cylinder) {
+          b.geometry = std::make_shared<fcl::Cylinderd>(shape.radius, shape.length);
+        } else {
+          b.geometry = std::make_shared<fcl::Capsuled>(shape.radius, shape.length);
+        }
+        b.fcl_closed_form = true;
+        break;
+    }
+    // Inflate the bounding radius a little so that rounding can never make beyond() reject an
+    // obstacle whose exact distance is just under the cut-off.
+    b.bound = b.bound * (1.0 + 1e-9) + 1e-9;
+    b.object = std::make_unique<BroadphaseObject>(b.geometry);
+    b.object->setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(i)));
+    // Static obstacles are placed once; moving ones at every new query time.
+    m.place(b, scene.pose(i, 0.0));
+    all_objects.push_back(b.object.get());
+    if (b.moving) m.moving_objects.push_back(b.object.get());
+  }
+  m.candidates.reserve(n);
+  m.query = std::make_unique<BroadphaseObject>(std::make_shared<fcl::Sphered>(1.0));
+  m.probe = std::make_shared<fcl::Sphered>(kProbeRadius);
+  if (m.options.use_broadphase) {
+    m.manager = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+    m.manager->registerObjects(all_objects);
+    m.manager->setup();
+  }
+  // Everything was placed at its true t = 0 pose above; predicted poses wait for the first query.
+  m.cached_t = m.options.poses == SceneDistanceOptions::Poses::Predicted
+                   ? std::numeric_limits<double>::quiet_NaN()
+                   : 0.0;
+  m.cached_scene_time = 0.0;
+}
+
+SceneDistance::~SceneDistance() = default;
+
+int SceneDistance::dimension() const {
+  return impl_->dim;
+}
+
+void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
+                              std::vector<ObstacleDistance>& out) const {
+  out.clear();
+  Impl& m = *impl_;
+  if (m.bodies.empty()) return;
+  m.ensurePoses(scene_, t);
+  const Eigen::Vector3d q(p.x(), p.y(), m.dim == 2 ? 0.0 : p.z());
+  ObstacleDistance od;
+  if (m.useTree()) {
+    m.gather(q, std::max(cutoff, 0.0));
+    for (const std::size_t i : m.candidates) {
+      if (m.beyond(i, q, cutoff)) continue;
+      m.evaluate(i, q, od);
+      if (od.distance < cutoff) out.push_back(od);
+    }
+  } else {
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+      if (m.beyond(i, q, cutoff)) continue;
+      m.evaluate(i, q, od);
+      if (od.distance < cutoff) out.push_back(od);
+    }
+  }
+}
+
+double SceneDistance::minDistance(const Eigen::Vector3d& p, double t,
+                                  ObstacleDistance* nearest) const {
+  Impl& m = *impl_;
+  if (m.bodies.empty()) return std::numeric_limits<double>::infinity();
+  m.ensurePoses(scene_, t);
+  const Eigen::Vector3d q(p.x(), p.y(), m.dim == 2 ? 0.0 : p.z());
+  ObstacleDistance best, od;
+  best.distance = std::numeric_limits<double>::infinity();
+  // Strict < and ascending index order: ties go to the lowest index in both modes.
+  auto consider = [&](std::size_t i) {
+    if (m.beyond(i, q, best.distance)) return;  // cannot be strictly below the best so far
+    m.evaluate(i, q, od);
+    if (od.distance < best.distance) best = od;
+  };
+  if (m.bodies.size() > kMinDistanceTreeAbove && m.useTree()) {
+    // Growing radius: every obstacle outside the gathered set is farther than `radius`, so once
+    // the best candidate is within it, it is the global minimum.
+    for (double radius = kMinDistanceInitialRadius;; radius *= 4.0) {
+      m.gather(q, radius);
+      best.distance = std::numeric_limits<double>::infinity();
+      for (const std::size_t i : m.candidates) consider(i);
+      if (best.distance <= radius || m.candidates.size() == m.bodies.size()) break;
+    }
+  } else {
+    for (std::size_t i = 0; i < m.bodies.size(); ++i) consider(i);
+  }
+  if (nearest) *nearest = best;
+  return best.distance;
+}
+
+}  // namespace posh::scene
