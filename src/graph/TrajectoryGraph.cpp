@@ -107,11 +107,15 @@ void TrajectoryGraph::initialValues(const VectorXd& start_state, const VectorXd&
         p = p0 + axis * (static_cast<double>(j) / n);
         v = axis / total;
       } else {
-        // Half-ellipse from start to goal with minor radius b (b = 0: the straight line).
-        const double theta = M_PI * j / n;
+        // Half-ellipse from start to goal with minor radius b (b = 0: the straight line),
+        // traversed with a smoothstep time profile so the robot leaves the start and reaches
+        // the goal at rest, as the start (v = 0 at t = 0) and goal priors ask.
+        const double s = static_cast<double>(j) / n;
+        const double theta = M_PI * s * s * (3.0 - 2.0 * s);
+        const double theta_rate = M_PI * 6.0 * s * (1.0 - s) / total;  // d theta / dt [1/s]
         const VectorXd mid = p0 + 0.5 * axis;
         p = mid - half * std::cos(theta) * u + b * std::sin(theta) * normal;
-        v = (M_PI / total) * (half * std::sin(theta) * u + b * std::cos(theta) * normal);
+        v = theta_rate * (half * std::sin(theta) * u + b * std::cos(theta) * normal);
       }
       values[node] << p, v;
     }

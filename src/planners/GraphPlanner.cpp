@@ -10,6 +10,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Exception.h>
 
+#include "posh/scene/CheckerDistance.h"
 #include "posh/scene/OmplScene.h"
 #include "posh/scene/SceneDistance.h"
 
@@ -38,8 +39,9 @@ void check(bool ok, const std::string& message) {
 
 struct GraphPlanner::Context {
   int dimension = 2;
-  const scene::SceneValidityChecker* checker = nullptr;
-  std::unique_ptr<scene::SceneDistance> distance;
+  const scene::DynamicScene* scene = nullptr;  // null for checkers that are not ours
+  std::unique_ptr<scene::DistanceSource> distance;
+  const char* source_kind = "scene";
   int obstacles = 1;
   double horizon_duration = 0.0;
   int horizon_layers = 0;
@@ -95,6 +97,8 @@ void GraphPlanner::declareParameters() {
                             &GraphPlanner::getLinearSolver);
   declareParam<bool>("time_aware", this, &GraphPlanner::setTimeAware, &GraphPlanner::getTimeAware,
                      "0,1");
+  declareParam<double>("sdf_resolution", this, &GraphPlanner::setSdfResolution,
+                       &GraphPlanner::getSdfResolution, "0.:0.05:1.");
   declareParam<int>("path_density", this, &GraphPlanner::setPathDensity,
                     &GraphPlanner::getPathDensity, "0:50");
 }
@@ -166,6 +170,10 @@ void GraphPlanner::setLinearSolver(const std::string& name) {
   throw std::invalid_argument("unknown linear_solver '" + name + "'; valid: " + valid);
 }
 void GraphPlanner::setTimeAware(bool on) { settings_.time_aware = on; }
+void GraphPlanner::setSdfResolution(double cell) {
+  check(cell >= 0 && std::isfinite(cell), "sdf_resolution must be >= 0 (0 = auto)");
+  sdf_resolution_ = cell;
+}
 void GraphPlanner::setPathDensity(int k) {
   check(k >= 0 && k <= 1000, "path_density must be in [0, 1000]");
   path_density_ = k;
@@ -183,25 +191,49 @@ void GraphPlanner::setup() {
     setup_ = false;
     return;
   }
-  const auto* checker =
-      dynamic_cast<const scene::SceneValidityChecker*>(si_->getStateValidityChecker().get());
-  if (checker == nullptr) {
-    OMPL_ERROR("%s: the state validity checker must be a posh::scene::SceneValidityChecker",
-               getName().c_str());
+  const auto& base_checker = si_->getStateValidityChecker();
+  if (!base_checker) {
+    OMPL_ERROR("%s: the space information has no state validity checker", getName().c_str());
     setup_ = false;
     return;
   }
   auto ctx = std::make_unique<Context>();
   ctx->dimension = static_cast<int>(rv->getDimension());
-  ctx->checker = checker;
-  scene::SceneDistanceOptions options;
-  if (settings_.time_aware) options.poses = scene::SceneDistanceOptions::Poses::Predicted;
-  ctx->distance = std::make_unique<scene::SceneDistance>(checker->dynamicScene(), options);
-  const scene::Scene& sc = checker->dynamicScene().scene();
-  ctx->obstacles = std::max<int>(1, static_cast<int>(sc.obstacles.size()));
-  ctx->horizon_duration = sc.horizon.duration;
-  ctx->horizon_layers = sc.horizon.layers();
-  ctx->robot_radius = sc.robot.radius;
+  if (const auto* checker = dynamic_cast<const scene::SceneValidityChecker*>(base_checker.get())) {
+    // Our scene: exact FCL distances and gradients, obstacles at the scene's time.
+    scene::SceneDistanceOptions options;
+    if (settings_.time_aware) options.poses = scene::SceneDistanceOptions::Poses::Predicted;
+    ctx->scene = &checker->dynamicScene();
+    ctx->distance = std::make_unique<scene::SceneDistance>(checker->dynamicScene(), options);
+    const scene::Scene& sc = checker->dynamicScene().scene();
+    ctx->obstacles = std::max<int>(1, static_cast<int>(sc.obstacles.size()));
+    ctx->horizon_duration = sc.horizon.duration;
+    ctx->horizon_layers = sc.horizon.layers();
+    ctx->robot_radius = sc.robot.radius;
+  } else {
+    // Someone else's checker: its clearance or validity already includes the robot's extent.
+    ctx->robot_radius = 0.0;
+    ctx->obstacles = 1;
+    if (base_checker->getSpecs().clearanceComputationType !=
+        ob::StateValidityCheckerSpecs::NONE) {
+      ctx->distance = std::make_unique<scene::ClearanceDistance>(si_);
+      ctx->source_kind = "clearance";
+    } else {
+      double cell = sdf_resolution_;
+      if (cell <= 0) {
+        const auto& b = rv->getBounds();
+        double extent = 0;
+        for (unsigned k = 0; k < rv->getDimension(); ++k) {
+          extent = std::max(extent, b.high[k] - b.low[k]);
+        }
+        cell = extent / (rv->getDimension() == 2 ? 256.0 : 64.0);
+      }
+      ctx->distance = std::make_unique<scene::GridDistanceField>(si_, cell);
+      ctx->source_kind = "grid";
+    }
+    OMPL_INFORM("%s: planning on %s distances from the app's validity checker", getName().c_str(),
+                ctx->source_kind);
+  }
   context_ = std::move(ctx);
 }
 
@@ -216,7 +248,7 @@ void GraphPlanner::clear() {
   last_summary_ = {};
 }
 
-double GraphPlanner::sceneTime() const { return context_->checker->dynamicScene().time(); }
+double GraphPlanner::sceneTime() const { return context_->scene ? context_->scene->time() : 0.0; }
 
 bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::PlannerStatus& status) {
   const int d = context_->dimension;

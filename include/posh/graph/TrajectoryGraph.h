@@ -26,7 +26,9 @@ namespace posh::graph {
 struct TrajectoryGraphSettings {
   int chains = 4;  ///< N_I; 1 gives GPMP2
   double interconnect_ratio = 0.5;  ///< R_I in [0, 1]
-  double interconnect_noise = 1.0;  ///< Q_I: Qc scale of cross-edge GP priors (> 0)
+  /// Q_I: Qc scale of cross-edge GP priors (> 0). Large values keep chains that went around an
+  /// obstacle on different sides from being pulled together by the cross edges.
+  double interconnect_noise = 100.0;
   int support_states = 20;  ///< N: time steps from start to goal (N + 1 states per chain)
   double dt = 0.5;  ///< time between support states [s]
   int check_inter = 5;  ///< interpolated obstacle points per edge

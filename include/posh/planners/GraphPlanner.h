@@ -12,8 +12,10 @@
 /// start) instead of rebuilding. commitStep() does the same explicitly with a full [p; v] state.
 /// clear() forgets the graph, so the next solve() builds afresh.
 ///
-/// The validity checker must be a posh::scene::SceneValidityChecker (exact FCL distances and
-/// gradients, time-aware). Other checkers are handled by DistanceSources built in setup().
+/// Distances: with a posh::scene::SceneValidityChecker, exact FCL distances and gradients at
+/// the scene's time; with another checker that provides clearance(), that clearance with
+/// finite-difference gradients; with an isValid-only checker, a signed distance field sampled
+/// from isValid on a grid over the bounds (built in setup()).
 
 #include <Eigen/Core>
 #include <memory>
@@ -33,6 +35,7 @@ class GraphPlanner : public ompl::base::Planner {
   GraphPlanner(const ompl::base::SpaceInformationPtr& si, GraphPlannerMode mode);
   ~GraphPlanner() override;
 
+  using ompl::base::Planner::solve;  // keep solve(seconds) visible
   ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
   void clear() override;
   void setup() override;
@@ -88,6 +91,10 @@ class GraphPlanner : public ompl::base::Planner {
   std::string getLinearSolver() const { return settings_.lm.linear_solver; }
   void setTimeAware(bool on);
   bool getTimeAware() const { return settings_.time_aware; }
+  /// Grid cell [m] of the distance field built from an isValid-only checker; 0 = auto
+  /// (1/256 of the largest bound extent in 2D, 1/64 in 3D).
+  void setSdfResolution(double cell);
+  double getSdfResolution() const { return sdf_resolution_; }
   /// Interpolated states per edge in the returned path.
   void setPathDensity(int k);
   int getPathDensity() const { return path_density_; }
@@ -106,6 +113,7 @@ class GraphPlanner : public ompl::base::Planner {
   int support_states_ = 0;
   double total_time_ = 0.0;
   int path_density_ = 5;
+  double sdf_resolution_ = 0.0;
   std::unique_ptr<Context> context_;
   std::unique_ptr<graph::TrajectoryGraph> graph_;
   Eigen::VectorXd last_start_;  // start position the graph's root was given

@@ -1,0 +1,70 @@
+#pragma once
+/// @file
+/// Distance sources over plain OMPL validity checkers, so the graph planners work with any app's
+/// checker (DESIGN.md §4 via issue "any OMPL validity checker"):
+///  - ClearanceDistance: the checker's clearance() as the signed distance, gradient by central
+///    finite differences. For checkers that provide clearance (specs != NONE).
+///  - GridDistanceField: isValid() sampled on a grid over the state-space bounds, turned into a
+///    signed Euclidean distance field (exact distance transform), bilinear / trilinear
+///    interpolation with its analytic gradient. For isValid-only checkers.
+/// Both report one pseudo-obstacle (index 0) and ignore time: an OMPL checker has no clock. The
+/// checker's own notion of the robot's extent is inside its clearance / validity, so planners use
+/// robot radius 0 with these sources.
+
+#include <memory>
+#include <vector>
+
+#include <ompl/base/SpaceInformation.h>
+
+#include "posh/scene/DistanceSource.h"
+
+namespace posh::scene {
+
+class ClearanceDistance final : public DistanceSource {
+ public:
+  /// @param step finite-difference step [m].
+  explicit ClearanceDistance(ompl::base::SpaceInformationPtr si, double step = 1e-4);
+  ~ClearanceDistance() override;
+
+  void distances(const Eigen::Vector3d& p, double cutoff, double t,
+                 std::vector<ObstacleDistance>& out) const override;
+  double minDistance(const Eigen::Vector3d& p, double t,
+                     ObstacleDistance* nearest = nullptr) const override;
+  int dimension() const override { return dim_; }
+
+ private:
+  double clearance(const Eigen::Vector3d& p) const;
+  ompl::base::SpaceInformationPtr si_;
+  int dim_;
+  double step_;
+  ompl::base::State* scratch_;
+};
+
+class GridDistanceField final : public DistanceSource {
+ public:
+  /// Samples si's validity checker at the centres of a grid with cells of `cell` metres over the
+  /// state-space bounds (at most `max_cells` cells in all; the cell grows to fit).
+  /// @throws std::invalid_argument if the space is not a 2D/3D RealVectorStateSpace.
+  GridDistanceField(const ompl::base::SpaceInformationPtr& si, double cell,
+                    std::size_t max_cells = 1u << 20);
+
+  void distances(const Eigen::Vector3d& p, double cutoff, double t,
+                 std::vector<ObstacleDistance>& out) const override;
+  double minDistance(const Eigen::Vector3d& p, double t,
+                     ObstacleDistance* nearest = nullptr) const override;
+  int dimension() const override { return dim_; }
+
+  double cellSize() const { return cell_; }
+  /// Signed distance [m] and gradient at p by interpolation.
+  double evaluate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const;
+
+ private:
+  double at(int i, int j, int k) const;
+  int dim_;
+  double cell_ = 0.1;
+  Eigen::Vector3d lower_ = Eigen::Vector3d::Zero();
+  int n_[3] = {1, 1, 1};
+  std::vector<double> sdf_;  // signed distance at cell centres [m], x fastest
+};
+
+}  // namespace posh::scene

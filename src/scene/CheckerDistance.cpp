@@ -1,0 +1,253 @@
+#include "posh/scene/CheckerDistance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+
+#include "posh/scene/OmplScene.h"
+
+namespace posh::scene {
+
+namespace ob = ompl::base;
+
+namespace {
+
+int realVectorDimension(const ob::SpaceInformationPtr& si) {
+  const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(si->getStateSpace().get());
+  if (rv == nullptr || (rv->getDimension() != 2 && rv->getDimension() != 3)) {
+    throw std::invalid_argument("distance from a validity checker needs a 2D/3D "
+                                "RealVectorStateSpace");
+  }
+  return static_cast<int>(rv->getDimension());
+}
+
+// Exact 1D squared Euclidean distance transform (lower envelope of parabolas, Felzenszwalb and
+// Huttenlocher 2012): d[q] = min_p (q - p)^2 + f[p], in cell units. v, z are scratch.
+void distanceTransform1D(const double* f, double* d, int n, std::vector<int>& v,
+                         std::vector<double>& z) {
+  const double inf = std::numeric_limits<double>::infinity();
+  v.assign(n, 0);
+  z.assign(n + 1, 0.0);
+  int k = -1;
+  for (int q = 0; q < n; ++q) {
+    if (f[q] == inf) continue;
+    if (k < 0) {
+      k = 0;
+      v[0] = q;
+      z[0] = -inf;
+      z[1] = inf;
+      continue;
+    }
+    double s;
+    for (;;) {
+      const int p = v[k];
+      s = ((f[q] + q * q) - (f[p] + p * p)) / (2.0 * (q - p));
+      if (s <= z[k] && k > 0) {
+        --k;
+      } else {
+        break;
+      }
+    }
+    if (s <= z[k]) {  // k == 0 and the new parabola dominates everywhere
+      v[0] = q;
+      z[0] = -inf;
+      z[1] = inf;
+      continue;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = inf;
+  }
+  if (k < 0) {
+    std::fill(d, d + n, inf);
+    return;
+  }
+  int j = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[j + 1] < q) ++j;
+    const double dq = q - v[j];
+    d[q] = dq * dq + f[v[j]];
+  }
+}
+
+// Squared distance (cells^2) from each cell to the nearest cell with mask == target.
+std::vector<double> squaredDistanceTo(const std::vector<char>& mask, char target, const int n[3]) {
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> g(mask.size());
+  for (std::size_t i = 0; i < mask.size(); ++i) g[i] = mask[i] == target ? 0.0 : inf;
+  std::vector<double> line_in, line_out;
+  std::vector<int> v;
+  std::vector<double> z;
+  const int stride[3] = {1, n[0], n[0] * n[1]};
+  for (int axis = 0; axis < 3; ++axis) {
+    const int len = n[axis];
+    if (len == 1) continue;
+    line_in.resize(len);
+    line_out.resize(len);
+    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+    for (int i2 = 0; i2 < n[a2]; ++i2) {
+      for (int i1 = 0; i1 < n[a1]; ++i1) {
+        const std::size_t base = static_cast<std::size_t>(i1) * stride[a1] +
+                                 static_cast<std::size_t>(i2) * stride[a2];
+        for (int q = 0; q < len; ++q) line_in[q] = g[base + static_cast<std::size_t>(q) * stride[axis]];
+        distanceTransform1D(line_in.data(), line_out.data(), len, v, z);
+        for (int q = 0; q < len; ++q) g[base + static_cast<std::size_t>(q) * stride[axis]] = line_out[q];
+      }
+    }
+  }
+  return g;
+}
+
+}  // namespace
+
+// ---- ClearanceDistance ----------------------------------------------------------------------
+
+ClearanceDistance::ClearanceDistance(ob::SpaceInformationPtr si, double step)
+    : si_(std::move(si)), dim_(realVectorDimension(si_)), step_(step), scratch_(si_->allocState()) {}
+
+ClearanceDistance::~ClearanceDistance() { si_->freeState(scratch_); }
+
+double ClearanceDistance::clearance(const Eigen::Vector3d& p) const {
+  fromPosition(p, dim_, scratch_);
+  return si_->getStateValidityChecker()->clearance(scratch_);
+}
+
+void ClearanceDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
+                                  std::vector<ObstacleDistance>& out) const {
+  out.clear();
+  ObstacleDistance d;
+  if (minDistance(p, t, &d) < cutoff) out.push_back(d);
+}
+
+double ClearanceDistance::minDistance(const Eigen::Vector3d& p, double, ObstacleDistance* nearest) const {
+  const double c = clearance(p);
+  if (nearest) {
+    nearest->obstacle = 0;
+    nearest->distance = c;
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    for (int k = 0; k < dim_; ++k) {
+      Eigen::Vector3d a = p, b = p;
+      a[k] += step_;
+      b[k] -= step_;
+      g[k] = (clearance(a) - clearance(b)) / (2.0 * step_);
+    }
+    nearest->gradient = g;  // derivative of the clearance, as the hinge's Jacobian needs
+  }
+  return c;
+}
+
+// ---- GridDistanceField ----------------------------------------------------------------------
+
+GridDistanceField::GridDistanceField(const ob::SpaceInformationPtr& si, double cell,
+                                     std::size_t max_cells)
+    : dim_(realVectorDimension(si)) {
+  if (!(cell > 0) || !std::isfinite(cell)) {
+    throw std::invalid_argument("GridDistanceField: cell size must be > 0");
+  }
+  const auto& bounds = si->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
+  Eigen::Vector3d extent = Eigen::Vector3d::Zero();
+  for (int k = 0; k < dim_; ++k) {
+    lower_[k] = bounds.low[k];
+    extent[k] = bounds.high[k] - bounds.low[k];
+  }
+  for (;;) {
+    std::size_t total = 1;
+    for (int k = 0; k < dim_; ++k) {
+      n_[k] = std::max(2, static_cast<int>(std::ceil(extent[k] / cell)));
+      total *= static_cast<std::size_t>(n_[k]);
+    }
+    if (total <= max_cells) break;
+    cell *= 1.25;
+  }
+  cell_ = cell;
+  const std::size_t total = static_cast<std::size_t>(n_[0]) * n_[1] * n_[2];
+  std::vector<char> valid(total);
+  ob::State* s = si->allocState();
+  for (int k = 0; k < n_[2]; ++k) {
+    for (int j = 0; j < n_[1]; ++j) {
+      for (int i = 0; i < n_[0]; ++i) {
+        Eigen::Vector3d p = lower_ + cell_ * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+        if (dim_ == 2) p.z() = 0;
+        fromPosition(p, dim_, s);
+        valid[(static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i] =
+            si->getStateValidityChecker()->isValid(s) ? 1 : 0;
+      }
+    }
+  }
+  si->freeState(s);
+  // Outside: distance to the nearest invalid cell; inside: minus the distance to the nearest
+  // valid one. Half a cell puts the zero level between the two cell centres.
+  const std::vector<double> to_invalid = squaredDistanceTo(valid, 0, n_);
+  const std::vector<double> to_valid = squaredDistanceTo(valid, 1, n_);
+  const double far = extent.norm() + cell_;
+  sdf_.resize(total);
+  for (std::size_t c = 0; c < total; ++c) {
+    if (valid[c]) {
+      sdf_[c] = std::isfinite(to_invalid[c]) ? cell_ * (std::sqrt(to_invalid[c]) - 0.5) : far;
+    } else {
+      sdf_[c] = std::isfinite(to_valid[c]) ? -cell_ * (std::sqrt(to_valid[c]) - 0.5) : -far;
+    }
+  }
+}
+
+double GridDistanceField::at(int i, int j, int k) const {
+  i = std::clamp(i, 0, n_[0] - 1);
+  j = std::clamp(j, 0, n_[1] - 1);
+  k = std::clamp(k, 0, n_[2] - 1);
+  return sdf_[(static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i];
+}
+
+double GridDistanceField::evaluate(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  // Continuous cell coordinates of p relative to the cell centres.
+  double u[3] = {0, 0, 0};
+  int i0[3] = {0, 0, 0};
+  double f[3] = {0, 0, 0};
+  for (int a = 0; a < dim_; ++a) {
+    u[a] = std::clamp((p[a] - lower_[a]) / cell_ - 0.5, 0.0, n_[a] - 1.0);
+    i0[a] = std::min(static_cast<int>(std::floor(u[a])), std::max(0, n_[a] - 2));
+    f[a] = u[a] - i0[a];
+  }
+  double value = 0.0;
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  const int corners = dim_ == 2 ? 4 : 8;
+  for (int c = 0; c < corners; ++c) {
+    const int di = c & 1, dj = (c >> 1) & 1, dk = (c >> 2) & 1;
+    const double v = at(i0[0] + di, i0[1] + dj, i0[2] + dk);
+    const double wx = di ? f[0] : 1 - f[0];
+    const double wy = dj ? f[1] : 1 - f[1];
+    const double wz = dim_ == 3 ? (dk ? f[2] : 1 - f[2]) : 1.0;
+    value += wx * wy * wz * v;
+    g.x() += (di ? 1.0 : -1.0) * wy * wz * v;
+    g.y() += (dj ? 1.0 : -1.0) * wx * wz * v;
+    if (dim_ == 3) g.z() += (dk ? 1.0 : -1.0) * wx * wy * v;
+  }
+  if (gradient) *gradient = g / cell_;
+  return value;
+}
+
+void GridDistanceField::distances(const Eigen::Vector3d& p, double cutoff, double t,
+                                  std::vector<ObstacleDistance>& out) const {
+  out.clear();
+  ObstacleDistance d;
+  if (minDistance(p, t, &d) < cutoff) out.push_back(d);
+}
+
+double GridDistanceField::minDistance(const Eigen::Vector3d& p, double,
+                                      ObstacleDistance* nearest) const {
+  Eigen::Vector3d g;
+  const double v = evaluate(p, &g);
+  if (nearest) {
+    nearest->obstacle = 0;
+    nearest->distance = v;
+    // The interpolant's own gradient (about unit length away from the medial axis), so the
+    // planner's Jacobians match its values exactly.
+    nearest->gradient = g;
+  }
+  return v;
+}
+
+}  // namespace posh::scene

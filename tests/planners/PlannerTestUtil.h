@@ -1,0 +1,54 @@
+#pragma once
+// Shared set-up for planner tests: scenes, problem definitions and independent path checks.
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include "posh/scene/OmplScene.h"
+#include "posh/scene/SceneLoader.h"
+
+namespace posh::testing {
+
+inline std::shared_ptr<const scene::Scene> loadCommittedScene(const std::string& name) {
+  return std::make_shared<const scene::Scene>(
+      scene::loadScene(std::string(POSH_SOURCE_DIR) + "/scenes/" + name + ".yaml"));
+}
+
+/// A problem definition with the scene's start and goal.
+inline ompl::base::ProblemDefinitionPtr makeProblem(const ompl::base::SpaceInformationPtr& si,
+                                                    const scene::Scene& s) {
+  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+  ompl::base::ScopedState<> start(si), goal(si);
+  scene::fromPosition(s.start, s.dimension(), start.get());
+  scene::fromPosition(s.goal, s.dimension(), goal.get());
+  pdef->setStartAndGoalStates(start, goal, 0.05);
+  return pdef;
+}
+
+/// Smallest clearance [m] (signed distance minus robot radius) along a path, every segment
+/// sampled each centimetre, at the scene's current time. Independent of the planner's checks.
+inline double minClearance(const ompl::geometric::PathGeometric& path,
+                           const scene::DynamicScene& dyn) {
+  scene::SceneDistance distance(dyn);
+  const int d = dyn.scene().dimension();
+  double worst = 1e300;
+  for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
+    const scene::Vec3 a = scene::toPosition(path.getState(i), d);
+    const scene::Vec3 b = scene::toPosition(path.getState(i + 1), d);
+    const int samples = std::max(1, static_cast<int>((b - a).norm() / 0.01));
+    for (int k = 0; k <= samples; ++k) {
+      const scene::Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
+      worst = std::min(worst, distance.minDistance(p, dyn.time()) - dyn.scene().robot.radius);
+      if (!dyn.scene().workspace.contains(p)) worst = std::min(worst, -1.0);
+    }
+  }
+  return worst;
+}
+
+}  // namespace posh::testing

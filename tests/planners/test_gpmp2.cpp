@@ -1,0 +1,145 @@
+// GPMP2 through the OMPL interface on real scenes: collision-free paths, statuses for bad
+// input, and agreement of the linear back-ends.
+#include <gtest/gtest.h>
+
+#include <ompl/util/Console.h>
+
+#include "PlannerTestUtil.h"
+#include "posh/planners/GraphPlanner.h"
+#include "posh/planners/PlannerRegistry.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using posh::planners::GPMP2;
+using posh::scene::DynamicScene;
+using posh::scene::Scene;
+using posh::scene::Vec3;
+using posh::testing::loadCommittedScene;
+using posh::testing::makeProblem;
+using posh::testing::minClearance;
+
+namespace {
+
+struct PlanRun {
+  ob::PlannerStatus status;
+  std::shared_ptr<og::PathGeometric> path;
+  std::shared_ptr<GPMP2> planner;
+};
+
+PlanRun runGpmp2(const std::shared_ptr<const Scene>& s, const std::map<std::string, std::string>& params = {}) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  auto dyn = std::make_shared<DynamicScene>(s);
+  auto si = posh::scene::makeSpaceInformation(dyn);
+  auto planner = std::make_shared<GPMP2>(si);
+  posh::planners::applyParameters(*planner, params);
+  auto pdef = makeProblem(si, *s);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  PlanRun r{planner->solve(5.0), nullptr, planner};
+  if (pdef->hasSolution()) {
+    r.path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+  }
+  return r;
+}
+
+// A disc blocking the straight line from start to goal (slightly off-axis so the side is clear).
+std::shared_ptr<const Scene> blockedLineScene() {
+  Scene s;
+  s.name = "blocked_line";
+  s.workspace.dimension = 2;
+  s.workspace.upper = Vec3(20, 20, 0);
+  s.robot.radius = 0.5;
+  s.start = Vec3(2, 10, 0);
+  s.goal = Vec3(18, 10, 0);
+  s.horizon.duration = 10;
+  s.horizon.dt = 0.5;
+  posh::scene::Obstacle o;
+  o.name = "blocker";
+  o.shape.kind = posh::scene::ShapeKind::Circle;
+  o.shape.radius = 2.0;
+  o.center = Vec3(10, 9.8, 0);
+  s.obstacles.push_back(o);
+  posh::scene::validateScene(s);
+  return std::make_shared<const Scene>(s);
+}
+
+}  // namespace
+
+TEST(GPMP2, FindsACollisionFreePathOnMultiObstacle) {
+  const auto s = loadCommittedScene("multi_obstacle");
+  const PlanRun r = runGpmp2(s);
+  ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION);
+  ASSERT_TRUE(r.path);
+  DynamicScene dyn(s);
+  EXPECT_GE(minClearance(*r.path, dyn), 0.0);
+  EXPECT_NEAR(r.path->getState(0)->as<ob::RealVectorStateSpace::StateType>()->values[0], 0.0,
+              1e-3);
+  EXPECT_TRUE(r.planner->lastSummary().converged());
+}
+
+TEST(GPMP2, GoesAroundAnObstacleOnTheStraightLine) {
+  const auto s = blockedLineScene();
+  const PlanRun r = runGpmp2(s);
+  ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION);
+  DynamicScene dyn(s);
+  EXPECT_GE(minClearance(*r.path, dyn), 0.0);
+  // It went around: the path leaves the start-goal line by more than the disc's radius.
+  double max_offset = 0;
+  for (std::size_t i = 0; i < r.path->getStateCount(); ++i) {
+    const double y = r.path->getState(i)->as<ob::RealVectorStateSpace::StateType>()->values[1];
+    max_offset = std::max(max_offset, std::abs(y - 10.0));
+  }
+  EXPECT_GT(max_offset, 2.0);
+}
+
+TEST(GPMP2, LinearBackEndsAgree) {
+  const auto s = loadCommittedScene("multi_obstacle");
+  std::vector<std::shared_ptr<og::PathGeometric>> paths;
+  for (const std::string solver : {"cholmod", "eigen_ldlt", "cholmod_supernodal"}) {
+    const PlanRun r = runGpmp2(s, {{"linear_solver", solver}});
+    ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION) << solver;
+    paths.push_back(r.path);
+  }
+  for (std::size_t k = 1; k < paths.size(); ++k) {
+    ASSERT_EQ(paths[k]->getStateCount(), paths[0]->getStateCount());
+    for (std::size_t i = 0; i < paths[0]->getStateCount(); ++i) {
+      const auto* a = paths[0]->getState(i)->as<ob::RealVectorStateSpace::StateType>();
+      const auto* b = paths[k]->getState(i)->as<ob::RealVectorStateSpace::StateType>();
+      EXPECT_NEAR(a->values[0], b->values[0], 1e-5);
+      EXPECT_NEAR(a->values[1], b->values[1], 1e-5);
+    }
+  }
+}
+
+TEST(GPMP2, AcceptedStepsNeverRaiseTheCost) {
+  const PlanRun r = runGpmp2(loadCommittedScene("multi_obstacle"));
+  const auto& history = r.planner->lastSummary().cost_history;
+  ASSERT_GE(history.size(), 2u);
+  for (std::size_t i = 1; i < history.size(); ++i) EXPECT_LE(history[i], history[i - 1]);
+}
+
+TEST(GPMP2, ReportsInvalidStartAndGoal) {
+  Scene s = *blockedLineScene();
+  s.start = Vec3(10, 9.8, 0);  // inside the disc
+  validateScene(s);
+  EXPECT_EQ(runGpmp2(std::make_shared<const Scene>(s)).status, ob::PlannerStatus::INVALID_START);
+  s = *blockedLineScene();
+  s.goal = Vec3(10, 9.8, 0);
+  EXPECT_EQ(runGpmp2(std::make_shared<const Scene>(s)).status, ob::PlannerStatus::INVALID_GOAL);
+}
+
+TEST(GPMP2, RejectsUnknownAndOutOfRangeParameters) {
+  auto dyn = std::make_shared<DynamicScene>(loadCommittedScene("multi_obstacle"));
+  auto si = posh::scene::makeSpaceInformation(dyn);
+  GPMP2 planner(si);
+  EXPECT_THROW(posh::planners::applyParameters(planner, {{"no_such_thing", "1"}}),
+               std::invalid_argument);
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  EXPECT_THROW(posh::planners::applyParameters(planner, {{"check_inter", "-3"}}),
+               std::invalid_argument);
+  EXPECT_THROW(posh::planners::applyParameters(planner, {{"linear_solver", "magic"}}),
+               std::invalid_argument);
+  EXPECT_NO_THROW(posh::planners::applyParameters(planner, {{"check_inter", "3"}}));
+  EXPECT_EQ(planner.getCheckInter(), 3);
+  EXPECT_FALSE(planner.params().hasParam("chains"));  // GPMP2 has exactly one chain
+}

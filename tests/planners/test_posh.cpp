@@ -1,0 +1,273 @@
+// POSH and GPMPGraph through OMPL: the planner protocol of OMPL's own planner tests, online
+// replanning through the ProblemDefinition, any kind of validity checker, selection by name.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/util/Console.h>
+
+#include "PlannerTestUtil.h"
+#include "posh/planners/GraphPlanner.h"
+#include "posh/planners/PlannerRegistry.h"
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using posh::planners::GraphPlanner;
+using posh::scene::DynamicScene;
+using posh::scene::Scene;
+using posh::scene::Vec3;
+using posh::testing::loadCommittedScene;
+using posh::testing::makeProblem;
+using posh::testing::minClearance;
+
+namespace {
+
+struct PlannerFixture {
+  std::shared_ptr<DynamicScene> dyn;
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+  std::shared_ptr<GraphPlanner> planner;
+};
+
+PlannerFixture makeFixture(const std::string& scene, const std::string& planner_name) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  PlannerFixture s;
+  s.dyn = std::make_shared<DynamicScene>(loadCommittedScene(scene));
+  s.si = posh::scene::makeSpaceInformation(s.dyn);
+  s.pdef = makeProblem(s.si, s.dyn->scene());
+  s.planner = std::dynamic_pointer_cast<GraphPlanner>(
+      posh::planners::allocatePlanner(planner_name, s.si));
+  s.planner->setProblemDefinition(s.pdef);
+  s.planner->setup();
+  return s;
+}
+
+std::shared_ptr<og::PathGeometric> solution(const ob::ProblemDefinitionPtr& pdef) {
+  return std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+}
+
+// A 20 x 20 square with a disc of radius 2 at (10, 10): the analytic truth for custom checkers.
+double discClearance(const ob::State* s) {
+  const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+  return std::hypot(v[0] - 10.0, v[1] - 10.0) - 2.0;
+}
+
+class DiscClearanceChecker : public ob::StateValidityChecker {
+ public:
+  explicit DiscClearanceChecker(const ob::SpaceInformationPtr& si) : ob::StateValidityChecker(si) {
+    specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
+  }
+  bool isValid(const ob::State* s) const override { return discClearance(s) >= 0.3; }
+  double clearance(const ob::State* s) const override { return discClearance(s) - 0.3; }
+};
+
+ob::SpaceInformationPtr squareSpace() {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(2);
+  space->setBounds(0.0, 20.0);
+  return std::make_shared<ob::SpaceInformation>(space);
+}
+
+ob::ProblemDefinitionPtr squareProblem(const ob::SpaceInformationPtr& si) {
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(si), goal(si);
+  start[0] = 2.0;
+  start[1] = 9.4;
+  goal[0] = 18.0;
+  goal[1] = 11.2;
+  pdef->setStartAndGoalStates(start, goal);
+  return pdef;
+}
+
+// Every dense point of the path at least `margin` outside the disc.
+void expectClearOfDisc(const og::PathGeometric& path, double margin) {
+  for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
+    for (int k = 0; k <= 20; ++k) {
+      const auto* a = path.getState(i)->as<ob::RealVectorStateSpace::StateType>()->values;
+      const auto* b = path.getState(i + 1)->as<ob::RealVectorStateSpace::StateType>()->values;
+      const double f = k / 20.0;
+      const double x = a[0] + f * (b[0] - a[0]), y = a[1] + f * (b[1] - a[1]);
+      ASSERT_GE(std::hypot(x - 10, y - 10) - 2.0, margin) << "at " << x << ", " << y;
+    }
+  }
+}
+
+}  // namespace
+
+TEST(POSH, SolvesTheNarrowPassageAtTimeZeroWithFourChains) {
+  PlannerFixture s = makeFixture("narrow_passage", "POSH");
+  EXPECT_EQ(s.planner->getName(), "POSH");
+  EXPECT_EQ(s.planner->getChains(), 4);
+  ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_GE(minClearance(*solution(s.pdef), *s.dyn), 0.0);
+  const auto& g = *s.planner->trajectoryGraph();
+  EXPECT_EQ(g.topology().chains(), 4);
+  EXPECT_EQ(g.topology().aliveNodeCount(), 2u + 4u * 29u);
+}
+
+TEST(POSH, PlannerDataExportsTheWholeGraph) {
+  PlannerFixture s = makeFixture("multi_obstacle", "POSH");
+  ASSERT_TRUE(s.planner->solve(5.0));
+  ob::PlannerData data(s.si);
+  s.planner->getPlannerData(data);
+  const auto& g = *s.planner->trajectoryGraph();
+  EXPECT_EQ(data.numVertices(), g.topology().aliveNodeCount());
+  EXPECT_EQ(data.numEdges(), g.topology().aliveEdgeCount());
+  EXPECT_EQ(data.numStartVertices(), 1u);
+  EXPECT_EQ(data.numGoalVertices(), 1u);
+  std::set<int> tags;
+  for (unsigned v = 0; v < data.numVertices(); ++v) tags.insert(data.getVertex(v).getTag());
+  EXPECT_EQ(tags, (std::set<int>{0, 1, 2, 3, 4}));  // shared ends + four chains
+  EXPECT_EQ(data.properties.count("iterations INTEGER"), 1u);
+  EXPECT_EQ(data.properties.count("cost REAL"), 1u);
+  EXPECT_EQ(data.properties["feasible BOOLEAN"], "1");
+  ob::Cost weight;
+  std::vector<unsigned> out;
+  data.getEdges(data.getStartIndex(0), out);
+  ASSERT_FALSE(out.empty());
+  EXPECT_TRUE(data.getEdgeWeight(data.getStartIndex(0), out[0], &weight));
+  EXPECT_TRUE(std::isfinite(weight.value()));
+}
+
+TEST(POSH, SolveClearSolveGivesTheSameAnswer) {
+  PlannerFixture s = makeFixture("multi_obstacle", "POSH");
+  ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  const double first = s.planner->trajectoryGraph()->best().cost;
+  for (int i = 0; i < 3; ++i) {
+    s.planner->clear();
+    s.pdef->clearSolutionPaths();
+    ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+    EXPECT_DOUBLE_EQ(s.planner->trajectoryGraph()->best().cost, first);
+  }
+}
+
+TEST(POSH, AnAlwaysTerminatedConditionStopsBeforeTheFirstIteration) {
+  for (const std::string name : {"POSH", "GPMP2", "GPMPGraph"}) {
+    PlannerFixture s = makeFixture("narrow_passage", name);
+    const ob::PlannerStatus status = s.planner->solve(ob::plannerAlwaysTerminatingCondition());
+    EXPECT_EQ(s.planner->lastSummary().iterations, 0) << name;
+    EXPECT_EQ(s.planner->lastSummary().termination, posh::solver::TerminationReason::terminated);
+    EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
+                status == ob::PlannerStatus::EXACT_SOLUTION)
+        << name << ": " << status.asString();
+    // A tiny budget returns too, with some answer.
+    s.planner->clear();
+    (void)s.planner->solve(0.001);
+  }
+}
+
+TEST(POSH, ReturnsWhenOnlyStartAndGoalAreValid) {
+  // OMPL's planner test: a checker valid only at the start and the goal. No exact solution, and
+  // the call must come back.
+  auto si = squareSpace();
+  si->setStateValidityChecker([](const ob::State* s) {
+    const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+    return (std::hypot(v[0] - 2.0, v[1] - 9.4) < 1e-9) || (std::hypot(v[0] - 18.0, v[1] - 11.2) < 1e-9);
+  });
+  si->setup();
+  auto pdef = squareProblem(si);
+  for (const std::string name : {"POSH", "GPMP2"}) {
+    auto planner = posh::planners::allocatePlanner(name, si);
+    posh::planners::applyParameters(*planner, {{"sdf_resolution", "0.25"}});
+    planner->setProblemDefinition(pdef);
+    const ob::PlannerStatus status = planner->solve(1.0);
+    EXPECT_NE(status, ob::PlannerStatus::EXACT_SOLUTION) << name;
+  }
+}
+
+TEST(POSH, WorksWithAClearanceOnlyChecker) {
+  auto si = squareSpace();
+  si->setStateValidityChecker(std::make_shared<DiscClearanceChecker>(si));
+  si->setup();
+  for (const std::string name : {"POSH", "GPMP2"}) {
+    auto pdef = squareProblem(si);
+    auto planner = posh::planners::allocatePlanner(name, si);
+    planner->setProblemDefinition(pdef);
+    ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << name;
+    expectClearOfDisc(*solution(pdef), 0.3 - 1e-3);
+  }
+}
+
+TEST(POSH, WorksWithAnIsValidOnlyChecker) {
+  auto si = squareSpace();
+  si->setStateValidityChecker([](const ob::State* s) { return discClearance(s) >= 0.3; });
+  si->setup();
+  for (const std::string name : {"POSH", "GPMP2"}) {
+    auto pdef = squareProblem(si);
+    auto planner = posh::planners::allocatePlanner(name, si);
+    planner->setProblemDefinition(pdef);
+    ASSERT_EQ(planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION) << name;
+    // The grid has 20/256 m cells: the field is exact to about a cell.
+    expectClearOfDisc(*solution(pdef), 0.3 - 0.08);
+  }
+}
+
+TEST(POSH, ReplansOnlineThroughTheProblemDefinition) {
+  PlannerFixture s = makeFixture("narrow_passage", "POSH");
+  ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  const double dt = s.dyn->scene().horizon.dt;
+  const auto& graph = *s.planner->trajectoryGraph();
+  std::size_t nodes = graph.topology().aliveNodeCount();
+  const std::size_t builds = graph.problem().patternBuilds();
+  int exact = 0;
+  const int steps = 10;
+  for (int step = 1; step <= steps; ++step) {
+    // Execute one step of the plan: the state at t = dt along the best path.
+    const auto& states = s.planner->lastPathStates();
+    const auto& times = s.planner->lastPathTimes();
+    std::size_t k = 0;
+    while (k + 1 < times.size() && times[k] < dt - 1e-9) ++k;
+    ob::ScopedState<> next(s.si);
+    next[0] = states[k][0];
+    next[1] = states[k][1];
+    s.dyn->advance(dt);
+    s.pdef->clearStartStates();
+    s.pdef->addStartState(next);
+    s.pdef->clearSolutionPaths();
+    const ob::PlannerStatus status = s.planner->solve(5.0);
+    exact += status == ob::PlannerStatus::EXACT_SOLUTION ? 1 : 0;
+    // The graph was pruned and re-rooted, not rebuilt: same object, one layer further.
+    ASSERT_EQ(s.planner->trajectoryGraph(), &graph);
+    EXPECT_EQ(graph.rootLayer(), step);
+    EXPECT_LT(graph.topology().aliveNodeCount(), nodes);
+    nodes = graph.topology().aliveNodeCount();
+    EXPECT_NEAR(graph.state(graph.topology().root())[0], next[0], 1e-3);
+  }
+  EXPECT_EQ(graph.problem().patternBuilds(), builds + steps);  // once per committed step
+  EXPECT_GE(exact, steps - 2);
+}
+
+TEST(GPMPGraph, KeepsOnlyItsBestPathAfterTheFirstSolve) {
+  PlannerFixture s = makeFixture("multi_obstacle", "GPMPGraph");
+  ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  const auto& g = *s.planner->trajectoryGraph();
+  EXPECT_EQ(g.topology().aliveNodeCount(), g.best().nodes.size());
+  EXPECT_EQ(g.topology().aliveEdgeCount(), g.best().edges.size());
+}
+
+TEST(PlannerRegistry, AllocatesEveryPlannerByName) {
+  auto dyn = std::make_shared<DynamicScene>(loadCommittedScene("multi_obstacle"));
+  auto si = posh::scene::makeSpaceInformation(dyn);
+  const auto names = posh::planners::plannerNames();
+  for (const std::string expected : {"POSH", "GPMP2", "GPMPGraph", "RRTXstatic", "RRTstar",
+                                     "RRTConnect", "BITstar", "InformedRRTstar", "PRMstar"}) {
+    EXPECT_NE(std::find(names.begin(), names.end(), expected), names.end()) << expected;
+  }
+  for (const auto& name : names) {
+    auto p = posh::planners::allocatePlanner(name, si);
+    ASSERT_TRUE(p) << name;
+    EXPECT_EQ(p->getName(), name);
+    EXPECT_TRUE(posh::planners::plannerAllocator(name)(si));
+  }
+  try {
+    posh::planners::allocatePlanner("RRTsharp", si);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("POSH"), std::string::npos);  // lists the valid names
+  }
+  auto posh = posh::planners::allocatePlanner("POSH", si);
+  posh::planners::applyParameters(*posh, {{"chains", "6"}, {"interconnect_ratio", "1"}});
+  EXPECT_EQ(std::dynamic_pointer_cast<GraphPlanner>(posh)->getChains(), 6);
+}
