@@ -9,6 +9,11 @@
 
 namespace posh::scene {
 
+namespace {
+// Committed scene files stay readable: centimetres and milliradians are plenty.
+double roundTo(double v, double step) { return std::round(v / step) * step; }
+}  // namespace
+
 Scene generateForest(const ForestOptions& opt) {
   if (opt.obstacles < 0 || opt.obstacles > 200) {
     throw std::invalid_argument("forest: --obstacles must be in [0, 200]");
@@ -41,18 +46,20 @@ Scene generateForest(const ForestOptions& opt) {
     }
     Obstacle o;
     const bool circle = rng.uniform() < 0.5;
-    const double extent = rng.uniform(opt.min_obstacle_size, opt.max_obstacle_size);
+    const double extent = roundTo(rng.uniform(opt.min_obstacle_size, opt.max_obstacle_size), 0.01);
     if (circle) {
       o.shape.kind = ShapeKind::Circle;
       o.shape.radius = 0.5 * extent;
     } else {
       o.shape.kind = ShapeKind::Box2D;
-      o.shape.size = Vec3(extent, rng.uniform(opt.min_obstacle_size, opt.max_obstacle_size), 0);
-      const double angle = rng.uniform(-M_PI / 2, M_PI / 2);
+      o.shape.size = Vec3(
+          extent, roundTo(rng.uniform(opt.min_obstacle_size, opt.max_obstacle_size), 0.01), 0);
+      const double angle = roundTo(rng.uniform(-M_PI / 2, M_PI / 2), 0.001);
       o.rotation = Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
     }
     const double r = o.shape.boundingRadius();
-    o.center = Vec3(rng.uniform(r, opt.size - r), rng.uniform(r, opt.size - r), 0.0);
+    o.center = Vec3(roundTo(rng.uniform(r, opt.size - r), 0.01),
+                    roundTo(rng.uniform(r, opt.size - r), 0.01), 0.0);
     if ((o.center - s.start).norm() - r < opt.keep_out ||
         (o.center - s.goal).norm() - r < opt.keep_out) {
       continue;
@@ -69,7 +76,9 @@ Scene generateForest(const ForestOptions& opt) {
     o.motion.kind = MotionKind::RandomAcceleration;
     const double speed = rng.uniform(0.0, opt.max_speed);
     const double heading = rng.uniform(0.0, 2.0 * M_PI);
-    o.motion.initial_velocity = Vec3(speed * std::cos(heading), speed * std::sin(heading), 0.0);
+    // Rounded towards zero so the speed stays within max_speed.
+    o.motion.initial_velocity = Vec3(std::trunc(speed * std::cos(heading) * 1000.0) / 1000.0,
+                                     std::trunc(speed * std::sin(heading) * 1000.0) / 1000.0, 0.0);
     o.motion.max_acceleration = opt.max_acceleration;
     o.motion.max_speed = opt.max_speed;
     char oname[32];
