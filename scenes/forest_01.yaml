@@ -8,26 +8,26 @@ horizon: {duration: 30, dt: 0.5}
 noise: {execution: 0.1, localization: 0.05}
 seed: 1
 obstacles:
-  - {name: tree_00, shape: circle, radius: 1.725, center: [29.580000000000002, 22.86], motion: {type: random_acceleration, initial_velocity: [0.4, -0.333], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_01, shape: box, size: [4.6000000000000005, 3.48], center: [12.67, 11.51], angle: -0.14400000000000004, motion: {type: random_acceleration, initial_velocity: [-0.235, -0.195], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_00, shape: circle, radius: 1.725, center: [29.58, 22.86], motion: {type: random_acceleration, initial_velocity: [0.4, -0.333], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_01, shape: box, size: [4.6, 3.48], center: [12.67, 11.51], angle: -0.14400000000000002, motion: {type: random_acceleration, initial_velocity: [-0.235, -0.195], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_02, shape: circle, radius: 1.415, center: [13.76, 22.41], motion: {type: random_acceleration, initial_velocity: [-0.009, 0.1], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_03, shape: box, size: [3.33, 3.96], center: [43.58, 38.31], angle: 0.343, motion: {type: random_acceleration, initial_velocity: [0.227, -0.598], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_04, shape: circle, radius: 1.115, center: [13.44, 44.07], motion: {type: random_acceleration, initial_velocity: [0.08, 0.215], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_05, shape: circle, radius: 1.115, center: [35.79, 35.31], motion: {type: random_acceleration, initial_velocity: [0.481, -0.13], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_06, shape: circle, radius: 2.4, center: [30.580000000000002, 29.6], motion: {type: random_acceleration, initial_velocity: [0.851, -0.334], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_06, shape: circle, radius: 2.4, center: [30.58, 29.6], motion: {type: random_acceleration, initial_velocity: [0.851, -0.334], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_07, shape: circle, radius: 1.035, center: [42.61, 25.96], motion: {type: random_acceleration, initial_velocity: [-0.544, 0.505], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_08, shape: circle, radius: 2.13, center: [8.17, 4.4], motion: {type: random_acceleration, initial_velocity: [-0.882, -0.126], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_09, shape: box, size: [3.7, 3.9], center: [32.84, 42.43], angle: 1.158, motion: {type: random_acceleration, initial_velocity: [-0.33, 0.26], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_10, shape: circle, radius: 2.415, center: [36.25, 8.33], motion: {type: random_acceleration, initial_velocity: [-0.05, -0.017], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_11, shape: box, size: [4.9, 3.15], center: [40.19, 14.56], angle: 1.345, motion: {type: random_acceleration, initial_velocity: [0.448, 0.036], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_12, shape: circle, radius: 1.405, center: [28.6, 18.63], motion: {type: random_acceleration, initial_velocity: [0.05, -0.009], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_13, shape: circle, radius: 2.265, center: [17.11, 19.080000000000002], motion: {type: random_acceleration, initial_velocity: [0.371, 0.917], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_13, shape: circle, radius: 2.265, center: [17.11, 19.08], motion: {type: random_acceleration, initial_velocity: [0.371, 0.917], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_14, shape: circle, radius: 1.495, center: [19.96, 37.69], motion: {type: random_acceleration, initial_velocity: [-0.533, 0.082], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_15, shape: box, size: [3.33, 3.8000000000000003], center: [10.53, 36.17], angle: 1.293, motion: {type: random_acceleration, initial_velocity: [-0.797, 0.171], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_15, shape: box, size: [3.33, 3.8], center: [10.53, 36.17], angle: 1.293, motion: {type: random_acceleration, initial_velocity: [-0.797, 0.171], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_16, shape: circle, radius: 1.165, center: [47.72, 10.93], motion: {type: random_acceleration, initial_velocity: [-0.255, -0.725], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_17, shape: circle, radius: 1.215, center: [10.58, 44.43], motion: {type: random_acceleration, initial_velocity: [-0.499, 0.28], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_18, shape: box, size: [4.79, 4.66], center: [19.77, 24.95], angle: -1.234, motion: {type: random_acceleration, initial_velocity: [0.408, 0.033], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_19, shape: box, size: [3.8200000000000003, 3.06], center: [38.2, 21.42], angle: -1.056, motion: {type: random_acceleration, initial_velocity: [0.026, 0.936], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_19, shape: box, size: [3.82, 3.06], center: [38.2, 21.42], angle: -1.056, motion: {type: random_acceleration, initial_velocity: [0.026, 0.936], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_20, shape: circle, radius: 2.085, center: [4.18, 10.57], motion: {type: random_acceleration, initial_velocity: [-0.046, -0.113], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_21, shape: box, size: [2.72, 3.09], center: [33.27, 15.51], angle: -0.313, motion: {type: random_acceleration, initial_velocity: [-0.044, 0.256], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_22, shape: box, size: [3.59, 4.49], center: [46.76, 46.74], angle: -1.118, motion: {type: random_acceleration, initial_velocity: [-0.324, 0.452], max_acceleration: 0.5, max_speed: 1}}

@@ -9,21 +9,21 @@ noise: {execution: 0.1, localization: 0.05}
 seed: 2
 obstacles:
   - {name: rock_00, shape: box, size: [2.56, 2.12], center: [14.86, 12.92], angle: -1.357, motion: {type: random_acceleration, initial_velocity: [-0.561, 0.817], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_01, shape: box, size: [4.72, 3.3200000000000003], center: [8.44, 22.88], angle: -0.374, motion: {type: random_acceleration, initial_velocity: [0.076, 0.056], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_01, shape: box, size: [4.72, 3.32], center: [8.44, 22.88], angle: -0.374, motion: {type: random_acceleration, initial_velocity: [0.076, 0.056], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_02, shape: box, size: [2.69, 2.82], center: [31.26, 30.39], angle: 1.243, motion: {type: random_acceleration, initial_velocity: [-0.411, -0.332], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_03, shape: box, size: [2.67, 2.46], center: [7.98, 41.08], angle: 0.759, motion: {type: random_acceleration, initial_velocity: [-0.067, 0.227], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_04, shape: box, size: [2.34, 4.1], center: [37.78, 5.17], angle: -0.735, motion: {type: random_acceleration, initial_velocity: [0.331, 0.125], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_05, shape: box, size: [3.58, 2.06], center: [14.68, 43.51], angle: 0.846, motion: {type: random_acceleration, initial_velocity: [-0.225, 0.143], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_06, shape: box, size: [4.14, 4.94], center: [34.36, 45.980000000000004], angle: -0.187, motion: {type: random_acceleration, initial_velocity: [-0.097, 0.243], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_06, shape: box, size: [4.14, 4.94], center: [34.36, 45.98], angle: -0.187, motion: {type: random_acceleration, initial_velocity: [-0.097, 0.243], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_07, shape: circle, radius: 1.035, center: [1.25, 16.66], motion: {type: random_acceleration, initial_velocity: [0.426, -0.759], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_08, shape: box, size: [3.6, 3.44], center: [8.38, 7.67], angle: -1.039, motion: {type: random_acceleration, initial_velocity: [0.305, -0.877], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_09, shape: box, size: [4.0200000000000005, 3.5], center: [44.910000000000004, 6.5], angle: -0.064, motion: {type: random_acceleration, initial_velocity: [0.052, -0.488], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_09, shape: box, size: [4.02, 3.5], center: [44.91, 6.5], angle: -0.064, motion: {type: random_acceleration, initial_velocity: [0.052, -0.488], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_10, shape: circle, radius: 1.455, center: [37.94, 21.69], motion: {type: random_acceleration, initial_velocity: [-0.35, 0.092], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_11, shape: box, size: [3.99, 4.22], center: [27.73, 16.69], angle: 0.6920000000000001, motion: {type: random_acceleration, initial_velocity: [-0.024, -0.363], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_12, shape: circle, radius: 1.395, center: [14.700000000000001, 22.830000000000002], motion: {type: random_acceleration, initial_velocity: [-0.006, -0.972], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_11, shape: box, size: [3.99, 4.22], center: [27.73, 16.69], angle: 0.692, motion: {type: random_acceleration, initial_velocity: [-0.024, -0.363], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_12, shape: circle, radius: 1.395, center: [14.7, 22.83], motion: {type: random_acceleration, initial_velocity: [-0.006, -0.972], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_13, shape: box, size: [4.61, 2.43], center: [45.56, 34.44], angle: -0.462, motion: {type: random_acceleration, initial_velocity: [-0.492, 0.093], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_14, shape: circle, radius: 1.2750000000000001, center: [28.830000000000002, 33.9], motion: {type: random_acceleration, initial_velocity: [0.217, -0.194], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_14, shape: circle, radius: 1.275, center: [28.83, 33.9], motion: {type: random_acceleration, initial_velocity: [0.217, -0.194], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_15, shape: box, size: [3.61, 4.2], center: [18.96, 20.84], angle: 1.097, motion: {type: random_acceleration, initial_velocity: [0.741, -0.403], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_16, shape: circle, radius: 1.335, center: [47.27, 22.85], motion: {type: random_acceleration, initial_velocity: [0.032, 0.14], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_17, shape: box, size: [4, 3], center: [9.040000000000001, 47.26], angle: -0.669, motion: {type: random_acceleration, initial_velocity: [0.462, 0.683], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_17, shape: box, size: [4, 3], center: [9.04, 47.26], angle: -0.669, motion: {type: random_acceleration, initial_velocity: [0.462, 0.683], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_18, shape: circle, radius: 1.53, center: [20.87, 9.92], motion: {type: random_acceleration, initial_velocity: [-0.162, -0.583], max_acceleration: 0.5, max_speed: 1}}

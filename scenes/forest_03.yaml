@@ -9,18 +9,18 @@ noise: {execution: 0.1, localization: 0.05}
 seed: 3
 obstacles:
   - {name: tree_00, shape: circle, radius: 1.175, center: [46.62, 10.58], motion: {type: random_acceleration, initial_velocity: [0.483, 0.022], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_01, shape: box, size: [2.9, 4.8100000000000005], center: [35.62, 30.93], angle: 1.315, motion: {type: random_acceleration, initial_velocity: [0.043, -0.062], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_02, shape: box, size: [4.44, 3.94], center: [37.47, 37.160000000000004], angle: 1.04, motion: {type: random_acceleration, initial_velocity: [-0.145, 0.292], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_03, shape: circle, radius: 1.3800000000000001, center: [15.370000000000001, 12.71], motion: {type: random_acceleration, initial_velocity: [-0.543, 0.519], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_01, shape: box, size: [2.9, 4.81], center: [35.62, 30.93], angle: 1.315, motion: {type: random_acceleration, initial_velocity: [0.043, -0.062], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_02, shape: box, size: [4.44, 3.94], center: [37.47, 37.16], angle: 1.04, motion: {type: random_acceleration, initial_velocity: [-0.145, 0.292], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_03, shape: circle, radius: 1.38, center: [15.37, 12.71], motion: {type: random_acceleration, initial_velocity: [-0.543, 0.519], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_04, shape: circle, radius: 2.09, center: [37.7, 45.51], motion: {type: random_acceleration, initial_velocity: [0.422, -0.081], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_05, shape: box, size: [3.34, 4.94], center: [20.07, 21.09], angle: 0.439, motion: {type: random_acceleration, initial_velocity: [-0.252, 0.174], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_06, shape: box, size: [2.09, 3.11], center: [18.13, 45.85], angle: -1.062, motion: {type: random_acceleration, initial_velocity: [0.252, 0.829], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_07, shape: circle, radius: 2.18, center: [7.51, 13.25], motion: {type: random_acceleration, initial_velocity: [-0.827, -0.371], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_08, shape: circle, radius: 1.5350000000000001, center: [29.03, 34.69], motion: {type: random_acceleration, initial_velocity: [-0.559, -0.152], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_09, shape: box, size: [3.99, 2.63], center: [42.5, 15.870000000000001], angle: -0.6990000000000001, motion: {type: random_acceleration, initial_velocity: [0.622, 0.781], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_08, shape: circle, radius: 1.535, center: [29.03, 34.69], motion: {type: random_acceleration, initial_velocity: [-0.559, -0.152], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_09, shape: box, size: [3.99, 2.63], center: [42.5, 15.87], angle: -0.699, motion: {type: random_acceleration, initial_velocity: [0.622, 0.781], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_10, shape: box, size: [2.29, 4.01], center: [7.05, 44.18], angle: 1.301, motion: {type: random_acceleration, initial_velocity: [0.961, 0.111], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_11, shape: circle, radius: 1.695, center: [12.9, 37.410000000000004], motion: {type: random_acceleration, initial_velocity: [-0.327, 0.007], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_12, shape: box, size: [3.2600000000000002, 2.0300000000000002], center: [46.57, 6.2], angle: -0.894, motion: {type: random_acceleration, initial_velocity: [-0.547, 0.21], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_11, shape: circle, radius: 1.695, center: [12.9, 37.41], motion: {type: random_acceleration, initial_velocity: [-0.327, 0.007], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_12, shape: box, size: [3.26, 2.03], center: [46.57, 6.2], angle: -0.894, motion: {type: random_acceleration, initial_velocity: [-0.547, 0.21], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_13, shape: circle, radius: 2.275, center: [42.85, 30.05], motion: {type: random_acceleration, initial_velocity: [-0.044, -0.016], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_14, shape: circle, radius: 2.215, center: [4.42, 23.95], motion: {type: random_acceleration, initial_velocity: [-0.343, 0.678], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_15, shape: box, size: [3.0300000000000002, 3.73], center: [45.1, 24.1], angle: 0.622, motion: {type: random_acceleration, initial_velocity: [0.933, -0.021], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_15, shape: box, size: [3.03, 3.73], center: [45.1, 24.1], angle: 0.622, motion: {type: random_acceleration, initial_velocity: [0.933, -0.021], max_acceleration: 0.5, max_speed: 1}}

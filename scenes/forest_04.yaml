@@ -8,27 +8,27 @@ horizon: {duration: 30, dt: 0.5}
 noise: {execution: 0.1, localization: 0.05}
 seed: 4
 obstacles:
-  - {name: tree_00, shape: circle, radius: 2.3000000000000003, center: [18.05, 37.85], motion: {type: random_acceleration, initial_velocity: [-0.166, 0.177], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_00, shape: circle, radius: 2.3, center: [18.05, 37.85], motion: {type: random_acceleration, initial_velocity: [-0.166, 0.177], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_01, shape: box, size: [4.07, 2.99], center: [33.82, 14.98], angle: 0.555, motion: {type: random_acceleration, initial_velocity: [-0.085, -0.244], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_02, shape: box, size: [4.79, 2.14], center: [37.71, 7.97], angle: -0.735, motion: {type: random_acceleration, initial_velocity: [-0.312, 0.05], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_03, shape: box, size: [2.7600000000000002, 4.53], center: [19.21, 10.86], angle: -0.156, motion: {type: random_acceleration, initial_velocity: [0.054, -0.397], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_03, shape: box, size: [2.76, 4.53], center: [19.21, 10.86], angle: -0.156, motion: {type: random_acceleration, initial_velocity: [0.054, -0.397], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_04, shape: box, size: [2.95, 4.01], center: [8.84, 40.65], angle: 0.044, motion: {type: random_acceleration, initial_velocity: [0.659, -0.196], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_05, shape: circle, radius: 1.46, center: [42.78, 42.550000000000004], motion: {type: random_acceleration, initial_velocity: [-0.096, -0.519], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_05, shape: circle, radius: 1.46, center: [42.78, 42.55], motion: {type: random_acceleration, initial_velocity: [-0.096, -0.519], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_06, shape: circle, radius: 2.085, center: [7.79, 13.6], motion: {type: random_acceleration, initial_velocity: [0.089, -0.59], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_07, shape: box, size: [3.7800000000000002, 4.34], center: [5.48, 19.86], angle: -0.927, motion: {type: random_acceleration, initial_velocity: [0.214, 0.089], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_07, shape: box, size: [3.78, 4.34], center: [5.48, 19.86], angle: -0.927, motion: {type: random_acceleration, initial_velocity: [0.214, 0.089], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_08, shape: circle, radius: 1.625, center: [33.56, 34.39], motion: {type: random_acceleration, initial_velocity: [0.35, -0.603], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_09, shape: circle, radius: 1.22, center: [31.01, 19.35], motion: {type: random_acceleration, initial_velocity: [-0.826, -0.291], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_10, shape: circle, radius: 1.335, center: [20.38, 19.72], motion: {type: random_acceleration, initial_velocity: [-0.347, 0.394], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_11, shape: circle, radius: 1.72, center: [11.51, 5.75], motion: {type: random_acceleration, initial_velocity: [-0.283, -0.182], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_12, shape: box, size: [2.5100000000000002, 3.89], center: [4.61, 47.32], angle: -0.48000000000000004, motion: {type: random_acceleration, initial_velocity: [0.116, 0.208], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_12, shape: box, size: [2.51, 3.89], center: [4.61, 47.32], angle: -0.48000000000000004, motion: {type: random_acceleration, initial_velocity: [0.116, 0.208], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_13, shape: box, size: [4.32, 3.18], center: [43.7, 9.66], angle: 1.539, motion: {type: random_acceleration, initial_velocity: [0.134, 0.301], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_14, shape: box, size: [3.73, 4.5600000000000005], center: [29.43, 23.96], angle: -0.435, motion: {type: random_acceleration, initial_velocity: [0.292, 0.905], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_15, shape: circle, radius: 1.6500000000000001, center: [35.160000000000004, 30.21], motion: {type: random_acceleration, initial_velocity: [-0.307, 0.028], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_16, shape: box, size: [3.45, 4.66], center: [4.09, 29.580000000000002], angle: -0.6940000000000001, motion: {type: random_acceleration, initial_velocity: [-0.148, -0.177], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_14, shape: box, size: [3.73, 4.56], center: [29.43, 23.96], angle: -0.435, motion: {type: random_acceleration, initial_velocity: [0.292, 0.905], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_15, shape: circle, radius: 1.65, center: [35.16, 30.21], motion: {type: random_acceleration, initial_velocity: [-0.307, 0.028], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_16, shape: box, size: [3.45, 4.66], center: [4.09, 29.58], angle: -0.694, motion: {type: random_acceleration, initial_velocity: [-0.148, -0.177], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_17, shape: circle, radius: 1.825, center: [27.1, 9.76], motion: {type: random_acceleration, initial_velocity: [-0.241, -0.252], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_18, shape: circle, radius: 2.395, center: [46.27, 28.07], motion: {type: random_acceleration, initial_velocity: [0.041, 0.263], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_19, shape: box, size: [4.86, 3.2800000000000002], center: [26.01, 17.82], angle: 0.41600000000000004, motion: {type: random_acceleration, initial_velocity: [0.057, 0.057], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_19, shape: box, size: [4.86, 3.28], center: [26.01, 17.82], angle: 0.416, motion: {type: random_acceleration, initial_velocity: [0.057, 0.057], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_20, shape: box, size: [2.91, 2.82], center: [13.81, 17.8], angle: -1.332, motion: {type: random_acceleration, initial_velocity: [-0.646, 0.094], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_21, shape: circle, radius: 1.21, center: [34.15, 21.05], motion: {type: random_acceleration, initial_velocity: [0.197, 0.384], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_22, shape: circle, radius: 1.4000000000000001, center: [19.35, 30.66], motion: {type: random_acceleration, initial_velocity: [0.22, -0.407], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_22, shape: circle, radius: 1.4, center: [19.35, 30.66], motion: {type: random_acceleration, initial_velocity: [0.22, -0.407], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_23, shape: circle, radius: 1.725, center: [42.65, 19.46], motion: {type: random_acceleration, initial_velocity: [0.192, 0.446], max_acceleration: 0.5, max_speed: 1}}

@@ -11,22 +11,22 @@ obstacles:
   - {name: tree_00, shape: circle, radius: 2.075, center: [34.34, 44.92], motion: {type: random_acceleration, initial_velocity: [0.188, 0.518], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_01, shape: circle, radius: 2.29, center: [11.66, 12.23], motion: {type: random_acceleration, initial_velocity: [0.073, -0.414], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_02, shape: box, size: [2.34, 3.12], center: [18.97, 12.09], angle: 0.057, motion: {type: random_acceleration, initial_velocity: [-0.067, 0.339], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_03, shape: box, size: [4.7700000000000005, 3.25], center: [16.080000000000002, 27.59], angle: 0.792, motion: {type: random_acceleration, initial_velocity: [-0.097, 0.19], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_03, shape: box, size: [4.77, 3.25], center: [16.08, 27.59], angle: 0.792, motion: {type: random_acceleration, initial_velocity: [-0.097, 0.19], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_04, shape: circle, radius: 2.145, center: [40.29, 17.07], motion: {type: random_acceleration, initial_velocity: [-0.224, -0.074], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_05, shape: circle, radius: 1.0150000000000001, center: [8.34, 31.93], motion: {type: random_acceleration, initial_velocity: [-0.091, 0.295], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_05, shape: circle, radius: 1.015, center: [8.34, 31.93], motion: {type: random_acceleration, initial_velocity: [-0.091, 0.295], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_06, shape: circle, radius: 2.025, center: [34.69, 39.65], motion: {type: random_acceleration, initial_velocity: [0.025, 0.118], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_07, shape: circle, radius: 1.54, center: [13.94, 46.06], motion: {type: random_acceleration, initial_velocity: [-0.914, 0.321], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_08, shape: box, size: [3.81, 3.8000000000000003], center: [12.43, 18.84], angle: 1.2770000000000001, motion: {type: random_acceleration, initial_velocity: [-0.492, 0.213], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_08, shape: box, size: [3.81, 3.8], center: [12.43, 18.84], angle: 1.277, motion: {type: random_acceleration, initial_velocity: [-0.492, 0.213], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_09, shape: circle, radius: 1.685, center: [35.56, 13.13], motion: {type: random_acceleration, initial_velocity: [-0.271, 0.424], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_10, shape: box, size: [4.71, 2.24], center: [12.13, 34.33], angle: 0.069, motion: {type: random_acceleration, initial_velocity: [0.354, -0.711], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_11, shape: box, size: [3.2800000000000002, 3.63], center: [47.38, 41.25], angle: 0.113, motion: {type: random_acceleration, initial_velocity: [-0.186, -0.296], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_11, shape: box, size: [3.28, 3.63], center: [47.38, 41.25], angle: 0.113, motion: {type: random_acceleration, initial_velocity: [-0.186, -0.296], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_12, shape: box, size: [4.13, 2.7], center: [5.59, 6.01], angle: 0.154, motion: {type: random_acceleration, initial_velocity: [-0.4, -0.505], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_13, shape: box, size: [4.01, 4.08], center: [16.62, 4.58], angle: 0.588, motion: {type: random_acceleration, initial_velocity: [0.161, 0.562], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_14, shape: box, size: [2.11, 2.54], center: [43.89, 27.07], angle: -0.45, motion: {type: random_acceleration, initial_velocity: [-0.095, -0.52], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_15, shape: box, size: [2.81, 2.34], center: [40.33, 3.4], angle: 1.117, motion: {type: random_acceleration, initial_velocity: [-0.479, 0.437], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_16, shape: box, size: [4.55, 4.79], center: [32.09, 27.73], angle: -1.302, motion: {type: random_acceleration, initial_velocity: [-0.146, -0.243], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_17, shape: box, size: [4.55, 2.36], center: [40.230000000000004, 41.71], angle: 1.335, motion: {type: random_acceleration, initial_velocity: [-0.011, 0.013], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_18, shape: box, size: [3.7, 3.85], center: [16.830000000000002, 40.96], angle: 1.415, motion: {type: random_acceleration, initial_velocity: [-0.23, -0.312], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_17, shape: box, size: [4.55, 2.36], center: [40.23, 41.71], angle: 1.335, motion: {type: random_acceleration, initial_velocity: [-0.011, 0.013], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_18, shape: box, size: [3.7, 3.85], center: [16.83, 40.96], angle: 1.415, motion: {type: random_acceleration, initial_velocity: [-0.23, -0.312], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_19, shape: box, size: [4.15, 4.89], center: [43.6, 32.44], angle: -1.495, motion: {type: random_acceleration, initial_velocity: [-0.047, 0.069], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_20, shape: circle, radius: 1.3, center: [34.54, 2.11], motion: {type: random_acceleration, initial_velocity: [0.374, 0.397], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_21, shape: circle, radius: 2.475, center: [29.41, 37.46], motion: {type: random_acceleration, initial_velocity: [-0.139, -0.305], max_acceleration: 0.5, max_speed: 1}}

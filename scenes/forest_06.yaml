@@ -9,19 +9,19 @@ noise: {execution: 0.1, localization: 0.05}
 seed: 6
 obstacles:
   - {name: rock_00, shape: box, size: [3.16, 4.29], center: [39.84, 16.76], angle: -0.179, motion: {type: random_acceleration, initial_velocity: [0.422, -0.459], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_01, shape: circle, radius: 1.065, center: [24.490000000000002, 20.75], motion: {type: random_acceleration, initial_velocity: [0.312, -0.747], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_01, shape: circle, radius: 1.065, center: [24.49, 20.75], motion: {type: random_acceleration, initial_velocity: [0.312, -0.747], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_02, shape: box, size: [4.87, 3.44], center: [39.7, 5.55], angle: -1.377, motion: {type: random_acceleration, initial_velocity: [-0.149, 0.022], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_03, shape: box, size: [2.73, 3.5700000000000003], center: [36.300000000000004, 33.14], angle: 0.85, motion: {type: random_acceleration, initial_velocity: [-0.096, -0.408], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_03, shape: box, size: [2.73, 3.57], center: [36.3, 33.14], angle: 0.85, motion: {type: random_acceleration, initial_velocity: [-0.096, -0.408], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_04, shape: circle, radius: 2.125, center: [47.53, 9.9], motion: {type: random_acceleration, initial_velocity: [0.917, 0.267], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_05, shape: circle, radius: 1.215, center: [29.27, 17.66], motion: {type: random_acceleration, initial_velocity: [0.002, 0.087], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_06, shape: circle, radius: 1.625, center: [1.71, 36.730000000000004], motion: {type: random_acceleration, initial_velocity: [0.488, -0.187], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_06, shape: circle, radius: 1.625, center: [1.71, 36.73], motion: {type: random_acceleration, initial_velocity: [0.488, -0.187], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_07, shape: box, size: [2.42, 2.23], center: [26.79, 33.83], angle: -1.028, motion: {type: random_acceleration, initial_velocity: [0.046, 0.158], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_08, shape: box, size: [3.43, 2.25], center: [31.64, 42.96], angle: -1.105, motion: {type: random_acceleration, initial_velocity: [-0.708, -0.124], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_09, shape: box, size: [3.22, 4.91], center: [8.2, 16.93], angle: -0.20600000000000002, motion: {type: random_acceleration, initial_velocity: [0.433, -0.358], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_10, shape: circle, radius: 1.565, center: [22.11, 35.300000000000004], motion: {type: random_acceleration, initial_velocity: [0.283, -0.09], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_09, shape: box, size: [3.22, 4.91], center: [8.2, 16.93], angle: -0.206, motion: {type: random_acceleration, initial_velocity: [0.433, -0.358], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_10, shape: circle, radius: 1.565, center: [22.11, 35.3], motion: {type: random_acceleration, initial_velocity: [0.283, -0.09], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_11, shape: circle, radius: 2.015, center: [6.84, 9.89], motion: {type: random_acceleration, initial_velocity: [0.047, 0.099], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_12, shape: box, size: [3.17, 2.47], center: [10.96, 39.94], angle: -1.546, motion: {type: random_acceleration, initial_velocity: [0.103, 0.215], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_13, shape: box, size: [3.02, 3.58], center: [45.39, 17.580000000000002], angle: 0.837, motion: {type: random_acceleration, initial_velocity: [0.245, -0.552], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_13, shape: box, size: [3.02, 3.58], center: [45.39, 17.58], angle: 0.837, motion: {type: random_acceleration, initial_velocity: [0.245, -0.552], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_14, shape: box, size: [3.89, 4.76], center: [23, 27.43], angle: 0.336, motion: {type: random_acceleration, initial_velocity: [0.512, 0.056], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_15, shape: box, size: [3.13, 4.16], center: [17.34, 16.63], angle: -0.17599999999999996, motion: {type: random_acceleration, initial_velocity: [-0.666, 0.583], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_16, shape: circle, radius: 1.175, center: [42, 38.53], motion: {type: random_acceleration, initial_velocity: [0.41, -0.044], max_acceleration: 0.5, max_speed: 1}}
@@ -29,12 +29,12 @@ obstacles:
   - {name: tree_18, shape: circle, radius: 1.925, center: [31.02, 33.11], motion: {type: random_acceleration, initial_velocity: [0.101, 0.221], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_19, shape: circle, radius: 1.1, center: [2.5, 20.94], motion: {type: random_acceleration, initial_velocity: [0.249, 0.183], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_20, shape: circle, radius: 2.125, center: [12.24, 2.47], motion: {type: random_acceleration, initial_velocity: [-0.121, 0.151], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_21, shape: box, size: [2.63, 2.35], center: [6.7, 24.650000000000002], angle: -1.272, motion: {type: random_acceleration, initial_velocity: [-0.395, -0.1], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_22, shape: circle, radius: 2.11, center: [24.17, 39.410000000000004], motion: {type: random_acceleration, initial_velocity: [0.092, 0.041], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_21, shape: box, size: [2.63, 2.35], center: [6.7, 24.65], angle: -1.272, motion: {type: random_acceleration, initial_velocity: [-0.395, -0.1], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_22, shape: circle, radius: 2.11, center: [24.17, 39.41], motion: {type: random_acceleration, initial_velocity: [0.092, 0.041], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_23, shape: circle, radius: 2.04, center: [40.92, 43.03], motion: {type: random_acceleration, initial_velocity: [0.992, 0.046], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_24, shape: box, size: [4.07, 3.3200000000000003], center: [17.42, 4.11], angle: -1.2750000000000001, motion: {type: random_acceleration, initial_velocity: [-0.071, -0.916], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_25, shape: box, size: [2.54, 2.5], center: [22.62, 14.120000000000001], angle: -0.423, motion: {type: random_acceleration, initial_velocity: [0.494, -0.329], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_26, shape: circle, radius: 2.41, center: [9.17, 33.410000000000004], motion: {type: random_acceleration, initial_velocity: [-0.123, 0.26], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_27, shape: box, size: [3.7, 3.91], center: [43.300000000000004, 29.47], angle: -0.092, motion: {type: random_acceleration, initial_velocity: [0.357, 0.05], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_28, shape: box, size: [2.7600000000000002, 4.63], center: [33.1, 13.8], angle: 0.635, motion: {type: random_acceleration, initial_velocity: [-0.023, -0.097], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_29, shape: box, size: [2.27, 2.14], center: [14.72, 11.450000000000001], angle: -0.26, motion: {type: random_acceleration, initial_velocity: [-0.179, 0.086], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_24, shape: box, size: [4.07, 3.32], center: [17.42, 4.11], angle: -1.275, motion: {type: random_acceleration, initial_velocity: [-0.071, -0.916], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_25, shape: box, size: [2.54, 2.5], center: [22.62, 14.12], angle: -0.423, motion: {type: random_acceleration, initial_velocity: [0.494, -0.329], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_26, shape: circle, radius: 2.41, center: [9.17, 33.41], motion: {type: random_acceleration, initial_velocity: [-0.123, 0.26], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_27, shape: box, size: [3.7, 3.91], center: [43.3, 29.47], angle: -0.092, motion: {type: random_acceleration, initial_velocity: [0.357, 0.05], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_28, shape: box, size: [2.76, 4.63], center: [33.1, 13.8], angle: 0.635, motion: {type: random_acceleration, initial_velocity: [-0.023, -0.097], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_29, shape: box, size: [2.27, 2.14], center: [14.72, 11.45], angle: -0.26, motion: {type: random_acceleration, initial_velocity: [-0.179, 0.086], max_acceleration: 0.5, max_speed: 1}}

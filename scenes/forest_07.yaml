@@ -10,24 +10,24 @@ seed: 7
 obstacles:
   - {name: rock_00, shape: box, size: [4, 3.09], center: [45.89, 20.14], angle: -0.6510000000000001, motion: {type: random_acceleration, initial_velocity: [0.054, -0.761], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_01, shape: box, size: [4.33, 4.88], center: [38.64, 6.22], angle: 1.203, motion: {type: random_acceleration, initial_velocity: [0.604, -0.127], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_02, shape: circle, radius: 2.215, center: [29.060000000000002, 30.830000000000002], motion: {type: random_acceleration, initial_velocity: [0.024, 0.034], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_02, shape: circle, radius: 2.215, center: [29.06, 30.83], motion: {type: random_acceleration, initial_velocity: [0.024, 0.034], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_03, shape: circle, radius: 2, center: [4.17, 30.07], motion: {type: random_acceleration, initial_velocity: [-0.082, 0.063], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_04, shape: box, size: [2.74, 2.35], center: [44.89, 40.15], angle: 0.466, motion: {type: random_acceleration, initial_velocity: [-0.126, 0.167], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_05, shape: box, size: [2.66, 3.08], center: [45.14, 35.1], angle: 0.226, motion: {type: random_acceleration, initial_velocity: [0.028, -0.074], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_06, shape: box, size: [3.8200000000000003, 2.5500000000000003], center: [30.76, 13.71], angle: 0.453, motion: {type: random_acceleration, initial_velocity: [-0.013, -0.005], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_07, shape: circle, radius: 1.51, center: [30.98, 20.490000000000002], motion: {type: random_acceleration, initial_velocity: [-0.08, 0.018], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_08, shape: circle, radius: 1.925, center: [39.07, 41.800000000000004], motion: {type: random_acceleration, initial_velocity: [0.102, -0.019], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_09, shape: box, size: [2.66, 3.17], center: [6.640000000000001, 42.38], angle: 0.8920000000000001, motion: {type: random_acceleration, initial_velocity: [-0.131, 0.128], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_10, shape: box, size: [2.08, 3.45], center: [15.32, 24.13], angle: -0.8270000000000001, motion: {type: random_acceleration, initial_velocity: [0.535, 0.2], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_06, shape: box, size: [3.82, 2.55], center: [30.76, 13.71], angle: 0.453, motion: {type: random_acceleration, initial_velocity: [-0.013, -0.005], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_07, shape: circle, radius: 1.51, center: [30.98, 20.49], motion: {type: random_acceleration, initial_velocity: [-0.08, 0.018], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_08, shape: circle, radius: 1.925, center: [39.07, 41.8], motion: {type: random_acceleration, initial_velocity: [0.102, -0.019], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_09, shape: box, size: [2.66, 3.17], center: [6.64, 42.38], angle: 0.8920000000000001, motion: {type: random_acceleration, initial_velocity: [-0.131, 0.128], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_10, shape: box, size: [2.08, 3.45], center: [15.32, 24.13], angle: -0.827, motion: {type: random_acceleration, initial_velocity: [0.535, 0.2], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_11, shape: circle, radius: 1.665, center: [23.57, 32.21], motion: {type: random_acceleration, initial_velocity: [0.025, 0.161], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_12, shape: box, size: [4.15, 3.15], center: [13, 45.11], angle: -0.9319999999999999, motion: {type: random_acceleration, initial_velocity: [0.559, -0.662], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_13, shape: box, size: [4.71, 2.5], center: [26.150000000000002, 25.43], angle: -0.168, motion: {type: random_acceleration, initial_velocity: [0.773, -0.462], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_13, shape: box, size: [4.71, 2.5], center: [26.15, 25.43], angle: -0.168, motion: {type: random_acceleration, initial_velocity: [0.773, -0.462], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_14, shape: box, size: [4.51, 4.95], center: [21.98, 11.58], angle: -0.319, motion: {type: random_acceleration, initial_velocity: [0.063, -0.033], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_15, shape: circle, radius: 1.795, center: [9.69, 4.12], motion: {type: random_acceleration, initial_velocity: [0.329, -0.107], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_16, shape: box, size: [4.32, 2.33], center: [6.41, 16.21], angle: -0.532, motion: {type: random_acceleration, initial_velocity: [-0.347, 0.202], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_17, shape: circle, radius: 2.475, center: [35.28, 24.67], motion: {type: random_acceleration, initial_velocity: [-0.205, -0.239], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_18, shape: box, size: [3.18, 3.2800000000000002], center: [30.95, 40.53], angle: 0.326, motion: {type: random_acceleration, initial_velocity: [-0.086, -0.25], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_18, shape: box, size: [3.18, 3.28], center: [30.95, 40.53], angle: 0.326, motion: {type: random_acceleration, initial_velocity: [-0.086, -0.25], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_19, shape: circle, radius: 2.295, center: [46.46, 13.06], motion: {type: random_acceleration, initial_velocity: [-0.657, 0.674], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_20, shape: box, size: [2.04, 2.16], center: [45.32, 6.7], angle: -0.98, motion: {type: random_acceleration, initial_velocity: [0.229, -0.436], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_21, shape: circle, radius: 1.57, center: [35.480000000000004, 17.72], motion: {type: random_acceleration, initial_velocity: [0.934, -0.1], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_21, shape: circle, radius: 1.57, center: [35.48, 17.72], motion: {type: random_acceleration, initial_velocity: [0.934, -0.1], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_22, shape: circle, radius: 2.25, center: [41.12, 24.84], motion: {type: random_acceleration, initial_velocity: [0.377, -0.094], max_acceleration: 0.5, max_speed: 1}}

@@ -8,24 +8,24 @@ horizon: {duration: 30, dt: 0.5}
 noise: {execution: 0.1, localization: 0.05}
 seed: 8
 obstacles:
-  - {name: tree_00, shape: circle, radius: 1.93, center: [4.67, 29.240000000000002], motion: {type: random_acceleration, initial_velocity: [-0, -0], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_01, shape: circle, radius: 2.07, center: [21.16, 17.080000000000002], motion: {type: random_acceleration, initial_velocity: [0.165, 0.513], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_02, shape: box, size: [2.98, 4.69], center: [25.150000000000002, 35.15], angle: 0.966, motion: {type: random_acceleration, initial_velocity: [-0.009, -0.008], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_03, shape: circle, radius: 2.4250000000000003, center: [44.1, 25.52], motion: {type: random_acceleration, initial_velocity: [0.078, 0.572], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_04, shape: box, size: [3.2600000000000002, 3.77], center: [19.740000000000002, 32.25], angle: -1.092, motion: {type: random_acceleration, initial_velocity: [-0.644, 0.499], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_00, shape: circle, radius: 1.93, center: [4.67, 29.24], motion: {type: random_acceleration, initial_velocity: [-0, -0], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_01, shape: circle, radius: 2.07, center: [21.16, 17.08], motion: {type: random_acceleration, initial_velocity: [0.165, 0.513], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_02, shape: box, size: [2.98, 4.69], center: [25.15, 35.15], angle: 0.966, motion: {type: random_acceleration, initial_velocity: [-0.009, -0.008], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_03, shape: circle, radius: 2.425, center: [44.1, 25.52], motion: {type: random_acceleration, initial_velocity: [0.078, 0.572], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_04, shape: box, size: [3.26, 3.77], center: [19.74, 32.25], angle: -1.092, motion: {type: random_acceleration, initial_velocity: [-0.644, 0.499], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_05, shape: box, size: [3.46, 4.46], center: [14.31, 13.98], angle: -1.518, motion: {type: random_acceleration, initial_velocity: [-0.28, -0.06], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_06, shape: circle, radius: 1.85, center: [15.860000000000001, 19.32], motion: {type: random_acceleration, initial_velocity: [-0.035, -0.235], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_07, shape: circle, radius: 1.385, center: [24.740000000000002, 15.05], motion: {type: random_acceleration, initial_velocity: [0.023, -0.811], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_06, shape: circle, radius: 1.85, center: [15.86, 19.32], motion: {type: random_acceleration, initial_velocity: [-0.035, -0.235], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_07, shape: circle, radius: 1.385, center: [24.74, 15.05], motion: {type: random_acceleration, initial_velocity: [0.023, -0.811], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_08, shape: circle, radius: 1.76, center: [36.01, 39.01], motion: {type: random_acceleration, initial_velocity: [0.078, 0.13], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_09, shape: circle, radius: 2.18, center: [36.300000000000004, 16.88], motion: {type: random_acceleration, initial_velocity: [0.179, -0.198], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_10, shape: circle, radius: 1.5250000000000001, center: [34.730000000000004, 27.560000000000002], motion: {type: random_acceleration, initial_velocity: [-0.17, -0.234], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_11, shape: box, size: [4.68, 3.14], center: [38.94, 30.580000000000002], angle: -1.145, motion: {type: random_acceleration, initial_velocity: [-0.088, -0.092], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_09, shape: circle, radius: 2.18, center: [36.3, 16.88], motion: {type: random_acceleration, initial_velocity: [0.179, -0.198], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_10, shape: circle, radius: 1.525, center: [34.73, 27.56], motion: {type: random_acceleration, initial_velocity: [-0.17, -0.234], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_11, shape: box, size: [4.68, 3.14], center: [38.94, 30.58], angle: -1.145, motion: {type: random_acceleration, initial_velocity: [-0.088, -0.092], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_12, shape: circle, radius: 2.08, center: [16.17, 38.09], motion: {type: random_acceleration, initial_velocity: [0.158, 0.277], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_13, shape: box, size: [2.23, 3.5500000000000003], center: [36.81, 3.8200000000000003], angle: 1.516, motion: {type: random_acceleration, initial_velocity: [-0.529, 0.178], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_13, shape: box, size: [2.23, 3.55], center: [36.81, 3.82], angle: 1.516, motion: {type: random_acceleration, initial_velocity: [-0.529, 0.178], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_14, shape: circle, radius: 1.51, center: [8.75, 30.27], motion: {type: random_acceleration, initial_velocity: [-0.526, 0.206], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_15, shape: circle, radius: 1.945, center: [38.45, 21.26], motion: {type: random_acceleration, initial_velocity: [-0.96, -0.064], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_16, shape: box, size: [3.2600000000000002, 3.04], center: [20.85, 12.21], angle: -0.28700000000000003, motion: {type: random_acceleration, initial_velocity: [-0.022, -0.054], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_17, shape: box, size: [3.5500000000000003, 3.5700000000000003], center: [42.22, 3.43], angle: 0.318, motion: {type: random_acceleration, initial_velocity: [-0.649, -0.672], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_16, shape: box, size: [3.26, 3.04], center: [20.85, 12.21], angle: -0.28700000000000003, motion: {type: random_acceleration, initial_velocity: [-0.022, -0.054], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_17, shape: box, size: [3.55, 3.57], center: [42.22, 3.43], angle: 0.318, motion: {type: random_acceleration, initial_velocity: [-0.649, -0.672], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_18, shape: circle, radius: 1.795, center: [47.43, 11.58], motion: {type: random_acceleration, initial_velocity: [0.43, 0.351], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_19, shape: circle, radius: 1.2, center: [20.35, 39.31], motion: {type: random_acceleration, initial_velocity: [0.045, 0.233], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_20, shape: circle, radius: 2.165, center: [28.28, 10.26], motion: {type: random_acceleration, initial_velocity: [0.084, 0.548], max_acceleration: 0.5, max_speed: 1}}

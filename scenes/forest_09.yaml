@@ -8,25 +8,25 @@ horizon: {duration: 30, dt: 0.5}
 noise: {execution: 0.1, localization: 0.05}
 seed: 9
 obstacles:
-  - {name: tree_00, shape: circle, radius: 1.8900000000000001, center: [42.77, 7.36], motion: {type: random_acceleration, initial_velocity: [0.162, 0.05], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_00, shape: circle, radius: 1.89, center: [42.77, 7.36], motion: {type: random_acceleration, initial_velocity: [0.162, 0.05], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_01, shape: box, size: [2.05, 4.98], center: [17.79, 27.34], angle: -0.324, motion: {type: random_acceleration, initial_velocity: [0.164, -0.045], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_02, shape: circle, radius: 1.19, center: [24.93, 35.95], motion: {type: random_acceleration, initial_velocity: [-0.531, -0.029], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_03, shape: circle, radius: 1.84, center: [42.980000000000004, 45.71], motion: {type: random_acceleration, initial_velocity: [-0.134, 0.258], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_03, shape: circle, radius: 1.84, center: [42.98, 45.71], motion: {type: random_acceleration, initial_velocity: [-0.134, 0.258], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_04, shape: box, size: [3.54, 2.31], center: [40.06, 17.16], angle: 1.109, motion: {type: random_acceleration, initial_velocity: [-0.024, 0.425], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_05, shape: box, size: [2.14, 3.16], center: [14.19, 5.78], angle: 0.369, motion: {type: random_acceleration, initial_velocity: [-0.472, 0.733], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_06, shape: box, size: [2.88, 3.38], center: [5.58, 25.95], angle: 1.068, motion: {type: random_acceleration, initial_velocity: [-0.032, 0.13], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_07, shape: box, size: [3.85, 3.46], center: [34.69, 19.07], angle: -1.551, motion: {type: random_acceleration, initial_velocity: [0.03, 0.017], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_08, shape: circle, radius: 1.44, center: [3.9, 32.31], motion: {type: random_acceleration, initial_velocity: [-0.085, -0.398], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_09, shape: box, size: [2.62, 3.5100000000000002], center: [47.61, 19.62], angle: -0.55, motion: {type: random_acceleration, initial_velocity: [0.12, 0.021], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_10, shape: circle, radius: 2.075, center: [40.910000000000004, 25.47], motion: {type: random_acceleration, initial_velocity: [-0.342, -0.137], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_09, shape: box, size: [2.62, 3.51], center: [47.61, 19.62], angle: -0.55, motion: {type: random_acceleration, initial_velocity: [0.12, 0.021], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_10, shape: circle, radius: 2.075, center: [40.91, 25.47], motion: {type: random_acceleration, initial_velocity: [-0.342, -0.137], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_11, shape: box, size: [4.76, 2.6], center: [13.39, 23.3], angle: 0.162, motion: {type: random_acceleration, initial_velocity: [0.618, -0.108], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_12, shape: box, size: [2.25, 3.46], center: [38.39, 47.33], angle: -0.77, motion: {type: random_acceleration, initial_velocity: [0.205, 0.138], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_13, shape: circle, radius: 1.07, center: [13.6, 32.38], motion: {type: random_acceleration, initial_velocity: [0.73, -0.152], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_14, shape: circle, radius: 1.28, center: [8.65, 47.86], motion: {type: random_acceleration, initial_velocity: [0.666, -0.523], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_15, shape: box, size: [3.5700000000000003, 2.09], center: [35.01, 42.1], angle: -1.342, motion: {type: random_acceleration, initial_velocity: [0.145, -0.157], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_15, shape: box, size: [3.57, 2.09], center: [35.01, 42.1], angle: -1.342, motion: {type: random_acceleration, initial_velocity: [0.145, -0.157], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_16, shape: circle, radius: 1.03, center: [18.43, 33.99], motion: {type: random_acceleration, initial_velocity: [-0.2, 0.616], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_17, shape: circle, radius: 1.41, center: [34.4, 5.33], motion: {type: random_acceleration, initial_velocity: [-0.234, -0.032], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_18, shape: circle, radius: 1.5150000000000001, center: [47.47, 37.85], motion: {type: random_acceleration, initial_velocity: [0.223, 0.063], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_18, shape: circle, radius: 1.515, center: [47.47, 37.85], motion: {type: random_acceleration, initial_velocity: [0.223, 0.063], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_19, shape: box, size: [2.95, 3.84], center: [16.43, 43.79], angle: 1.499, motion: {type: random_acceleration, initial_velocity: [-0.356, 0.473], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_20, shape: circle, radius: 1.105, center: [32.4, 37.42], motion: {type: random_acceleration, initial_velocity: [0.479, -0.679], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_21, shape: circle, radius: 1.27, center: [3.14, 13.5], motion: {type: random_acceleration, initial_velocity: [-0.399, -0.058], max_acceleration: 0.5, max_speed: 1}}

@@ -9,23 +9,23 @@ noise: {execution: 0.1, localization: 0.05}
 seed: 10
 obstacles:
   - {name: rock_00, shape: box, size: [4.4, 2.61], center: [14.1, 20.89], angle: 0.975, motion: {type: random_acceleration, initial_velocity: [-0.792, -0.372], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_01, shape: circle, radius: 1.7550000000000001, center: [13.540000000000001, 43.46], motion: {type: random_acceleration, initial_velocity: [-0.346, 0.236], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_01, shape: circle, radius: 1.755, center: [13.54, 43.46], motion: {type: random_acceleration, initial_velocity: [-0.346, 0.236], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_02, shape: box, size: [3.56, 4.82], center: [42.24, 45.29], angle: 0.871, motion: {type: random_acceleration, initial_velocity: [0.083, -0.187], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_03, shape: circle, radius: 1.145, center: [20.46, 14.92], motion: {type: random_acceleration, initial_velocity: [-0.393, 0.634], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_04, shape: circle, radius: 1.025, center: [17.900000000000002, 13.23], motion: {type: random_acceleration, initial_velocity: [-0.074, -0.254], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_05, shape: circle, radius: 2.17, center: [17.41, 31.970000000000002], motion: {type: random_acceleration, initial_velocity: [-0.65, -0.019], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_06, shape: circle, radius: 2.05, center: [9.040000000000001, 23.22], motion: {type: random_acceleration, initial_velocity: [0.242, 0.309], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_04, shape: circle, radius: 1.025, center: [17.9, 13.23], motion: {type: random_acceleration, initial_velocity: [-0.074, -0.254], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_05, shape: circle, radius: 2.17, center: [17.41, 31.97], motion: {type: random_acceleration, initial_velocity: [-0.65, -0.019], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_06, shape: circle, radius: 2.05, center: [9.04, 23.22], motion: {type: random_acceleration, initial_velocity: [0.242, 0.309], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_07, shape: circle, radius: 1.995, center: [19.78, 37.5], motion: {type: random_acceleration, initial_velocity: [0.025, 0.035], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_08, shape: circle, radius: 1.2650000000000001, center: [7.17, 27.7], motion: {type: random_acceleration, initial_velocity: [0.49, 0.257], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_08, shape: circle, radius: 1.265, center: [7.17, 27.7], motion: {type: random_acceleration, initial_velocity: [0.49, 0.257], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_09, shape: box, size: [3.38, 4.16], center: [28.62, 30.41], angle: 0.442, motion: {type: random_acceleration, initial_velocity: [-0.375, 0.241], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_10, shape: circle, radius: 1.41, center: [1.98, 28.97], motion: {type: random_acceleration, initial_velocity: [-0.343, 0.059], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_11, shape: circle, radius: 1.795, center: [32.95, 11.55], motion: {type: random_acceleration, initial_velocity: [-0.632, 0.757], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_12, shape: box, size: [2.7, 2.84], center: [23.7, 16.51], angle: 0.544, motion: {type: random_acceleration, initial_velocity: [-0.695, 0.293], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_13, shape: box, size: [3.8000000000000003, 4.38], center: [43.06, 9.84], angle: -0.8750000000000001, motion: {type: random_acceleration, initial_velocity: [-0.034, -0.05], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_14, shape: circle, radius: 1.075, center: [22.02, 12.280000000000001], motion: {type: random_acceleration, initial_velocity: [0.163, 0.018], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_13, shape: box, size: [3.8, 4.38], center: [43.06, 9.84], angle: -0.8750000000000001, motion: {type: random_acceleration, initial_velocity: [-0.034, -0.05], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_14, shape: circle, radius: 1.075, center: [22.02, 12.28], motion: {type: random_acceleration, initial_velocity: [0.163, 0.018], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_15, shape: box, size: [3.98, 4.08], center: [37.77, 23.37], angle: -0.082, motion: {type: random_acceleration, initial_velocity: [-0.001, -0.101], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_16, shape: circle, radius: 1.18, center: [24.95, 34.68], motion: {type: random_acceleration, initial_velocity: [-0.245, -0.087], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_17, shape: circle, radius: 1.6600000000000001, center: [3.74, 42.25], motion: {type: random_acceleration, initial_velocity: [-0.647, 0.349], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_18, shape: circle, radius: 1.1500000000000001, center: [48.81, 31.78], motion: {type: random_acceleration, initial_velocity: [-0.24, -0.144], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_17, shape: circle, radius: 1.66, center: [3.74, 42.25], motion: {type: random_acceleration, initial_velocity: [-0.647, 0.349], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_18, shape: circle, radius: 1.15, center: [48.81, 31.78], motion: {type: random_acceleration, initial_velocity: [-0.24, -0.144], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_19, shape: circle, radius: 1.885, center: [5.82, 17.61], motion: {type: random_acceleration, initial_velocity: [-0.476, 0.366], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_20, shape: circle, radius: 1.26, center: [35.07, 40.72], motion: {type: random_acceleration, initial_velocity: [-0.183, -0.279], max_acceleration: 0.5, max_speed: 1}}

@@ -8,15 +8,15 @@ horizon: {duration: 30, dt: 0.5}
 noise: {execution: 0.1, localization: 0.05}
 seed: 11
 obstacles:
-  - {name: rock_00, shape: box, size: [3.21, 2.73], center: [8.43, 14.700000000000001], angle: 1.57, motion: {type: random_acceleration, initial_velocity: [0.896, -0.158], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_01, shape: box, size: [2.11, 3.33], center: [10.620000000000001, 34.51], angle: 0.194, motion: {type: random_acceleration, initial_velocity: [0.246, -0.928], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_02, shape: box, size: [2.35, 2.36], center: [2.15, 36.050000000000004], angle: -0.312, motion: {type: random_acceleration, initial_velocity: [0.238, 0.53], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_00, shape: box, size: [3.21, 2.73], center: [8.43, 14.7], angle: 1.57, motion: {type: random_acceleration, initial_velocity: [0.896, -0.158], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_01, shape: box, size: [2.11, 3.33], center: [10.62, 34.51], angle: 0.194, motion: {type: random_acceleration, initial_velocity: [0.246, -0.928], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_02, shape: box, size: [2.35, 2.36], center: [2.15, 36.05], angle: -0.312, motion: {type: random_acceleration, initial_velocity: [0.238, 0.53], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_03, shape: circle, radius: 1.52, center: [32.93, 15.11], motion: {type: random_acceleration, initial_velocity: [0.348, 0.223], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_04, shape: box, size: [4.5600000000000005, 4.0600000000000005], center: [8.620000000000001, 22.35], angle: -1.2690000000000001, motion: {type: random_acceleration, initial_velocity: [-0.142, -0.114], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_04, shape: box, size: [4.56, 4.06], center: [8.62, 22.35], angle: -1.269, motion: {type: random_acceleration, initial_velocity: [-0.142, -0.114], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_05, shape: box, size: [2.9, 3.73], center: [28.21, 17.51], angle: 1.083, motion: {type: random_acceleration, initial_velocity: [0.819, 0.17], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_06, shape: box, size: [2.89, 2.96], center: [38.21, 28.97], angle: -0.9430000000000001, motion: {type: random_acceleration, initial_velocity: [0.044, -0.734], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_07, shape: circle, radius: 1.74, center: [16.5, 4.2700000000000005], motion: {type: random_acceleration, initial_velocity: [-0.107, 0.418], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_08, shape: box, size: [4.62, 3.64], center: [27.580000000000002, 10.92], angle: -1.115, motion: {type: random_acceleration, initial_velocity: [0.237, -0.646], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_06, shape: box, size: [2.89, 2.96], center: [38.21, 28.97], angle: -0.943, motion: {type: random_acceleration, initial_velocity: [0.044, -0.734], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_07, shape: circle, radius: 1.74, center: [16.5, 4.27], motion: {type: random_acceleration, initial_velocity: [-0.107, 0.418], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_08, shape: box, size: [4.62, 3.64], center: [27.58, 10.92], angle: -1.115, motion: {type: random_acceleration, initial_velocity: [0.237, -0.646], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_09, shape: circle, radius: 1.955, center: [35.97, 33.79], motion: {type: random_acceleration, initial_velocity: [-0.43, -0.135], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_10, shape: box, size: [2.79, 2.81], center: [42.17, 5.29], angle: 1.385, motion: {type: random_acceleration, initial_velocity: [-0.798, -0.463], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_11, shape: box, size: [4.08, 4.14], center: [7.86, 7.72], angle: -0.528, motion: {type: random_acceleration, initial_velocity: [-0.35, 0.214], max_acceleration: 0.5, max_speed: 1}}
@@ -24,15 +24,15 @@ obstacles:
   - {name: tree_13, shape: circle, radius: 1.62, center: [15.8, 43.56], motion: {type: random_acceleration, initial_velocity: [-0.094, 0.034], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_14, shape: circle, radius: 1.575, center: [42.42, 17.17], motion: {type: random_acceleration, initial_velocity: [-0.116, 0.093], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_15, shape: circle, radius: 1.425, center: [29.34, 24.87], motion: {type: random_acceleration, initial_velocity: [0.434, 0.376], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_16, shape: box, size: [2.33, 3.0100000000000002], center: [45.480000000000004, 40.94], angle: 1.191, motion: {type: random_acceleration, initial_velocity: [-0.645, -0.048], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_16, shape: box, size: [2.33, 3.01], center: [45.48, 40.94], angle: 1.191, motion: {type: random_acceleration, initial_velocity: [-0.645, -0.048], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_17, shape: box, size: [2.45, 3.19], center: [2.77, 19.42], angle: 1.08, motion: {type: random_acceleration, initial_velocity: [0.015, -0.113], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_18, shape: circle, radius: 2.015, center: [29.560000000000002, 33.57], motion: {type: random_acceleration, initial_velocity: [-0.563, 0.447], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_18, shape: circle, radius: 2.015, center: [29.56, 33.57], motion: {type: random_acceleration, initial_velocity: [-0.563, 0.447], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_19, shape: circle, radius: 2.22, center: [37.9, 19.93], motion: {type: random_acceleration, initial_velocity: [-0.031, -0.045], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_20, shape: box, size: [4.04, 3.72], center: [44.11, 34.95], angle: 0.534, motion: {type: random_acceleration, initial_velocity: [0.161, -0.025], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_21, shape: circle, radius: 2.245, center: [21.53, 9.93], motion: {type: random_acceleration, initial_velocity: [-0.493, 0.083], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_22, shape: circle, radius: 2.355, center: [36.46, 43.75], motion: {type: random_acceleration, initial_velocity: [-0.489, -0.284], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_23, shape: box, size: [2.94, 3.3000000000000003], center: [19.88, 24.07], angle: -1.3780000000000001, motion: {type: random_acceleration, initial_velocity: [-0.404, 0.292], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_24, shape: circle, radius: 1.575, center: [48.36, 44.050000000000004], motion: {type: random_acceleration, initial_velocity: [-0.263, -0.09], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_25, shape: box, size: [2.09, 3.46], center: [38.160000000000004, 38.4], angle: 1.463, motion: {type: random_acceleration, initial_velocity: [-0.447, -0.546], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_26, shape: circle, radius: 1.45, center: [2.72, 43.230000000000004], motion: {type: random_acceleration, initial_velocity: [0.614, 0.677], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_23, shape: box, size: [2.94, 3.3], center: [19.88, 24.07], angle: -1.378, motion: {type: random_acceleration, initial_velocity: [-0.404, 0.292], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_24, shape: circle, radius: 1.575, center: [48.36, 44.05], motion: {type: random_acceleration, initial_velocity: [-0.263, -0.09], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_25, shape: box, size: [2.09, 3.46], center: [38.16, 38.4], angle: 1.463, motion: {type: random_acceleration, initial_velocity: [-0.447, -0.546], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_26, shape: circle, radius: 1.45, center: [2.72, 43.23], motion: {type: random_acceleration, initial_velocity: [0.614, 0.677], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_27, shape: box, size: [3.27, 2.4], center: [40.71, 11.93], angle: 1.296, motion: {type: random_acceleration, initial_velocity: [0.335, -0.062], max_acceleration: 0.5, max_speed: 1}}

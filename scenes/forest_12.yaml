@@ -8,23 +8,23 @@ horizon: {duration: 30, dt: 0.5}
 noise: {execution: 0.1, localization: 0.05}
 seed: 12
 obstacles:
-  - {name: rock_00, shape: box, size: [3.2600000000000002, 2.32], center: [17.97, 5.34], angle: -1.045, motion: {type: random_acceleration, initial_velocity: [-0.542, 0.627], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_01, shape: box, size: [4.47, 4.18], center: [28.54, 31.970000000000002], angle: -0.999, motion: {type: random_acceleration, initial_velocity: [0.575, 0.646], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_00, shape: box, size: [3.26, 2.32], center: [17.97, 5.34], angle: -1.045, motion: {type: random_acceleration, initial_velocity: [-0.542, 0.627], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_01, shape: box, size: [4.47, 4.18], center: [28.54, 31.97], angle: -0.999, motion: {type: random_acceleration, initial_velocity: [0.575, 0.646], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_02, shape: box, size: [4.79, 2.38], center: [47.07, 24.5], angle: 0.914, motion: {type: random_acceleration, initial_velocity: [0.078, -0.013], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_03, shape: circle, radius: 1.455, center: [38.27, 43.49], motion: {type: random_acceleration, initial_velocity: [-0.051, 0.562], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_04, shape: box, size: [3.93, 2.12], center: [2.73, 39.42], angle: 0.43, motion: {type: random_acceleration, initial_velocity: [0.092, 0.13], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_05, shape: box, size: [3.27, 4.48], center: [25.330000000000002, 39.22], angle: -0.34500000000000003, motion: {type: random_acceleration, initial_velocity: [-0.013, -0.405], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_05, shape: box, size: [3.27, 4.48], center: [25.33, 39.22], angle: -0.345, motion: {type: random_acceleration, initial_velocity: [-0.013, -0.405], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_06, shape: box, size: [2.57, 4.07], center: [46.56, 45.28], angle: -1.124, motion: {type: random_acceleration, initial_velocity: [0.49, -0.716], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_07, shape: circle, radius: 2.075, center: [19.77, 33.69], motion: {type: random_acceleration, initial_velocity: [0.364, -0.226], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_08, shape: circle, radius: 1.77, center: [8.74, 11.040000000000001], motion: {type: random_acceleration, initial_velocity: [-0.298, 0.605], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_08, shape: circle, radius: 1.77, center: [8.74, 11.04], motion: {type: random_acceleration, initial_velocity: [-0.298, 0.605], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_09, shape: circle, radius: 2.225, center: [35.17, 20.93], motion: {type: random_acceleration, initial_velocity: [-0.695, -0.233], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_10, shape: circle, radius: 2.295, center: [3.63, 44.99], motion: {type: random_acceleration, initial_velocity: [-0.204, 0.008], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_11, shape: circle, radius: 1.42, center: [35.07, 41.36], motion: {type: random_acceleration, initial_velocity: [0.813, 0.19], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_12, shape: box, size: [3.64, 4.16], center: [43.53, 35.89], angle: -0.524, motion: {type: random_acceleration, initial_velocity: [-0.096, -0.246], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_13, shape: circle, radius: 2.445, center: [12.08, 30.990000000000002], motion: {type: random_acceleration, initial_velocity: [-0.174, -0.067], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_13, shape: circle, radius: 2.445, center: [12.08, 30.99], motion: {type: random_acceleration, initial_velocity: [-0.174, -0.067], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_14, shape: circle, radius: 1.465, center: [32.72, 3.93], motion: {type: random_acceleration, initial_velocity: [-0.497, -0.519], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_15, shape: box, size: [3.42, 4.29], center: [9.78, 18.38], angle: -0.35800000000000004, motion: {type: random_acceleration, initial_velocity: [-0.788, -0.09], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_16, shape: box, size: [4.34, 4.92], center: [40.27, 15.13], angle: 0.778, motion: {type: random_acceleration, initial_velocity: [0.733, -0.446], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_17, shape: box, size: [3.77, 4.0600000000000005], center: [38.69, 4.2], angle: 1.1440000000000001, motion: {type: random_acceleration, initial_velocity: [-0.541, -0.072], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_17, shape: box, size: [3.77, 4.06], center: [38.69, 4.2], angle: 1.144, motion: {type: random_acceleration, initial_velocity: [-0.541, -0.072], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_18, shape: circle, radius: 1.905, center: [16.52, 17.86], motion: {type: random_acceleration, initial_velocity: [-0.042, -0.206], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_19, shape: box, size: [4.71, 2.73], center: [31.61, 15.6], angle: 1.5310000000000001, motion: {type: random_acceleration, initial_velocity: [0.028, 0.102], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_19, shape: box, size: [4.71, 2.73], center: [31.61, 15.6], angle: 1.531, motion: {type: random_acceleration, initial_velocity: [0.028, 0.102], max_acceleration: 0.5, max_speed: 1}}

@@ -8,31 +8,31 @@ horizon: {duration: 30, dt: 0.5}
 noise: {execution: 0.1, localization: 0.05}
 seed: 13
 obstacles:
-  - {name: tree_00, shape: circle, radius: 2.195, center: [13.48, 3.3200000000000003], motion: {type: random_acceleration, initial_velocity: [0.964, -0.201], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_01, shape: box, size: [2.5300000000000002, 3.2800000000000002], center: [29.88, 8.120000000000001], angle: -0.5650000000000001, motion: {type: random_acceleration, initial_velocity: [-0.292, 0.837], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_00, shape: circle, radius: 2.195, center: [13.48, 3.32], motion: {type: random_acceleration, initial_velocity: [0.964, -0.201], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_01, shape: box, size: [2.53, 3.28], center: [29.88, 8.12], angle: -0.565, motion: {type: random_acceleration, initial_velocity: [-0.292, 0.837], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_02, shape: circle, radius: 2.12, center: [33.22, 29.63], motion: {type: random_acceleration, initial_velocity: [0, 0], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_03, shape: circle, radius: 1.08, center: [23.2, 15.36], motion: {type: random_acceleration, initial_velocity: [-0.507, 0.528], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_04, shape: circle, radius: 1.975, center: [2.63, 27], motion: {type: random_acceleration, initial_velocity: [0.605, 0.764], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_05, shape: circle, radius: 1.07, center: [36, 35.980000000000004], motion: {type: random_acceleration, initial_velocity: [-0.194, -0.608], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_06, shape: box, size: [3.97, 3.5500000000000003], center: [38.77, 13.72], angle: -0.859, motion: {type: random_acceleration, initial_velocity: [0.052, -0.287], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_05, shape: circle, radius: 1.07, center: [36, 35.98], motion: {type: random_acceleration, initial_velocity: [-0.194, -0.608], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_06, shape: box, size: [3.97, 3.55], center: [38.77, 13.72], angle: -0.859, motion: {type: random_acceleration, initial_velocity: [0.052, -0.287], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_07, shape: circle, radius: 1.98, center: [24.22, 35.69], motion: {type: random_acceleration, initial_velocity: [0.428, -0.063], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_08, shape: circle, radius: 1.155, center: [3.46, 14.11], motion: {type: random_acceleration, initial_velocity: [0.221, 0.126], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_09, shape: circle, radius: 1.895, center: [8.42, 14.39], motion: {type: random_acceleration, initial_velocity: [-0.15, 0.655], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_10, shape: circle, radius: 1.08, center: [23.73, 23.16], motion: {type: random_acceleration, initial_velocity: [0.063, 0.066], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_11, shape: circle, radius: 1.26, center: [40.480000000000004, 30.18], motion: {type: random_acceleration, initial_velocity: [0.696, -0.23], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_11, shape: circle, radius: 1.26, center: [40.48, 30.18], motion: {type: random_acceleration, initial_velocity: [0.696, -0.23], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_12, shape: circle, radius: 2.29, center: [35.57, 44.18], motion: {type: random_acceleration, initial_velocity: [-0.873, 0.331], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_13, shape: box, size: [2.34, 3.24], center: [8.1, 33.35], angle: -0.9, motion: {type: random_acceleration, initial_velocity: [-0.411, -0.357], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_14, shape: box, size: [2.06, 3.5100000000000002], center: [35.83, 24.740000000000002], angle: 0.726, motion: {type: random_acceleration, initial_velocity: [-0.092, 0.032], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_14, shape: box, size: [2.06, 3.51], center: [35.83, 24.74], angle: 0.726, motion: {type: random_acceleration, initial_velocity: [-0.092, 0.032], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_15, shape: circle, radius: 1.135, center: [18.85, 22.23], motion: {type: random_acceleration, initial_velocity: [-0.695, -0.199], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_16, shape: box, size: [4.7700000000000005, 3.54], center: [17.900000000000002, 12.92], angle: 0.604, motion: {type: random_acceleration, initial_velocity: [-0.17, 0.685], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_17, shape: box, size: [4.24, 4.84], center: [40.39, 7.3500000000000005], angle: 1.312, motion: {type: random_acceleration, initial_velocity: [-0.351, 0.008], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_16, shape: box, size: [4.77, 3.54], center: [17.9, 12.92], angle: 0.604, motion: {type: random_acceleration, initial_velocity: [-0.17, 0.685], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_17, shape: box, size: [4.24, 4.84], center: [40.39, 7.35], angle: 1.312, motion: {type: random_acceleration, initial_velocity: [-0.351, 0.008], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_18, shape: circle, radius: 1.615, center: [47.29, 35.94], motion: {type: random_acceleration, initial_velocity: [-0.488, 0.084], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_19, shape: box, size: [3.37, 3.14], center: [15.700000000000001, 27.7], angle: -0.274, motion: {type: random_acceleration, initial_velocity: [-0.031, 0.658], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_19, shape: box, size: [3.37, 3.14], center: [15.7, 27.7], angle: -0.274, motion: {type: random_acceleration, initial_velocity: [-0.031, 0.658], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_20, shape: circle, radius: 1.155, center: [48.27, 31.39], motion: {type: random_acceleration, initial_velocity: [0.367, 0.65], max_acceleration: 0.5, max_speed: 1}}
-  - {name: rock_21, shape: box, size: [3.37, 3.25], center: [31.21, 14.700000000000001], angle: -0.28500000000000003, motion: {type: random_acceleration, initial_velocity: [0.148, 0.162], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_22, shape: circle, radius: 1.865, center: [10.97, 29.080000000000002], motion: {type: random_acceleration, initial_velocity: [-0.233, 0.093], max_acceleration: 0.5, max_speed: 1}}
+  - {name: rock_21, shape: box, size: [3.37, 3.25], center: [31.21, 14.7], angle: -0.285, motion: {type: random_acceleration, initial_velocity: [0.148, 0.162], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_22, shape: circle, radius: 1.865, center: [10.97, 29.08], motion: {type: random_acceleration, initial_velocity: [-0.233, 0.093], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_23, shape: circle, radius: 1.31, center: [8.36, 46.97], motion: {type: random_acceleration, initial_velocity: [-0.144, 0.527], max_acceleration: 0.5, max_speed: 1}}
-  - {name: tree_24, shape: circle, radius: 2.395, center: [42.300000000000004, 40.96], motion: {type: random_acceleration, initial_velocity: [-0.133, -0.086], max_acceleration: 0.5, max_speed: 1}}
+  - {name: tree_24, shape: circle, radius: 2.395, center: [42.3, 40.96], motion: {type: random_acceleration, initial_velocity: [-0.133, -0.086], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_25, shape: circle, radius: 2.09, center: [34.92, 9.85], motion: {type: random_acceleration, initial_velocity: [0.576, 0.335], max_acceleration: 0.5, max_speed: 1}}
   - {name: tree_26, shape: circle, radius: 2.265, center: [21.72, 31.05], motion: {type: random_acceleration, initial_velocity: [0.331, 0.489], max_acceleration: 0.5, max_speed: 1}}
   - {name: rock_27, shape: box, size: [4.75, 2.67], center: [2.82, 42.06], angle: -0.192, motion: {type: random_acceleration, initial_velocity: [-0.213, -0.754], max_acceleration: 0.5, max_speed: 1}}

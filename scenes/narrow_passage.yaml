@@ -1,7 +1,9 @@
 # The paper's dynamic narrow passage (section IV-A), at the scale of DESIGN.md §9.
 # A front wall at y = 13 has two entrances (x in [7, 10] and [14, 17]) into a chamber whose back
-# wall at y = 16 has one exit (x in [10.5, 13.5]). A 3 m guard patrols in front of the front wall
-# at 1.5 m/s and alternately blocks each entrance. Start and goal are 21 m apart.
+# wall at y = 16 has one exit (x in [10.5, 13.5]). A 3 m guard patrols just in front of the front
+# wall (1 m below it: too tight for the robot) at 1.5 m/s between the two entrances, sealing each
+# in turn. It starts right of centre, so the plan that looks best at t = 0 goes left, and the
+# guard reaches the left entrance when that plan does (t ~ 6 s).
 name: narrow_passage
 workspace: {dimension: 2, lower: [0, 0], upper: [24, 24]}
 robot: {radius: 0.5, max_speed: 3.0}
@@ -19,5 +21,5 @@ obstacles:
   - name: guard
     shape: box
     size: [3.0, 1.0]
-    center: [10.0, 10.0]
-    motion: {type: bounce, velocity: [1.5, 0.0], lower: [6.0, 10.0], upper: [18.0, 10.0]}
+    center: [13.0, 11.0]
+    motion: {type: bounce, velocity: [1.5, 0.0], lower: [7.5, 11.0], upper: [16.5, 11.0]}

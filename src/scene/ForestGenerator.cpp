@@ -11,7 +11,12 @@ namespace posh::scene {
 
 namespace {
 // Committed scene files stay readable: centimetres and milliradians are plenty.
-double roundTo(double v, double step) { return std::round(v / step) * step; }
+// Dividing by the integer scale gives the double nearest to the decimal (29.58, not
+// 29.580000000000002), so the files print short.
+double roundTo(double v, double step) {
+  const double scale = std::round(1.0 / step);
+  return std::round(v * scale) / scale;
+}
 }  // namespace
 
 Scene generateForest(const ForestOptions& opt) {

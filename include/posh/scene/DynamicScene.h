@@ -43,6 +43,10 @@ class DynamicScene {
   void reset() { time_ = 0.0; }
 
   /// True reference-point position / velocity of obstacle i at time t >= 0 [s].
+  /// Throws std::invalid_argument for t < 0 or non-finite t, std::out_of_range for i >=
+  /// obstacleCount() and for random-acceleration obstacles at t beyond 2^22 steps of horizon.dt.
+  /// Random-acceleration obstacles: piecewise-constant velocity over steps of horizon.dt,
+  /// reflected off the workspace bounds; states up to 2x horizon.duration are precomputed.
   Vec3 position(std::size_t i, double t) const;
   Vec3 velocity(std::size_t i, double t) const;
   /// True pose of obstacle i at time t.

@@ -108,4 +108,8 @@ struct Scene {
   std::size_t movingObstacleCount() const;
 };
 
+/// One-line human summary, e.g. "narrow_passage: 2D, 6 obstacles (5 static, 1 moving),
+/// 30 layers, dt 0.5 s, start (2, 12) goal (22, 12)".
+std::string describe(const Scene& scene);
+
 }  // namespace posh::scene

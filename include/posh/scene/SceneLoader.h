@@ -23,6 +23,9 @@ class SceneError : public std::runtime_error {
 };
 
 /// Reads and validates a scene file. Throws SceneError for any problem, never anything else.
+/// Any input bytes are safe: files over 4 MiB, flow or block nesting deeper than 64 levels and
+/// more than 100000 obstacles / vertices / waypoints are rejected before they can exhaust the
+/// stack or memory.
 Scene loadScene(const std::string& path);
 
 /// Parses and validates YAML text; `file` is used in error messages only.

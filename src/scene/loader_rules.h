@@ -1,0 +1,39 @@
+#pragma once
+// Semantic rules of a scene (DESIGN.md §8), shared by the YAML loader and validateScene() so
+// that a scene built in code and a scene read from a file are held to exactly the same checks.
+// Private to the scene layer.
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "posh/scene/Scene.h"
+
+namespace posh::scene::loader {
+
+/// Upper bounds that keep a hostile file from allocating or looping without limit.
+constexpr std::size_t kMaxObstacles = 100000;
+constexpr std::size_t kMaxVertices = 100000;
+constexpr std::size_t kMaxWaypoints = 100000;
+constexpr int kMaxLayers = 1000000;
+
+/// Maps a dotted field path ("obstacles[2].motion.velocity") to its 1-based line, 0 if unknown.
+using LineOf = std::function<int(const std::string& field)>;
+
+/// Throws SceneError(file, lineOf(field), field, message) at the first broken rule.
+void checkSceneRules(const Scene& scene, const std::string& file, const LineOf& line_of);
+
+/// Why a vertex list is not a valid convex polygon (either orientation), or "" if it is.
+std::string polygonProblem(const std::vector<Eigen::Vector2d>& vertices);
+
+/// Signed area (positive for counter-clockwise) [m^2].
+double signedArea(const std::vector<Eigen::Vector2d>& vertices);
+
+/// True for a name matching [A-Za-z0-9_-]+.
+bool isValidName(const std::string& name);
+
+/// Shortest decimal text that reads back to the same double.
+std::string formatNumber(double value);
+
+}  // namespace posh::scene::loader

@@ -1,1 +1,0 @@
-int posh_stub() { return 0; }
