@@ -6,6 +6,7 @@
 
 #include "posh/factors/GpPriorFactor.h"
 #include "posh/factors/PriorFactor.h"
+#include "posh/factors/WorkspaceBoundsFactor.h"
 #include "posh/gp/GpMath.h"
 
 namespace posh::graph {
@@ -21,7 +22,8 @@ void require(bool ok, const std::string& what) {
 // Positions of a polyline resampled at `count` + 1 equally spaced arc-length fractions.
 std::vector<VectorXd> resample(const std::vector<VectorXd>& poly, int count) {
   std::vector<double> arc(poly.size(), 0.0);
-  for (std::size_t i = 1; i < poly.size(); ++i) arc[i] = arc[i - 1] + (poly[i] - poly[i - 1]).norm();
+  for (std::size_t i = 1; i < poly.size(); ++i)
+    arc[i] = arc[i - 1] + (poly[i] - poly[i - 1]).norm();
   std::vector<VectorXd> out;
   std::size_t seg = 0;
   for (int k = 0; k <= count; ++k) {
@@ -164,6 +166,19 @@ void TrajectoryGraph::addNodeFactors(int node) {
   }
   node_obstacle_[node] = f;
   node_factors_[node].obstacle = problem_->addFactor(f);
+  if (node != topology_->goal() && (settings_.lower.head(dim_).array() > -1e299).all() &&
+      (settings_.upper.head(dim_).array() < 1e299).all()) {
+    const double margin = settings_.robot_radius + settings_.safety_distance;
+    if (dim_ == 2) {
+      node_factors_[node].bounds =
+          problem_->addFactor(std::make_shared<factors::WorkspaceBoundsFactor<2>>(
+              node, settings_.lower, settings_.upper, margin, settings_.obstacle_sigma));
+    } else {
+      node_factors_[node].bounds =
+          problem_->addFactor(std::make_shared<factors::WorkspaceBoundsFactor<3>>(
+              node, settings_.lower, settings_.upper, margin, settings_.obstacle_sigma));
+    }
+  }
   if (node == topology_->goal()) {
     VectorXd goal_state(2 * dim_);
     goal_state << problem_->value(node).head(dim_), VectorXd::Zero(dim_);
@@ -189,11 +204,11 @@ void TrajectoryGraph::addEdgeFactors(int edge) {
     const double tau = k * dt / (settings_.check_inter + 1);
     std::shared_ptr<factors::ObstacleFactorBase> f;
     if (dim_ == 2) {
-      f = std::make_shared<factors::InterpolatedObstacleFactor<2>>(
-          e.from, e.to, query_, tau, dt, offset, settings_.max_obstacles);
+      f = std::make_shared<factors::InterpolatedObstacleFactor<2>>(e.from, e.to, query_, tau, dt,
+                                                                   offset, settings_.max_obstacles);
     } else {
-      f = std::make_shared<factors::InterpolatedObstacleFactor<3>>(
-          e.from, e.to, query_, tau, dt, offset, settings_.max_obstacles);
+      f = std::make_shared<factors::InterpolatedObstacleFactor<3>>(e.from, e.to, query_, tau, dt,
+                                                                   offset, settings_.max_obstacles);
     }
     edge_obstacle_[edge].push_back(f);
     ef.interpolated.push_back(problem_->addFactor(f));
@@ -224,18 +239,15 @@ double TrajectoryGraph::factorCost(solver::FactorId id) const {
   return 0.5 * sum;
 }
 
-bool TrajectoryGraph::collisionFree(const VectorXd& state, double time_offset) const {
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  p.head(dim_) = state.head(dim_);
+bool TrajectoryGraph::inBounds(const Eigen::Vector3d& p) const {
   for (int k = 0; k < dim_; ++k) {
     if (!(p[k] >= settings_.lower[k] && p[k] <= settings_.upper[k])) return false;
   }
-  // Any obstacle closer than the robot radius is a collision (DESIGN.md §3: d < r).
-  query_->source->distances(p, settings_.robot_radius, query_->queryTime(time_offset), hits_);
-  return hits_.empty();
+  return true;
 }
 
-VectorXd TrajectoryGraph::interpolate(const VectorXd& xi, const VectorXd& xj, double tau) const {
+VectorXd TrajectoryGraph::interpolate(const Eigen::Ref<const VectorXd>& xi,
+                                      const Eigen::Ref<const VectorXd>& xj, double tau) const {
   if (dim_ == 2) {
     return gp::interpolate<2>(xi, xj, tau, settings_.dt);
   }
@@ -244,24 +256,41 @@ VectorXd TrajectoryGraph::interpolate(const VectorXd& xi, const VectorXd& xj, do
 
 const GraphPath& TrajectoryGraph::updateBestPath() {
   if (!built()) throw std::logic_error("TrajectoryGraph::updateBestPath before build");
-  const double dt = settings_.dt;
+  // One distance query per hinge point gives both its cost and its collision check (a point is
+  // in collision when some obstacle is closer than the robot radius, DESIGN.md §3, and the
+  // factor's cut-off r + eps is never below r). Node terms are computed once per node, not once
+  // per incoming edge. Costs are summed in the same order as the factors' own costs, so edge
+  // costs are what the optimiser minimised, to the bit.
+  const solver::Values& values = problem_->values();
+  const int block = 2 * dim_;
+  const double* base = values.data().data();
+  auto valuesOf = [&](int node) { return base + values.slot(node) * block; };
+  const double radius = settings_.robot_radius;
+  const std::size_t nodes = topology_->nodes().size();
+  node_hinge_cost_.assign(nodes, 0.0);
+  node_feasible_.assign(nodes, 0);
+  for (std::size_t n = 0; n < nodes; ++n) {
+    if (!topology_->node(n).alive || !node_obstacle_[n]) continue;
+    const double* x[1] = {valuesOf(static_cast<int>(n))};
+    const factors::HingeCost h = node_obstacle_[n]->evaluateCost(x);
+    node_hinge_cost_[n] = h.cost;
+    node_feasible_[n] = h.min_distance >= radius && inBounds(h.point) ? 1 : 0;
+  }
   for (std::size_t e = 0; e < topology_->edges().size(); ++e) {
     const GraphEdge& edge = topology_->edge(e);
     if (!edge.alive) continue;
     const EdgeFactors& ef = edge_factors_[e];
+    const double* x[2] = {valuesOf(edge.from), valuesOf(edge.to)};
     double cost = factorCost(ef.gp);
-    for (auto id : ef.interpolated) cost += factorCost(id);
-    cost += factorCost(node_factors_[edge.to].obstacle);
+    bool ok = node_feasible_[edge.to] != 0;
+    for (const auto& f : edge_obstacle_[e]) {
+      const factors::HingeCost h = f->evaluateCost(x);
+      cost += h.cost;
+      ok = ok && h.min_distance >= radius && inBounds(h.point);
+    }
+    cost += node_hinge_cost_[edge.to];
     cost += factorCost(node_factors_[edge.to].prior);
     edge_cost_[e] = std::isfinite(cost) ? cost : 1e300;
-    // Feasible: the destination and every interpolated point are collision-free.
-    const VectorXd xi = state(edge.from), xj = state(edge.to);
-    const double offset = (topology_->node(edge.from).layer - rootLayer()) * dt;
-    bool ok = collisionFree(xj, offset + dt);
-    for (int k = 1; ok && k <= settings_.check_inter; ++k) {
-      const double tau = k * dt / (settings_.check_inter + 1);
-      ok = collisionFree(interpolate(xi, xj, tau), offset + tau);
-    }
     edge_feasible_[e] = ok ? 1 : 0;
   }
   best_ = bestPath(*topology_, edge_cost_, edge_feasible_);
@@ -295,8 +324,8 @@ void TrajectoryGraph::refreshTimeOffsets() {
   }
   for (std::size_t e = 0; e < edge_obstacle_.size(); ++e) {
     if (edge_obstacle_[e].empty()) continue;
-    const double offset = (topology_->node(topology_->edge(e).from).layer - root_layer) *
-                          settings_.dt;
+    const double offset =
+        (topology_->node(topology_->edge(e).from).layer - root_layer) * settings_.dt;
     for (auto& f : edge_obstacle_[e]) f->setTimeOffset(offset);
   }
 }
@@ -313,11 +342,15 @@ void TrajectoryGraph::commit(const VectorXd& measured_state, double time) {
     problem_->removeFactor(node_factors_[old_root].prior);
   }
   applyRemoval(topology_->advanceRoot(next));
-  // The new root is pinned to the measured state; its obstacle hinge would only fight the prior.
+  // The new root is pinned to the measured state; its hinges would only fight the prior.
   if (node_factors_[next].obstacle != solver::kInvalidFactorId) {
     problem_->removeFactor(node_factors_[next].obstacle);
     node_factors_[next].obstacle = solver::kInvalidFactorId;
     node_obstacle_[next] = nullptr;
+  }
+  if (node_factors_[next].bounds != solver::kInvalidFactorId) {
+    problem_->removeFactor(node_factors_[next].bounds);
+    node_factors_[next].bounds = solver::kInvalidFactorId;
   }
   if (next == topology_->goal() && node_factors_[next].prior != solver::kInvalidFactorId) {
     problem_->removeFactor(node_factors_[next].prior);
@@ -337,25 +370,35 @@ void TrajectoryGraph::collapseToBest() {
   applyRemoval(topology_->collapseTo(best_.nodes));
 }
 
-void TrajectoryGraph::setTime(double time) { query_->time = time; }
+void TrajectoryGraph::setTime(double time) {
+  query_->time = time;
+}
 
-VectorXd TrajectoryGraph::state(int node) const { return problem_->value(node); }
+VectorXd TrajectoryGraph::state(int node) const {
+  return problem_->value(node);
+}
 
 std::vector<VectorXd> TrajectoryGraph::densePath(const GraphPath& path, int per_edge,
                                                  std::vector<double>* times) const {
   std::vector<VectorXd> out;
   if (times) times->clear();
   if (path.nodes.empty()) return out;
+  const std::size_t count = (path.nodes.size() - 1) * static_cast<std::size_t>(per_edge + 1) + 1;
+  out.reserve(count);
+  if (times) times->reserve(count);
   const double dt = settings_.dt;
   for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
-    const VectorXd xi = state(path.nodes[i]), xj = state(path.nodes[i + 1]);
-    for (int k = 0; k <= per_edge; ++k) {
+    const auto xi = problem_->value(path.nodes[i]);
+    const auto xj = problem_->value(path.nodes[i + 1]);
+    out.emplace_back(xi);
+    if (times) times->push_back(i * dt);
+    for (int k = 1; k <= per_edge; ++k) {
       const double tau = k * dt / (per_edge + 1);
-      out.push_back(k == 0 ? xi : interpolate(xi, xj, tau));
+      out.push_back(interpolate(xi, xj, tau));
       if (times) times->push_back(i * dt + tau);
     }
   }
-  out.push_back(state(path.nodes.back()));
+  out.emplace_back(problem_->value(path.nodes.back()));
   if (times) times->push_back((path.nodes.size() - 1) * dt);
   return out;
 }

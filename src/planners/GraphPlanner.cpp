@@ -1,15 +1,20 @@
 #include "posh/planners/GraphPlanner.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/goals/GoalState.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Exception.h>
 
+#include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/CheckerDistance.h"
 #include "posh/scene/OmplScene.h"
 #include "posh/scene/SceneDistance.h"
@@ -99,6 +104,12 @@ void GraphPlanner::declareParameters() {
                      "0,1");
   declareParam<double>("sdf_resolution", this, &GraphPlanner::setSdfResolution,
                        &GraphPlanner::getSdfResolution, "0.:0.05:1.");
+  if (mode_ != GraphPlannerMode::GPMP2) {
+    declareParam<std::string>("seed_planner", this, &GraphPlanner::setSeedPlanner,
+                              &GraphPlanner::getSeedPlanner);
+  }
+  declareParam<double>("seed_time", this, &GraphPlanner::setSeedTime, &GraphPlanner::getSeedTime,
+                       "0.001:0.01:1.");
   declareParam<int>("path_density", this, &GraphPlanner::setPathDensity,
                     &GraphPlanner::getPathDensity, "0:50");
 }
@@ -173,6 +184,21 @@ void GraphPlanner::setTimeAware(bool on) { settings_.time_aware = on; }
 void GraphPlanner::setSdfResolution(double cell) {
   check(cell >= 0 && std::isfinite(cell), "sdf_resolution must be >= 0 (0 = auto)");
   sdf_resolution_ = cell;
+}
+void GraphPlanner::setSeedPlanner(const std::string& name) {
+  if (!name.empty() && name != "sampler") {
+    const auto names = plannerNames();
+    if (std::find(names.begin(), names.end(), name) == names.end() || name == "POSH" ||
+        name == "GPMP2" || name == "GPMPGraph") {
+      throw std::invalid_argument("seed_planner must be empty, 'sampler' or an OMPL planner name "
+                                  "(RRTConnect, RRTstar, ...), not '" + name + "'");
+    }
+  }
+  seed_planner_ = name;
+}
+void GraphPlanner::setSeedTime(double seconds) {
+  check(seconds > 0 && std::isfinite(seconds), "seed_time must be > 0");
+  seed_time_ = seconds;
 }
 void GraphPlanner::setPathDensity(int k) {
   check(k >= 0 && k <= 1000, "path_density must be in [0, 1000]");
@@ -250,7 +276,8 @@ void GraphPlanner::clear() {
 
 double GraphPlanner::sceneTime() const { return context_->scene ? context_->scene->time() : 0.0; }
 
-bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::PlannerStatus& status) {
+bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::PlannerStatus& status,
+                                    bool online) {
   const int d = context_->dimension;
   // The most recent start on the ProblemDefinition: an online app replaces it every step, so
   // PlannerInputStates' "already seen" bookkeeping is not used.
@@ -261,10 +288,15 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
   }
   const ob::State* s = pdef_->getStartState(pdef_->getStartStateCount() - 1);
   if (!si_->satisfiesBounds(s) || !si_->isValid(s)) {
-    OMPL_ERROR("%s: the start state is invalid (in collision or outside the bounds)",
-               getName().c_str());
-    status = ob::PlannerStatus::INVALID_START;
-    return false;
+    if (!online) {
+      OMPL_ERROR("%s: the start state is invalid (in collision or outside the bounds)",
+                 getName().c_str());
+      status = ob::PlannerStatus::INVALID_START;
+      return false;
+    }
+    // Mid-execution the robot is where it is, even if an obstacle hit it: keep planning from
+    // there so it can get out, rather than refusing.
+    OMPL_DEBUG("%s: replanning from an invalid start", getName().c_str());
   }
   start = scene::toPosition(s, d).head(d);
   const ob::GoalPtr& g = pdef_->getGoal();
@@ -306,10 +338,10 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
   if (!context_) return ob::PlannerStatus::CRASH;
   VectorXd start, goal;
   ob::PlannerStatus status;
-  if (!readStartAndGoal(start, goal, status)) return status;
-
   const bool online = graph_ && graph_->built() && !graph_->atGoal() &&
                       graph_->best().nodes.size() >= 2;
+  if (!readStartAndGoal(start, goal, status, online)) return status;
+
   if (online && (start - last_start_).norm() > 1e-12) {
     // The app moved the start: commit the step to the next node of the last best path, keeping
     // that node's planned velocity (OMPL states carry positions only).
@@ -342,11 +374,79 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
     }
     VectorXd start_state = VectorXd::Zero(2 * context_->dimension);
     start_state.head(context_->dimension) = start;
-    graph_->build(start_state, goal, sceneTime());
+    const auto seeds = seedChains(start, goal, s.chains, ptc);
+    graph_->build(start_state, goal, sceneTime(), seeds.empty() ? nullptr : &seeds);
     collapsed_ = false;
     last_start_ = start;
   }
   return optimizeAndReport(ptc);
+}
+
+std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
+    const VectorXd& start, const VectorXd& goal, int chains,
+    const ob::PlannerTerminationCondition& ptc) {
+  std::vector<std::vector<VectorXd>> seeds;
+  if (seed_planner_.empty()) return seeds;
+  const int d = context_->dimension;
+  auto toState = [&](const VectorXd& p, ob::State* st) {
+    Eigen::Vector3d q = Eigen::Vector3d::Zero();
+    q.head(d) = p;
+    scene::fromPosition(q, d, st);
+  };
+  if (seed_planner_ == "sampler") {
+    // One valid via-point per chain: start -> via -> goal.
+    auto sampler = si_->allocValidStateSampler();
+    ob::State* via = si_->allocState();
+    for (int c = 0; c < chains && !ptc; ++c) {
+      if (!sampler->sample(via)) continue;
+      seeds.push_back({start, scene::toPosition(via, d).head(d), goal});
+    }
+    si_->freeState(via);
+  } else {
+    ob::ScopedState<> from(si_), to(si_);
+    toState(start, from.get());
+    toState(goal, to.get());
+    for (int c = 0; c < chains && !ptc; ++c) {
+      ob::PlannerPtr seeder = allocatePlanner(seed_planner_, si_);
+      auto pdef = std::make_shared<ob::ProblemDefinition>(si_);
+      pdef->setStartAndGoalStates(from, to);
+      seeder->setProblemDefinition(pdef);
+      seeder->setup();
+      const auto status = seeder->solve(ob::PlannerTerminationCondition(
+          [&ptc, t_end = std::chrono::steady_clock::now() +
+                         std::chrono::duration<double>(seed_time_)] {
+            return ptc() || std::chrono::steady_clock::now() > t_end;
+          }));
+      if (status != ob::PlannerStatus::EXACT_SOLUTION) continue;
+      auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+      if (!path) continue;
+      std::vector<VectorXd> poly;
+      for (std::size_t i = 0; i < path->getStateCount(); ++i) {
+        poly.push_back(scene::toPosition(path->getState(i), d).head(d));
+      }
+      seeds.push_back(std::move(poly));
+    }
+  }
+  if (seeds.empty()) {
+    OMPL_WARN("%s: seeding with %s found no path; using ellipses", getName().c_str(),
+              seed_planner_.c_str());
+    return seeds;
+  }
+  // Adjacent chains must be spatial neighbours: order the seeds by the signed lateral offset of
+  // their mean point from the start-goal axis.
+  const VectorXd axis = (goal - start).normalized();
+  VectorXd normal = VectorXd::Zero(d);
+  normal[0] = -axis[1];
+  normal[1] = axis[0];
+  auto offset = [&](const std::vector<VectorXd>& poly) {
+    VectorXd mean = VectorXd::Zero(d);
+    for (const auto& p : poly) mean += p;
+    return ((mean / static_cast<double>(poly.size())) - start).dot(normal);
+  };
+  std::stable_sort(seeds.begin(), seeds.end(),
+                   [&](const auto& a, const auto& b) { return offset(a) < offset(b); });
+  // Fewer seeds than chains: the remaining chains keep their ellipse initialisation.
+  return seeds;
 }
 
 void GraphPlanner::commitStep(const VectorXd& measured_state) {

@@ -2,7 +2,7 @@
 /// @file
 /// The optimisable trajectory graph behind POSH, GPMP2 and GPMP-GRAPH (DESIGN.md §4): a
 /// ChainGraph whose nodes are GP support states [p; v] and whose factors are the start/goal
-/// priors, an obstacle hinge on every node, and on every edge a GP prior (Qc scaled by Q_I on
+/// priors, an obstacle hinge and a workspace-bounds hinge on every node, and on every edge a GP prior (Qc scaled by Q_I on
 /// cross edges) plus interpolated obstacle hinges. It optimises with sparse LM, extracts the best
 /// path, and performs the online step (re-root + prune + re-attach the start prior, warm start).
 ///
@@ -114,18 +114,19 @@ class TrajectoryGraph {
   struct NodeFactors {
     solver::FactorId obstacle = solver::kInvalidFactorId;
     solver::FactorId prior = solver::kInvalidFactorId;  // start or goal prior
+    solver::FactorId bounds = solver::kInvalidFactorId;  // workspace box hinge
   };
 
   void addNodeFactors(int node);
   void addEdgeFactors(int edge);
   void refreshTimeOffsets();
   double factorCost(solver::FactorId id) const;
-  bool collisionFree(const Eigen::VectorXd& state, double time_offset) const;
+  bool inBounds(const Eigen::Vector3d& p) const;
   void initialValues(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal,
                      const std::vector<std::vector<Eigen::VectorXd>>* seeds,
                      std::vector<Eigen::VectorXd>& values) const;
-  Eigen::VectorXd interpolate(const Eigen::VectorXd& xi, const Eigen::VectorXd& xj,
-                              double tau) const;
+  Eigen::VectorXd interpolate(const Eigen::Ref<const Eigen::VectorXd>& xi,
+                              const Eigen::Ref<const Eigen::VectorXd>& xj, double tau) const;
   void applyRemoval(const ChainGraph::Removed& removed);
 
   TrajectoryGraphSettings settings_;
@@ -144,7 +145,10 @@ class TrajectoryGraph {
   GraphPath best_;
   // Scratch for cost evaluation (sized once per build).
   mutable std::vector<double> error_scratch_;
-  mutable std::vector<scene::ObstacleDistance> hits_;
+  // updateBestPath(): each node's obstacle-hinge cost and collision check, reused by every edge
+  // into it (kept as members so repeated calls do not allocate).
+  std::vector<double> node_hinge_cost_;
+  std::vector<char> node_feasible_;
 };
 
 }  // namespace posh::graph

@@ -60,6 +60,7 @@ struct EpisodeMetrics {
   double time_first_ms = 0.0;  ///< planner call at t = 0 [ms]
   double time_step_median_ms = 0.0;  ///< planner calls at t > 0
   double time_step_p95_ms = 0.0;
+  std::vector<double> step_times_ms;  ///< every planner call at t > 0, in step order [ms]
   double time_to_goal = -1.0;  ///< first time within goal tolerance [s]; -1 if never
   double min_clearance = 0.0;  ///< smallest signed distance minus radius over the samples [m]
   int infeasible_steps = 0;  ///< steps whose plan was not collision-free (or missing)

@@ -95,6 +95,14 @@ class GraphPlanner : public ompl::base::Planner {
   /// (1/256 of the largest bound extent in 2D, 1/64 in 3D).
   void setSdfResolution(double cell);
   double getSdfResolution() const { return sdf_resolution_; }
+  /// Chain seeding: "" (default) = half-ellipses; the name of an OMPL planner (e.g.
+  /// "RRTConnect") = one path of that planner per chain; "sampler" = one via-point per chain
+  /// from the space's valid-state sampler. Seeds are resampled to the layers.
+  void setSeedPlanner(const std::string& name);
+  std::string getSeedPlanner() const { return seed_planner_; }
+  /// Time for each seeding planner run [s].
+  void setSeedTime(double seconds);
+  double getSeedTime() const { return seed_time_; }
   /// Interpolated states per edge in the returned path.
   void setPathDensity(int k);
   int getPathDensity() const { return path_density_; }
@@ -102,10 +110,15 @@ class GraphPlanner : public ompl::base::Planner {
  private:
   struct Context;  // distance source and scene access, made in setup()
   ompl::base::PlannerStatus buildAndSolve(const ompl::base::PlannerTerminationCondition& ptc);
+  /// `online`: a step of a running episode, where an invalid start is accepted.
   bool readStartAndGoal(Eigen::VectorXd& start, Eigen::VectorXd& goal,
-                        ompl::base::PlannerStatus& status);
+                        ompl::base::PlannerStatus& status, bool online);
   ompl::base::PlannerStatus optimizeAndReport(const ompl::base::PlannerTerminationCondition& ptc);
   double sceneTime() const;
+  /// Chain seeds from seed_planner_ (empty when none or when seeding found nothing).
+  std::vector<std::vector<Eigen::VectorXd>> seedChains(const Eigen::VectorXd& start,
+                                                       const Eigen::VectorXd& goal, int chains,
+                                                       const ompl::base::PlannerTerminationCondition& ptc);
   void declareParameters();
 
   GraphPlannerMode mode_;
@@ -114,6 +127,8 @@ class GraphPlanner : public ompl::base::Planner {
   double total_time_ = 0.0;
   int path_density_ = 5;
   double sdf_resolution_ = 0.0;
+  std::string seed_planner_;
+  double seed_time_ = 0.05;
   std::unique_ptr<Context> context_;
   std::unique_ptr<graph::TrajectoryGraph> graph_;
   Eigen::VectorXd last_start_;  // start position the graph's root was given

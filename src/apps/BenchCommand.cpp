@@ -1,0 +1,224 @@
+// posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--threads N] [--budget S]
+//            [--set key=value ...] [--config FILE] [--json FILE] [--markdown FILE]
+//            [--ompl-log FILE]
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include <ompl/util/Console.h>
+
+#include "CliUtil.h"
+#include "Commands.h"
+#include "posh/bench/BenchConfig.h"
+#include "posh/bench/Benchmark.h"
+#include "posh/bench/Report.h"
+#include "posh/scene/SceneLoader.h"
+
+namespace posh::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kBenchUsage =
+    "usage: posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--threads N]\n"
+    "                  [--budget SECONDS] [--set key=value ...] [--config FILE | --no-config]\n"
+    "                  [--json FILE] [--markdown FILE] [--ompl-log FILE] [--quiet] [--verbose]\n"
+    "  Monte-Carlo benchmark (DESIGN.md section 9): every scene x planner x run r online\n"
+    "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
+    "  over threads. Prints the paper's tables (Markdown) at the end.\n"
+    "  --scenes     scene files (default: scenes/narrow_passage.yaml and scenes/forest_*.yaml)\n"
+    "  --planners   planner names or variants of the config (default POSH,GPMP2,GPMPGraph)\n"
+    "  --runs       Monte-Carlo runs per scene and planner (default 10)\n"
+    "  --threads    worker threads (default: hardware concurrency)\n"
+    "  --budget     planning budget per step [s] (default 0.5)\n"
+    "  --set        key=value for every selected planner that has the parameter, or\n"
+    "               PLANNER.key=value for one; applied after the config\n"
+    "  --config     planner settings (default config/bench.yaml if present)\n"
+    "  --json       aggregate metrics as JSON\n"
+    "  --markdown   the tables as a Markdown file\n"
+    "  --ompl-log   OMPL benchmark log for ompl_benchmark_statistics / Planner Arena, one\n"
+    "               experiment per scene: with several scenes FILE gets .<scene> before its\n"
+    "               extension (or put {scene} in FILE)\n"
+    "  --quiet      no progress lines on stderr\n"
+    "exit codes: 0 benchmark ran, 1 runtime failure, 2 invalid input\n";
+
+std::vector<std::string> split(const std::string& text, char separator) {
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(text);
+  while (std::getline(in, item, separator)) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+std::vector<std::string> defaultScenes() {
+  std::vector<std::string> out;
+  const fs::path dir("scenes");
+  std::error_code ec;
+  if (fs::is_regular_file(dir / "narrow_passage.yaml", ec)) {
+    out.push_back((dir / "narrow_passage.yaml").string());
+  }
+  std::vector<std::string> forest;
+  if (fs::is_directory(dir, ec)) {
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (entry.is_regular_file(ec) && name.rfind("forest_", 0) == 0 && name.size() > 12 &&
+          name.compare(name.size() - 5, 5, ".yaml") == 0) {
+        forest.push_back(entry.path().string());
+      }
+    }
+  }
+  std::sort(forest.begin(), forest.end());
+  out.insert(out.end(), forest.begin(), forest.end());
+  return out;
+}
+
+}  // namespace
+
+int benchCommand(const Args& args) {
+  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+    std::cout << kBenchUsage;
+    return 0;
+  }
+  bench::BenchOptions options;
+  std::vector<std::string> scene_files;
+  std::string config_file, json, markdown, ompl_log;
+  bool no_config = false, quiet = false, verbose = false;
+  try {
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "--quiet") {
+        quiet = true;
+        continue;
+      }
+      if (a == "--verbose") {
+        verbose = true;
+        continue;
+      }
+      if (a == "--no-config") {
+        no_config = true;
+        continue;
+      }
+      if (a == "--scenes") {
+        const std::size_t first = i + 1;
+        while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) {
+          scene_files.push_back(args[++i]);
+        }
+        if (i + 1 == first) throw UsageError("--scenes needs at least one FILE");
+        continue;
+      }
+      if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
+      if (i + 1 >= args.size()) throw UsageError("option " + a + " needs a value");
+      const std::string& v = args[++i];
+      if (a == "--planners") {
+        options.planners = split(v, ',');
+        if (options.planners.empty()) throw UsageError("--planners needs at least one name");
+      } else if (a == "--runs") {
+        const auto n = parseCount(a, v);
+        if (n < 1 || n > 100000) throw UsageError("--runs must be in [1, 100000]");
+        options.runs = static_cast<int>(n);
+      } else if (a == "--threads") {
+        const auto n = parseCount(a, v);
+        if (n < 1 || n > 1024) throw UsageError("--threads must be in [1, 1024]");
+        options.threads = static_cast<unsigned>(n);
+      } else if (a == "--budget") {
+        options.budget = parseNumber(a, v);
+        if (!(options.budget > 0)) throw UsageError("--budget must be > 0");
+      } else if (a == "--set") {
+        options.parameters.push_back(parseAssignment(a, v));
+      } else if (a == "--config") {
+        config_file = v;
+      } else if (a == "--json") {
+        json = v;
+      } else if (a == "--markdown") {
+        markdown = v;
+      } else if (a == "--ompl-log") {
+        ompl_log = v;
+      } else {
+        throw UsageError("unknown option " + a);
+      }
+    }
+    if (no_config && !config_file.empty()) {
+      throw UsageError("--config and --no-config exclude each other");
+    }
+    if (scene_files.empty()) {
+      scene_files = defaultScenes();
+      if (scene_files.empty()) {
+        throw UsageError(
+            "no --scenes given and no scenes/narrow_passage.yaml or scenes/forest_*.yaml in the "
+            "current directory");
+      }
+    }
+  } catch (const UsageError& e) {
+    std::cerr << "posh bench: " << e.what() << "\n" << kBenchUsage;
+    return 2;
+  }
+  if (options.threads == 0) options.threads = std::max(1u, std::thread::hardware_concurrency());
+  // Before the planners are probed: OMPL reports every parameter it sets at debug level.
+  ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
+
+  try {
+    for (const auto& file : scene_files) {
+      options.scenes.push_back(std::make_shared<const scene::Scene>(scene::loadScene(file)));
+    }
+  } catch (const scene::SceneError& e) {
+    std::cerr << "error " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    if (config_file.empty() && !no_config && fs::is_regular_file("config/bench.yaml")) {
+      config_file = "config/bench.yaml";
+    }
+    if (!config_file.empty()) options.config = bench::loadBenchConfig(config_file);
+    // Checks planners and parameters now, so a typo fails before any episode runs.
+    bench::resolvePlanners(options);
+  } catch (const bench::BenchError& e) {
+    std::cerr << "posh bench: " << e.what() << "\n";
+    return 2;
+  }
+  if (!quiet) {
+    options.progress = &std::cerr;
+    std::cerr << "posh bench: " << options.scenes.size() << " scene(s) x "
+              << options.planners.size() << " planner(s) x " << options.runs << " run(s) on "
+              << options.threads << " thread(s), budget " << options.budget << " s per step"
+              << (config_file.empty() ? std::string() : ", config " + config_file) << "\n";
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  bench::BenchResult result;
+  try {
+    result = bench::runBenchmark(options);
+  } catch (const bench::BenchError& e) {
+    std::cerr << "posh bench: " << e.what() << "\n";
+    return 2;
+  }
+  const std::string md = bench::toMarkdown(result);
+  std::cout << md;
+  if (!json.empty()) {
+    writeFile(json, bench::toJson(result));
+    std::cout << "\njson: " << json << "\n";
+  }
+  if (!markdown.empty()) {
+    writeFile(markdown, md);
+    std::cout << "markdown: " << markdown << "\n";
+  }
+  if (!ompl_log.empty()) {
+    for (std::size_t s = 0; s < result.scenes.size(); ++s) {
+      const std::string path = bench::omplLogPath(ompl_log, result.scenes[s], result.scenes.size());
+      writeFile(path, bench::toOmplLog(result, s));
+      std::cout << "ompl log: " << path << "\n";
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::cout << "total wall time: " << std::fixed << std::setprecision(1) << wall << " s ("
+            << result.episodes.size() << " episodes, " << result.threads << " threads)\n";
+  return 0;
+}
+
+}  // namespace posh::apps
