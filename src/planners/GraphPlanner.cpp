@@ -321,10 +321,13 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
     status = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
     return false;
   }
-  const bool valid = si_->satisfiesBounds(goal_state) && si_->isValid(goal_state);
+  const bool in_bounds = si_->satisfiesBounds(goal_state);
+  const bool valid = in_bounds && si_->isValid(goal_state);
   goal = scene::toPosition(goal_state, d).head(d);
   si_->freeState(goal_state);
   if (!valid) {
+    // Mid-episode a moving obstacle may pass over the goal: keep heading there.
+    if (online && in_bounds) return true;
     OMPL_ERROR("%s: the goal state is invalid (in collision or outside the bounds)",
                getName().c_str());
     status = ob::PlannerStatus::INVALID_GOAL;

@@ -1,0 +1,98 @@
+// The online loop on real scenes: POSH against OMPL's RRTXstatic replanning in the same world,
+// determinism given the run index, and the metrics being filled in.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <ompl/util/Console.h>
+
+#include "posh/online/Episode.h"
+#include "posh/scene/SceneLoader.h"
+
+using posh::online::EpisodeOptions;
+using posh::online::EpisodeResult;
+using posh::online::runEpisode;
+
+namespace {
+
+std::shared_ptr<const posh::scene::Scene> narrowPassage() {
+  return std::make_shared<const posh::scene::Scene>(
+      posh::scene::loadScene(std::string(POSH_SOURCE_DIR) + "/scenes/narrow_passage.yaml"));
+}
+
+void expectMetricsComputed(const EpisodeResult& r) {
+  const auto& m = r.metrics;
+  EXPECT_EQ(m.steps, 30);
+  EXPECT_TRUE(std::isfinite(m.distance));
+  EXPECT_GT(m.distance, 0.0);
+  EXPECT_GE(m.collision_intensity, 0.0);
+  EXPECT_LE(m.collision_intensity, 100.0);
+  EXPECT_GE(m.homotopy_switches, 0);
+  EXPECT_GT(m.time_first_ms, 0.0);
+  EXPECT_GT(m.time_step_median_ms, 0.0);
+  EXPECT_GE(m.time_step_p95_ms, m.time_step_median_ms);
+  EXPECT_TRUE(std::isfinite(m.min_clearance));
+  EXPECT_GE(m.infeasible_steps, 0);
+  EXPECT_EQ(m.collided, m.collision_intensity > 0.0);
+  EXPECT_EQ(m.success, m.reached_goal && !m.collided);
+  EXPECT_EQ(m.reached_goal, m.final_goal_distance <= 0.5);
+  if (m.reached_goal) {
+    EXPECT_GT(m.time_to_goal, 0.0);
+  }
+  // 10 samples per step plus the final point.
+  EXPECT_EQ(r.executed.size(), 301u);
+  EXPECT_EQ(r.steps.size(), 30u);
+  int collisions = 0;
+  for (char c : r.executed_in_collision) collisions += c;
+  EXPECT_NEAR(m.collision_intensity, 100.0 * collisions / 301.0, 1e-9);
+}
+
+}  // namespace
+
+TEST(Online, PoshDoesAtLeastAsWellAsRRTXstaticInTheNarrowPassage) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto scene = narrowPassage();
+  int posh_successes = 0, rrtx_successes = 0;
+  for (std::uint64_t run = 0; run < 2; ++run) {
+    EpisodeOptions o;
+    o.run = run;
+    o.budget = 0.1;
+    o.planner = "POSH";
+    const EpisodeResult posh = runEpisode(scene, o);
+    expectMetricsComputed(posh);
+    posh_successes += posh.metrics.success ? 1 : 0;
+    o.planner = "RRTXstatic";
+    const EpisodeResult rrtx = runEpisode(scene, o);
+    expectMetricsComputed(rrtx);
+    rrtx_successes += rrtx.metrics.success ? 1 : 0;
+  }
+  EXPECT_GE(posh_successes, rrtx_successes);
+}
+
+TEST(Online, GraphPlannerEpisodesAreDeterministicGivenTheRun) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto scene = narrowPassage();
+  EpisodeOptions o;
+  o.run = 3;
+  o.planner = "GPMP2";
+  const EpisodeResult a = runEpisode(scene, o);
+  const EpisodeResult b = runEpisode(scene, o);
+  ASSERT_EQ(a.executed.size(), b.executed.size());
+  for (std::size_t i = 0; i < a.executed.size(); ++i) EXPECT_EQ(a.executed[i], b.executed[i]);
+  o.run = 4;
+  const EpisodeResult c = runEpisode(scene, o);
+  EXPECT_NE(a.executed.back(), c.executed.back());  // other noise
+}
+
+TEST(Online, RejectsUnknownPlannersAndParameters) {
+  const auto scene = narrowPassage();
+  EpisodeOptions o;
+  o.planner = "NoSuchPlanner";
+  EXPECT_THROW(runEpisode(scene, o), std::invalid_argument);
+  o.planner = "POSH";
+  o.parameters = {{"no_such_parameter", "1"}};
+  EXPECT_THROW(runEpisode(scene, o), std::invalid_argument);
+  o.parameters = {};
+  o.budget = 0;
+  EXPECT_THROW(runEpisode(scene, o), std::invalid_argument);
+}
