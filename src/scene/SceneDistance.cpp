@@ -439,7 +439,9 @@ SceneDistance::SceneDistance(const DynamicScene& scene, SceneDistanceOptions opt
   m.candidates.reserve(n);
   m.query = std::make_unique<BroadphaseObject>(std::make_shared<fcl::Sphered>(1.0));
   m.probe = std::make_shared<fcl::Sphered>(kProbeRadius);
-  if (m.options.use_broadphase) {
+  // Below broadphase_min_obstacles the tree is never built: useTree() then always scans.
+  if (m.options.use_broadphase &&
+      n >= static_cast<std::size_t>(std::max(0, m.options.broadphase_min_obstacles))) {
     m.manager = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
     m.manager->registerObjects(all_objects);
     m.manager->setup();

@@ -53,7 +53,9 @@ Scene discScene() {
 // scene's current time, sampled every millisecond, keeps the robot out of every obstacle (up to
 // the validator's 1e-3 m tolerance).
 void expectPathValid(const og::PathGeometric& path, const DynamicScene& dyn) {
-  posh::scene::SceneDistance distance(dyn, {false, posh::scene::SceneDistanceOptions::Poses::True});
+  posh::scene::SceneDistanceOptions brute_force;
+  brute_force.use_broadphase = false;
+  posh::scene::SceneDistance distance(dyn, brute_force);
   const Scene& s = dyn.scene();
   const int d = s.dimension();
   ASSERT_GE(path.getStateCount(), 2u);

@@ -12,6 +12,7 @@
 /// but inherits the thread-safety of the DistanceSource (SceneDistance: one per thread).
 
 #include <algorithm>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -25,10 +26,10 @@ namespace posh::factors {
 /// shared_ptr to it and read it at every evaluation.
 struct ObstacleQuery {
   const scene::DistanceSource* source = nullptr;  ///< must outlive the factors' use
-  double robot_radius = 0.5;  ///< r [m]
-  double safety_distance = 0.2;  ///< eps [m]
-  double sigma = 0.1;  ///< sigma_obs [m]; weight 1 / sigma^2
-  double time = 0.0;  ///< scene time of the graph's root [s]
+  double robot_radius = 0.5;                      ///< r [m]
+  double safety_distance = 0.2;                   ///< eps [m]
+  double sigma = 0.1;                             ///< sigma_obs [m]; weight 1 / sigma^2
+  double time = 0.0;                              ///< scene time of the graph's root [s]
   /// false (paper): every factor sees the obstacles at `time`. true: a factor at time offset s
   /// after the root queries `time + s` (with a predicting DistanceSource: the predicted poses).
   bool time_aware = false;
@@ -73,8 +74,10 @@ int writeHinge(const ObstacleQuery& q, const Eigen::Vector3d& p, double t, int m
     const Eigen::Matrix<double, 1, D> de_dp = -inv_sigma * h.gradient.head<D>().transpose();
     if (j_i) {
       Eigen::Map<Eigen::Matrix<double, 1, 2 * D>> row(j_i + r * block_dim);
-      if (gain_i) row = de_dp * gain_i->template topRows<D>();
-      else row << de_dp, Eigen::Matrix<double, 1, D>::Zero();
+      if (gain_i)
+        row = de_dp * gain_i->template topRows<D>();
+      else
+        row << de_dp, Eigen::Matrix<double, 1, D>::Zero();
     }
     if (j_j) {
       Eigen::Map<Eigen::Matrix<double, 1, 2 * D>> row(j_j + r * block_dim);
@@ -84,6 +87,16 @@ int writeHinge(const ObstacleQuery& q, const Eigen::Vector3d& p, double t, int m
   return rows;
 }
 }  // namespace detail
+
+/// Cost of one obstacle factor and what the same distance query says about collisions.
+struct HingeCost {
+  double cost = 0.0;  ///< 0.5 ||e||^2, bit-identical to summing evaluate()'s rows
+  /// Smallest signed distance among the obstacles within the cut-off [m]; +inf if none. The
+  /// point is in collision (DESIGN.md §3: d < r) iff this is below the robot radius, because the
+  /// cut-off r + eps is never below r.
+  double min_distance = 0.0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< where it was evaluated (z = 0 in 2D)
+};
 
 /// What the two obstacle factors share: the query and the factor's time after the graph's root.
 class ObstacleFactorBase : public solver::Factor {
@@ -99,6 +112,35 @@ class ObstacleFactorBase : public solver::Factor {
   /// Set by the owner after the root moved (not during evaluation).
   void setTimeOffset(double s) { time_offset_ = s; }
   const ObstacleQuery& query() const { return *query_; }
+
+  /// The hinge point (a support state's position or the GP-interpolated one) for the values x
+  /// (as in evaluate()), z = 0 in 2D.
+  virtual Eigen::Vector3d point(const double* const* x) const = 0;
+  /// Time of the hinge point after the graph's root [s] (the interpolated factor adds tau).
+  virtual double pointTimeOffset() const = 0;
+
+  /// Cost and nearest distance from ONE distance query, for best-path extraction: the graph
+  /// needs both the edge cost and the collision check at every hinge point, and the query is the
+  /// expensive part. Same allocation-free scratch and thread-safety as evaluate().
+  HingeCost evaluateCost(const double* const* x) const {
+    HingeCost out;
+    out.point = point(x);
+    auto& hits = detail::distanceScratch();
+    query_->source->distances(out.point, query_->cutoff(), query_->queryTime(pointTimeOffset()),
+                              hits);
+    const int rows = detail::clampHits(hits, maxRows());
+    const double inv_sigma = 1.0 / query_->sigma;
+    double sum = 0.0;
+    out.min_distance = std::numeric_limits<double>::infinity();
+    for (int r = 0; r < rows; ++r) {
+      // The same expression as writeHinge, so the cost equals the optimiser's to the bit.
+      const double e = (query_->cutoff() - hits[r].distance) * inv_sigma;
+      sum += e * e;
+      out.min_distance = std::min(out.min_distance, hits[r].distance);
+    }
+    out.cost = 0.5 * sum;
+    return out;
+  }
 
  protected:
   std::shared_ptr<const ObstacleQuery> query_;
@@ -117,12 +159,17 @@ class ObstacleFactor final : public ObstacleFactorBase {
 
   int evaluate(const double* const* x, int block_dim, double* error,
                double* const* jacobians) const override {
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    p.head<D>() = solver::ConstVectorMap<D>(x[0]);
-    return detail::writeHinge<D>(*query_, p, query_->queryTime(time_offset_), maxRows(),
+    return detail::writeHinge<D>(*query_, point(x), query_->queryTime(time_offset_), maxRows(),
                                  block_dim, error, jacobians ? jacobians[0] : nullptr, nullptr,
                                  nullptr, nullptr);
   }
+
+  Eigen::Vector3d point(const double* const* x) const override {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    p.head<D>() = solver::ConstVectorMap<D>(x[0]);
+    return p;
+  }
+  double pointTimeOffset() const override { return time_offset_; }
 };
 
 /// Hinge at the GP-interpolated point x(tau) = Lambda x_i + Psi x_j between two support states.
@@ -139,6 +186,8 @@ class InterpolatedObstacleFactor final : public ObstacleFactorBase {
 
   int evaluate(const double* const* x, int block_dim, double* error,
                double* const* jacobians) const override;
+  Eigen::Vector3d point(const double* const* x) const override;
+  double pointTimeOffset() const override { return time_offset_ + interpolator_.tau(); }
 
   const gp::GpInterpolator<D>& interpolator() const { return interpolator_; }
 
@@ -148,16 +197,20 @@ class InterpolatedObstacleFactor final : public ObstacleFactorBase {
 
 // ---- implementation -------------------------------------------------------------------------
 
-
 template <int D>
-int InterpolatedObstacleFactor<D>::evaluate(const double* const* x, int block_dim, double* error,
-                                            double* const* jacobians) const {
+Eigen::Vector3d InterpolatedObstacleFactor<D>::point(const double* const* x) const {
   const gp::State<D> xi = solver::ConstVectorMap<2 * D>(x[0]);
   const gp::State<D> xj = solver::ConstVectorMap<2 * D>(x[1]);
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   p.head<D>() = interpolator_.interpolate(xi, xj).template head<D>();
-  return detail::writeHinge<D>(*query_, p, query_->queryTime(time_offset_ + interpolator_.tau()),
-                               maxRows(), block_dim, error, jacobians ? jacobians[0] : nullptr,
+  return p;
+}
+
+template <int D>
+int InterpolatedObstacleFactor<D>::evaluate(const double* const* x, int block_dim, double* error,
+                                            double* const* jacobians) const {
+  return detail::writeHinge<D>(*query_, point(x), query_->queryTime(pointTimeOffset()), maxRows(),
+                               block_dim, error, jacobians ? jacobians[0] : nullptr,
                                jacobians ? jacobians[1] : nullptr, &interpolator_.lambda(),
                                &interpolator_.psi());
 }

@@ -2,9 +2,10 @@
 /// @file
 /// The optimisable trajectory graph behind POSH, GPMP2 and GPMP-GRAPH (DESIGN.md §4): a
 /// ChainGraph whose nodes are GP support states [p; v] and whose factors are the start/goal
-/// priors, an obstacle hinge and a workspace-bounds hinge on every node, and on every edge a GP prior (Qc scaled by Q_I on
-/// cross edges) plus interpolated obstacle hinges. It optimises with sparse LM, extracts the best
-/// path, and performs the online step (re-root + prune + re-attach the start prior, warm start).
+/// priors, an obstacle hinge and a workspace-bounds hinge on every node, and on every edge a GP
+/// prior (Qc scaled by Q_I on cross edges) plus interpolated obstacle hinges. It optimises with
+/// sparse LM, extracts the best path, and performs the online step (re-root + prune + re-attach the
+/// start prior, warm start).
 ///
 /// Knows nothing of OMPL or scenes: distances come from a scene::DistanceSource. Not
 /// thread-safe: one thread per graph (and per DistanceSource).
@@ -24,25 +25,25 @@ namespace posh::graph {
 
 /// Every setting of the graph planners, with the defaults the planners document.
 struct TrajectoryGraphSettings {
-  int chains = 4;  ///< N_I; 1 gives GPMP2
+  int chains = 4;                   ///< N_I; 1 gives GPMP2
   double interconnect_ratio = 0.5;  ///< R_I in [0, 1]
   /// Q_I: Qc scale of cross-edge GP priors (> 0). Large values keep chains that went around an
   /// obstacle on different sides from being pulled together by the cross edges.
   double interconnect_noise = 100.0;
-  int support_states = 20;  ///< N: time steps from start to goal (N + 1 states per chain)
-  double dt = 0.5;  ///< time between support states [s]
-  int check_inter = 5;  ///< interpolated obstacle points per edge
-  double qc = 1.0;  ///< GP acceleration PSD, Qc = qc * I [m^2 s^-3]
-  double obstacle_sigma = 0.1;  ///< sigma_obs [m]
+  int support_states = 20;       ///< N: time steps from start to goal (N + 1 states per chain)
+  double dt = 0.5;               ///< time between support states [s]
+  int check_inter = 5;           ///< interpolated obstacle points per edge
+  double qc = 1.0;               ///< GP acceleration PSD, Qc = qc * I [m^2 s^-3]
+  double obstacle_sigma = 0.1;   ///< sigma_obs [m]
   double safety_distance = 0.5;  ///< eps [m]
-  double robot_radius = 0.5;  ///< r [m]
-  double fix_sigma = 1e-4;  ///< start prior std dev
-  double goal_sigma = 1e-4;  ///< goal prior std dev
+  double robot_radius = 0.5;     ///< r [m]
+  double fix_sigma = 1e-4;       ///< start prior std dev
+  double goal_sigma = 1e-4;      ///< goal prior std dev
   /// Largest minor radius of the initial half-ellipses, as a fraction of half the start-goal
   /// distance; chains get radii evenly spread in [-ratio, ratio] (N_I = 1: the straight line).
   double ellipse_ratio = 0.6;
   bool time_aware = false;  ///< factors query obstacle poses at their own time (extension)
-  int max_obstacles = 1;  ///< most obstacles one distance query can return
+  int max_obstacles = 1;    ///< most obstacles one distance query can return
   /// Workspace box [m]; a state outside it makes its edge infeasible (z ignored in 2D).
   Eigen::Vector3d lower = Eigen::Vector3d::Constant(-1e300);
   Eigen::Vector3d upper = Eigen::Vector3d::Constant(1e300);
@@ -113,7 +114,7 @@ class TrajectoryGraph {
   };
   struct NodeFactors {
     solver::FactorId obstacle = solver::kInvalidFactorId;
-    solver::FactorId prior = solver::kInvalidFactorId;  // start or goal prior
+    solver::FactorId prior = solver::kInvalidFactorId;   // start or goal prior
     solver::FactorId bounds = solver::kInvalidFactorId;  // workspace box hinge
   };
 

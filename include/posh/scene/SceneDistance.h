@@ -3,7 +3,9 @@
 // FCL 0.7 with its defects worked around (DESIGN.md §7):
 //  - broadphase: an FCL dynamic AABB tree over the obstacles (AABBs recomputed after every
 //    transform change, as setTransform does not refresh them); a custom callback gathers every
-//    obstacle within the cut-off instead of stopping at the first penetrating pair;
+//    obstacle within the cut-off instead of stopping at the first penetrating pair. Used only
+//    for scenes with many obstacles (SceneDistanceOptions::broadphase_min_obstacles); below
+//    that a linear scan with bounding-ball rejection is faster;
 //  - narrowphase: exact closed-form point-to-shape geometry (box, disc/sphere, cylinder, capsule,
 //    convex polygon), separated and penetrating, so there is no GJK/EPA tolerance error and no
 //    GST_INDEP abort for any shape pair; optionally FCL's own closed forms for the separated
@@ -23,6 +25,13 @@ namespace posh::scene {
 struct SceneDistanceOptions {
   /// Use the FCL broadphase (dynamic AABB tree). Off: every obstacle is tested.
   bool use_broadphase = true;
+  /// With use_broadphase, build and use the tree only for scenes with at least this many
+  /// obstacles; below it every obstacle is tested (exact either way: results are identical).
+  /// A tree query costs ~1 us of traversal overhead while the brute-force scan costs ~13 ns per
+  /// obstacle (bounding-ball rejection + exact routine), so the scan wins below ~100 obstacles
+  /// (bench/distance.cpp, distances/*/static: 25 obstacles 0.46 vs 1.17 us, 200 obstacles 2.8 vs
+  /// 2.0 us). 0: always use the tree when use_broadphase is set.
+  int broadphase_min_obstacles = 128;
   /// Obstacle poses: the true motion at the queried time (default, what a simulator knows), or
   /// the constant-velocity prediction from the scene's current time (what a planner may know).
   enum class Poses { True, Predicted } poses = Poses::True;

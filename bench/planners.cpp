@@ -1,0 +1,363 @@
+// Benchmarks of the graph planners end to end, through the OMPL interface (Release, one core):
+//   taskset -c 0 build-perf/bench_planners --benchmark_min_time=1
+//
+// - BM_Gpmp2MultiObstacle: a full GPMP2 solve on scenes/multi_obstacle.yaml (support_states 20,
+//   check_inter 5, straight-line initialisation), planner->clear() between solves. Target:
+//   median <= 0.5 ms.
+// - BM_LmIteration: one LM iteration (linearise, damp, factorise, solve, evaluate, re-linearise
+//   if accepted) of a converged TrajectoryGraph of 4 chains x 20 states with every obstacle
+//   factor, on a real scene (wall time, no other work in the loop).
+// - BM_Gpmp2SupportStates: GPMP2 time vs the number of support states (10 .. 160, same 10 s
+//   horizon); should be ~linear. Counter us_per_iteration removes the iteration-count effect.
+// - BM_PoshForestFirstSolve / BM_PoshForestReplan: POSH (chains 4, interconnect_ratio 0.5) on
+//   every scenes/forest_*.yaml, the first solve at t = 0, and a warm-started replan after one
+//   committed step (the scene advances by dt, the new start is the planned state at t = dt, as
+//   tests/planners/test_posh.cpp ReplansOnlineThroughTheProblemDefinition does). The last
+//   argument value (13) pools all 13 scenes. Targets: t = 0 <= 10 ms, replan <= 2 ms median.
+// - BM_PoshChains / BM_PoshLayers: POSH first-solve time vs chains {1, 2, 4, 8} and vs the number
+//   of layers (support states) on forest_01.
+//
+// Every benchmark times each solve itself, in CPU time of the benchmark thread (the planners are
+// single-threaded; on a shared machine wall time also counts time spent descheduled), and reports
+// the median and 95th percentile (nearest rank) as counters median_ms / p95_ms (Google
+// Benchmark's Time column is the mean of the same manual times), plus the LM iteration count of
+// the last solve.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/util/Console.h>
+
+#include "posh/graph/TrajectoryGraph.h"
+#include "posh/planners/GraphPlanner.h"
+#include "posh/planners/PlannerRegistry.h"
+#include "posh/scene/DynamicScene.h"
+#include "posh/scene/OmplScene.h"
+#include "posh/scene/SceneDistance.h"
+#include "posh/scene/SceneLoader.h"
+
+namespace {
+
+namespace ob = ompl::base;
+using namespace posh;
+
+std::shared_ptr<const scene::Scene> loadScene(const std::string& name) {
+  static std::map<std::string, std::shared_ptr<const scene::Scene>> cache;
+  auto& s = cache[name];
+  if (!s) {
+    s = std::make_shared<const scene::Scene>(
+        scene::loadScene(std::string(POSH_SOURCE_DIR) + "/scenes/" + name + ".yaml"));
+  }
+  return s;
+}
+
+std::string forestName(int i) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "forest_%02d", i);
+  return buf;
+}
+
+// CPU time of the calling thread [s]. The planners are single-threaded, so this is the solve's
+// cost without the time the thread spent descheduled: on a shared, loaded machine wall time
+// measured 2-4x the CPU time and varied run to run, CPU time did not.
+double threadSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Per-solve times; reports median and p95 (nearest rank) in milliseconds.
+class Samples {
+ public:
+  void add(double seconds) { v_.push_back(seconds); }
+  void report(benchmark::State& st, const std::string& prefix = "") {
+    if (v_.empty()) return;
+    std::vector<double> s = v_;
+    std::sort(s.begin(), s.end());
+    auto rank = [&](double q) {
+      const std::size_t k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(s.size())));
+      return s[std::min(s.size() - 1, k == 0 ? 0 : k - 1)];
+    };
+    st.counters[prefix + "median_ms"] = 1e3 * rank(0.5);
+    st.counters[prefix + "p95_ms"] = 1e3 * rank(0.95);
+    st.counters[prefix + "samples"] = static_cast<double>(s.size());
+  }
+
+ private:
+  std::vector<double> v_;
+};
+
+// A scene, its OMPL space information, a problem definition with the scene's start and goal, and
+// one of our planners allocated by name, parameters applied, set up.
+struct Setup {
+  std::shared_ptr<scene::DynamicScene> dyn;
+  ob::SpaceInformationPtr si;
+  ob::ProblemDefinitionPtr pdef;
+  std::shared_ptr<planners::GraphPlanner> planner;
+
+  Setup(const std::string& scene_name, const std::string& planner_name,
+        const std::map<std::string, std::string>& params) {
+    ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+    dyn = std::make_shared<scene::DynamicScene>(loadScene(scene_name));
+    si = scene::makeSpaceInformation(dyn);
+    pdef = std::make_shared<ob::ProblemDefinition>(si);
+    resetStart();
+    planner = std::dynamic_pointer_cast<planners::GraphPlanner>(
+        planners::allocatePlanner(planner_name, si));
+    planners::applyParameters(*planner, params);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+  }
+
+  // Back to t = 0 and the scene's own start, with no graph.
+  void resetStart() {
+    dyn->reset();
+    const scene::Scene& s = dyn->scene();
+    ob::ScopedState<> start(si), goal(si);
+    scene::fromPosition(s.start, s.dimension(), start.get());
+    scene::fromPosition(s.goal, s.dimension(), goal.get());
+    pdef->clearSolutionPaths();
+    pdef->setStartAndGoalStates(start, goal, 0.05);
+  }
+
+  // One solve, timed in CPU seconds of this thread (see threadSeconds). The LM stops on its own
+  // tolerances; nothing else ends it.
+  double timedSolve(ob::PlannerStatus* status = nullptr) {
+    pdef->clearSolutionPaths();
+    const double t0 = threadSeconds();
+    const ob::PlannerStatus s = planner->solve(ob::plannerNonTerminatingCondition());
+    const double t = threadSeconds() - t0;
+    if (status) *status = s;
+    return t;
+  }
+
+  // Executes one step of the last plan: the scene advances by dt, the new start is the planned
+  // state at t = dt.
+  void commitOneStep() {
+    const double dt = dyn->scene().horizon.dt;
+    const auto& states = planner->lastPathStates();
+    const auto& times = planner->lastPathTimes();
+    std::size_t k = 0;
+    while (k + 1 < times.size() && times[k] < dt - 1e-9) ++k;
+    const int d = dyn->scene().dimension();
+    ob::ScopedState<> next(si);
+    for (int a = 0; a < d; ++a) next[a] = states[k][a];
+    dyn->advance(dt);
+    pdef->clearStartStates();
+    pdef->addStartState(next);
+  }
+};
+
+void reportSummary(benchmark::State& st, const planners::GraphPlanner& p, bool exact) {
+  st.counters["lm_iterations"] = p.lastSummary().iterations;
+  st.counters["lm_accepted"] = p.lastSummary().accepted_steps;
+  st.counters["exact"] = exact ? 1.0 : 0.0;
+}
+
+// ---- (a) GPMP2 on multi_obstacle ---------------------------------------------------------------
+
+void BM_Gpmp2MultiObstacle(benchmark::State& st) {
+  Setup s("multi_obstacle", "GPMP2", {{"support_states", "20"}, {"check_inter", "5"}});
+  Samples samples;
+  ob::PlannerStatus status;
+  for (auto _ : st) {
+    s.planner->clear();
+    const double t = s.timedSolve(&status);
+    st.SetIterationTime(t);
+    samples.add(t);
+  }
+  samples.report(st);
+  reportSummary(st, *s.planner, status == ob::PlannerStatus::EXACT_SOLUTION);
+  st.counters["cost"] = s.planner->trajectoryGraph()->best().cost;
+}
+BENCHMARK(BM_Gpmp2MultiObstacle)->UseManualTime()->Unit(benchmark::kMicrosecond);
+
+// ---- (b) one LM iteration, 4 chains x 20 states ------------------------------------------------
+
+// range(0): 0 = multi_obstacle (3 boxes), 1 = forest_01 (26 moving obstacles, at t = 0).
+void BM_LmIteration(benchmark::State& st) {
+  const std::string name = st.range(0) == 0 ? "multi_obstacle" : "forest_01";
+  const auto sc = loadScene(name);
+  const scene::DynamicScene dyn(sc);
+  const scene::SceneDistance distance(dyn);
+  graph::TrajectoryGraphSettings gs;
+  gs.chains = 4;
+  gs.interconnect_ratio = 0.5;
+  gs.support_states = 20;
+  gs.dt = sc->horizon.duration / gs.support_states;
+  gs.check_inter = 5;
+  gs.robot_radius = sc->robot.radius;
+  gs.max_obstacles = static_cast<int>(sc->obstacles.size());
+  gs.lm.record_history = false;
+  graph::TrajectoryGraph g(gs, sc->dimension(), &distance);
+  Eigen::VectorXd start = Eigen::VectorXd::Zero(2 * sc->dimension());
+  start.head(sc->dimension()) = sc->start.head(sc->dimension());
+  const Eigen::VectorXd goal = sc->goal.head(sc->dimension());
+  g.build(start, goal, 0.0);
+  g.optimize();  // pattern, analysis, and memory first-touched outside the timed loop
+  double lin = 0, fact = 0, solve = 0, eval = 0, accepted = 0;
+  for (auto _ : st) {
+    // Exactly one step attempt from the current (converged, warm) values: linearise, damp,
+    // factorise, solve, evaluate the trial point, and re-linearise if it is accepted. Restarting
+    // from the initial values instead would need a rebuilt graph, whose fresh memory made the
+    // first factorisation ~10x slower (page faults) than any later one.
+    int calls = 0;
+    const auto s = g.optimize([&calls] { return calls++ >= 1; });
+    lin += s.time_linearize;
+    fact += s.time_factorize;
+    solve += s.time_solve;
+    eval += s.time_evaluate;
+    accepted += s.accepted_steps;
+  }
+  const double it = static_cast<double>(st.iterations());
+  st.counters["linearize_us"] = 1e6 * lin / it;
+  st.counters["factorize_us"] = 1e6 * fact / it;
+  st.counters["solve_us"] = 1e6 * solve / it;
+  st.counters["evaluate_us"] = 1e6 * eval / it;
+  st.counters["accepted_fraction"] = accepted / static_cast<double>(st.iterations());
+  st.counters["factors"] = static_cast<double>(g.problem().numFactors());
+  st.counters["unknowns"] = static_cast<double>(g.problem().numVariables() * 2 * sc->dimension());
+  st.SetLabel(name);
+}
+BENCHMARK(BM_LmIteration)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+// ---- (c) GPMP2 vs support states ---------------------------------------------------------------
+
+void BM_Gpmp2SupportStates(benchmark::State& st) {
+  const int n = static_cast<int>(st.range(0));
+  Setup s("multi_obstacle", "GPMP2", {{"support_states", std::to_string(n)}, {"check_inter", "5"}});
+  Samples samples;
+  double per_iteration = 0;
+  ob::PlannerStatus status;
+  for (auto _ : st) {
+    s.planner->clear();
+    const double t = s.timedSolve(&status);
+    st.SetIterationTime(t);
+    samples.add(t);
+    per_iteration += t / std::max(1, s.planner->lastSummary().iterations);
+  }
+  samples.report(st);
+  reportSummary(st, *s.planner, status == ob::PlannerStatus::EXACT_SOLUTION);
+  st.counters["us_per_iteration"] = 1e6 * per_iteration / static_cast<double>(st.iterations());
+  st.counters["support_states"] = n;
+}
+BENCHMARK(BM_Gpmp2SupportStates)
+    ->Arg(10)
+    ->Arg(20)
+    ->Arg(40)
+    ->Arg(80)
+    ->Arg(160)
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
+
+// ---- (d) POSH on the forests: first solve and one warm-started replan --------------------------
+
+const std::map<std::string, std::string> kPoshParams = {{"chains", "4"},
+                                                        {"interconnect_ratio", "0.5"}};
+
+// range(0): forest index 1..13, or 14 = all 13 scenes pooled (one solve of each per iteration).
+void poshForest(benchmark::State& st, bool replan) {
+  std::vector<std::unique_ptr<Setup>> setups;
+  if (st.range(0) <= 13) {
+    setups.push_back(
+        std::make_unique<Setup>(forestName(static_cast<int>(st.range(0))), "POSH", kPoshParams));
+  } else {
+    for (int i = 1; i <= 13; ++i)
+      setups.push_back(std::make_unique<Setup>(forestName(i), "POSH", kPoshParams));
+  }
+  Samples samples;
+  int exact = 0, solves = 0;
+  for (auto _ : st) {
+    double total = 0;
+    for (auto& s : setups) {
+      s->planner->clear();
+      s->resetStart();
+      ob::PlannerStatus status;
+      double t = s->timedSolve(&status);
+      if (replan) {
+        s->commitOneStep();
+        t = s->timedSolve(&status);
+      }
+      samples.add(t);
+      total += t;
+      exact += status == ob::PlannerStatus::EXACT_SOLUTION ? 1 : 0;
+      ++solves;
+    }
+    st.SetIterationTime(total / static_cast<double>(setups.size()));
+  }
+  samples.report(st);
+  st.counters["exact_fraction"] = static_cast<double>(exact) / std::max(1, solves);
+  st.counters["lm_iterations"] = setups.back()->planner->lastSummary().iterations;
+  st.SetLabel(st.range(0) <= 13 ? forestName(static_cast<int>(st.range(0))) : "all forests");
+}
+
+void BM_PoshForestFirstSolve(benchmark::State& st) {
+  poshForest(st, false);
+}
+void BM_PoshForestReplan(benchmark::State& st) {
+  poshForest(st, true);
+}
+BENCHMARK(BM_PoshForestFirstSolve)
+    ->DenseRange(1, 14)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoshForestReplan)->DenseRange(1, 14)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// ---- (e) POSH vs chains and vs layers ----------------------------------------------------------
+
+void poshScaling(benchmark::State& st, const std::map<std::string, std::string>& params) {
+  Setup s("forest_01", "POSH", params);
+  Samples samples;
+  ob::PlannerStatus status;
+  for (auto _ : st) {
+    s.planner->clear();
+    s.resetStart();
+    const double t = s.timedSolve(&status);
+    st.SetIterationTime(t);
+    samples.add(t);
+  }
+  samples.report(st);
+  reportSummary(st, *s.planner, status == ob::PlannerStatus::EXACT_SOLUTION);
+  st.counters["nodes"] =
+      static_cast<double>(s.planner->trajectoryGraph()->topology().aliveNodeCount());
+}
+
+void BM_PoshChains(benchmark::State& st) {
+  poshScaling(st, {{"chains", std::to_string(st.range(0))}, {"interconnect_ratio", "0.5"}});
+}
+BENCHMARK(BM_PoshChains)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Layers = support states over the scene's 30 s horizon (the default is the scene's 60).
+void BM_PoshLayers(benchmark::State& st) {
+  poshScaling(st, {{"chains", "4"},
+                   {"interconnect_ratio", "0.5"},
+                   {"support_states", std::to_string(st.range(0))}});
+}
+BENCHMARK(BM_PoshLayers)
+    ->Arg(15)
+    ->Arg(30)
+    ->Arg(60)
+    ->Arg(120)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
