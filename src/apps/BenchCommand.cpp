@@ -46,6 +46,7 @@ const char* kBenchUsage =
     "               experiment per scene: with several scenes FILE gets .<scene> before its\n"
     "               extension (or put {scene} in FILE)\n"
     "  --quiet      no progress lines on stderr\n"
+    "  --verbose    OMPL's messages (off by default)\n"
     "exit codes: 0 benchmark ran, 1 runtime failure, 2 invalid input\n";
 
 std::vector<std::string> split(const std::string& text, char separator) {
@@ -148,6 +149,14 @@ int benchCommand(const Args& args) {
     if (no_config && !config_file.empty()) {
       throw UsageError("--config and --no-config exclude each other");
     }
+    // Outputs are written after the whole run: check their folders now.
+    for (const std::string* out : {&json, &markdown, &ompl_log}) {
+      const fs::path parent = fs::path(*out).parent_path();
+      std::error_code ec;
+      if (!out->empty() && !parent.empty() && !fs::is_directory(parent, ec)) {
+        throw UsageError("no folder " + parent.string() + " for " + *out);
+      }
+    }
     if (scene_files.empty()) {
       scene_files = defaultScenes();
       if (scene_files.empty()) {
@@ -161,8 +170,10 @@ int benchCommand(const Args& args) {
     return 2;
   }
   if (options.threads == 0) options.threads = std::max(1u, std::thread::hardware_concurrency());
-  // Before the planners are probed: OMPL reports every parameter it sets at debug level.
-  ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
+  // Before the planners are probed: OMPL reports every parameter it sets at debug level, and
+  // sampling planners an error at every step whose measured start is in collision (the
+  // metrics record that).
+  ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_NONE);
 
   try {
     for (const auto& file : scene_files) {

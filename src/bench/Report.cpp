@@ -1,0 +1,375 @@
+#include "posh/bench/Report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include <ompl/config.h>
+#include <ompl/tools/benchmark/MachineSpecs.h>
+
+#include "posh/scene/Scene.h"
+
+namespace posh::bench {
+
+namespace {
+
+// ---- formatting -------------------------------------------------------------------------------
+
+std::string number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  return buffer;
+}
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  if (std::fabs(v) < 0.5 * std::pow(10.0, -digits)) v = 0.0;  // no "-0.00"
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f", digits, v);
+  return buffer;
+}
+
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    switch (c) {
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buffer[8];
+          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
+          out += buffer;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+void jsonEntry(std::ostringstream& j, const Aggregate& a) {
+  j << "{\"planner\": " << jsonString(a.planner) << ", \"scene\": " << jsonString(a.scene)
+    << ", \"runs\": " << a.runs << ", \"success_rate\": " << number(a.success_rate)
+    << ", \"collision_intensity\": " << number(a.collision_intensity)
+    << ", \"distance\": " << number(a.distance)
+    << ", \"homotopy_switches\": " << number(a.homotopy_switches)
+    << ", \"time_first_ms\": " << number(a.time_first_ms)
+    << ", \"time_step_ms\": " << number(a.time_step_ms)
+    << ", \"time_step_p95_ms\": " << number(a.time_step_p95_ms) << ", \"extra\": {"
+    << "\"successes\": " << a.successes << ", \"collided_runs\": " << a.collided_runs
+    << ", \"collision_intensity_all_runs\": " << number(a.collision_intensity_all)
+    << ", \"time_to_goal\": " << number(a.time_to_goal)
+    << ", \"min_clearance\": " << number(a.min_clearance)
+    << ", \"infeasible_steps\": " << number(a.infeasible_steps)
+    << ", \"steps\": " << number(a.steps) << "}}";
+}
+
+// ---- Markdown ---------------------------------------------------------------------------------
+
+enum class Best { Max, Min, None };
+
+struct Row {
+  std::string name;
+  Best best;
+  std::function<double(const Aggregate&)> key;  // compared, after rounding to the shown digits
+  std::function<std::string(const Aggregate&)> text;
+  int digits;
+};
+
+std::vector<Row> paperRows() {
+  return {
+      {"Success Rate (%)", Best::Max, [](const Aggregate& a) { return 100.0 * a.success_rate; },
+       [](const Aggregate& a) { return fixed(100.0 * a.success_rate, 1); }, 1},
+      {"Collision Intensity (%)", Best::Min,
+       [](const Aggregate& a) { return a.collision_intensity; },
+       [](const Aggregate& a) { return fixed(a.collision_intensity, 2); }, 2},
+      {"Distance (m)", Best::Min, [](const Aggregate& a) { return a.distance; },
+       [](const Aggregate& a) { return fixed(a.distance, 2); }, 2},
+      {"Homotopy Switches", Best::Max, [](const Aggregate& a) { return a.homotopy_switches; },
+       [](const Aggregate& a) { return fixed(a.homotopy_switches, 2); }, 2},
+      {"Avg. Comp. Time (ms) at t=0", Best::Min, [](const Aggregate& a) { return a.time_first_ms; },
+       [](const Aggregate& a) { return fixed(a.time_first_ms, 1); }, 1},
+      {"Comp. Time (ms) at t>0, median (p95)", Best::Min,
+       [](const Aggregate& a) { return a.time_step_ms; },
+       [](const Aggregate& a) {
+         return fixed(a.time_step_ms, 1) + " (" + fixed(a.time_step_p95_ms, 1) + ")";
+       },
+       1},
+      // Beyond the paper: not bolded.
+      {"*Collision Intensity, all runs (%)*", Best::None, nullptr,
+       [](const Aggregate& a) { return fixed(a.collision_intensity_all, 2); }, 2},
+      {"*Time to Goal (s), successes*", Best::None, nullptr,
+       [](const Aggregate& a) { return fixed(a.time_to_goal, 2); }, 2},
+      {"*Min. Clearance (m)*", Best::None, nullptr,
+       [](const Aggregate& a) { return fixed(a.min_clearance, 2); }, 2},
+      {"*Infeasible Steps*", Best::None, nullptr,
+       [](const Aggregate& a) { return fixed(a.infeasible_steps, 2); }, 2},
+  };
+}
+
+double rounded(double v, int digits) {
+  const double scale = std::pow(10.0, digits);
+  return std::round(v * scale) / scale;
+}
+
+void setTable(std::ostringstream& md, const std::vector<Aggregate>& columns) {
+  md << "| Metric |";
+  for (const auto& a : columns) md << " " << a.planner << " |";
+  md << "\n|---:|";
+  for (std::size_t i = 0; i < columns.size(); ++i) md << ":---:|";
+  md << "\n";
+  for (const auto& row : paperRows()) {
+    double best = 0.0;
+    bool have_best = false;
+    if (row.best != Best::None && columns.size() > 1) {
+      for (const auto& a : columns) {
+        const double v = rounded(row.key(a), row.digits);
+        if (!std::isfinite(v)) continue;
+        if (!have_best || (row.best == Best::Max ? v > best : v < best)) best = v;
+        have_best = true;
+      }
+    }
+    md << "| " << row.name << " |";
+    for (const auto& a : columns) {
+      const bool bold = have_best && rounded(row.key(a), row.digits) == best;
+      md << " " << (bold ? "**" : "") << row.text(a) << (bold ? "**" : "") << " |";
+    }
+    md << "\n";
+  }
+}
+
+// ---- OMPL log ---------------------------------------------------------------------------------
+
+std::string token(std::string s) {
+  for (char& c : s) {
+    if (std::isspace(static_cast<unsigned char>(c))) c = '_';
+  }
+  return s.empty() ? std::string("unnamed") : s;
+}
+
+std::string logValue(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return "inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  return buffer;
+}
+
+std::string oneLine(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+}  // namespace
+
+std::string toJson(const BenchResult& result) {
+  std::ostringstream j;
+  j << "{\"runs_per_scene\": " << result.runs << ",\n \"results\": [";
+  const auto scenes = perScene(result);
+  for (std::size_t i = 0; i < scenes.size(); ++i) {
+    j << (i ? ",\n  " : "\n  ");
+    jsonEntry(j, scenes[i]);
+  }
+  j << "\n ],\n \"totals\": [";
+  const auto all = totals(result);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    j << (i ? ",\n  " : "\n  ");
+    jsonEntry(j, all[i]);
+  }
+  j << "\n ]}\n";
+  return j.str();
+}
+
+std::string toMarkdown(const BenchResult& result) {
+  std::ostringstream md;
+  md << "# POSH benchmark\n\n"
+     << result.runs << " Monte-Carlo runs per scene and planner (run r of every planner on the "
+     << "same world), planning budget " << fixed(result.budget, 3) << " s per step, "
+     << result.threads << " thread" << (result.threads == 1 ? "" : "s") << ", "
+     << fixed(result.wall_seconds, 1) << " s wall time, started " << result.started << ".\n\n"
+     << "Collision intensity: mean over the runs that collided (0 if none), as in the paper. "
+     << "Computation time at t>0: median (95th percentile) over all steps of all runs. Bold: "
+     << "the best value (success rate and homotopy switches highest, the rest lowest), as the "
+     << "paper bolds. Rows in italics are beyond the paper.\n\n";
+  md << "Planner parameters (config and command line):\n\n";
+  for (const auto& p : result.planners) {
+    md << "- " << p.label << (p.label != p.planner ? " (" + p.planner + ")" : std::string())
+       << ": ";
+    std::string list;
+    for (const auto& [k, v] : p.parameters) list += (list.empty() ? "" : ", ") + k + "=" + v;
+    md << (list.empty() ? std::string("defaults") : list) << "\n";
+  }
+  md << "\n";
+
+  // Scene sets in order of first appearance.
+  std::vector<std::string> sets;
+  std::map<std::string, std::vector<std::size_t>> members;
+  for (std::size_t s = 0; s < result.scenes.size(); ++s) {
+    const std::string set = sceneSet(result.scenes[s]);
+    if (!members.count(set)) sets.push_back(set);
+    members[set].push_back(s);
+  }
+  for (const auto& set : sets) {
+    const auto& scenes = members[set];
+    md << "## " << set;
+    if (scenes.size() > 1 || set != result.scenes[scenes[0]]) {
+      md << " (" << scenes.size() << " scene" << (scenes.size() == 1 ? "" : "s") << ", "
+         << scenes.size() * static_cast<std::size_t>(result.runs) << " runs per planner)";
+    } else {
+      md << " (" << result.runs << " runs per planner)";
+    }
+    md << "\n\n";
+    std::vector<Aggregate> columns;
+    for (std::size_t p = 0; p < result.planners.size(); ++p) {
+      columns.push_back(aggregate(result, p, scenes, set));
+    }
+    setTable(md, columns);
+    md << "\n";
+  }
+
+  md << "## Per scene\n\n"
+     << "| Scene | Planner | Success (%) | Coll. Int. (%) | Distance (m) | Hom. Switches | "
+        "t=0 (ms) | t>0 median (p95) (ms) | Time to Goal (s) | Min. Clearance (m) | "
+        "Infeasible Steps |\n"
+     << "|:---|:---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& a : perScene(result)) {
+    md << "| " << a.scene << " | " << a.planner << " | " << fixed(100.0 * a.success_rate, 1)
+       << " | " << fixed(a.collision_intensity, 2) << " | " << fixed(a.distance, 2) << " | "
+       << fixed(a.homotopy_switches, 2) << " | " << fixed(a.time_first_ms, 1) << " | "
+       << fixed(a.time_step_ms, 1) << " (" << fixed(a.time_step_p95_ms, 1) << ") | "
+       << fixed(a.time_to_goal, 2) << " | " << fixed(a.min_clearance, 2) << " | "
+       << fixed(a.infeasible_steps, 2) << " |\n";
+  }
+  return md.str();
+}
+
+std::string toOmplLog(const BenchResult& result, std::size_t scene) {
+  const scene::Scene* sc = result.scene_data.at(scene);
+  const int layers = sc ? sc->horizon.layers() : 0;
+  std::ostringstream log;
+  log << "OMPL version " << OMPL_MAJOR_VERSION << "." << OMPL_MINOR_VERSION << "."
+      << OMPL_PATCH_VERSION << "\n";
+  log << "Experiment " << token(result.scenes.at(scene)) << "\n";
+  log << "3 experiment properties\n"
+      << "step_budget REAL = " << logValue(result.budget) << "\n"
+      << "steps_per_run INTEGER = " << layers << "\n"
+      << "threads INTEGER = " << result.threads << "\n";
+  log << "Running on " << token(ompl::machine::getHostname()) << "\n";
+  log << "Starting at " << result.started << "\n";
+  log << "<<<|\n"
+      << "POSH online benchmark: each run is one online episode (run index = Monte-Carlo seed), "
+      << "replanning every step.\n";
+  if (sc) {
+    log << oneLine(scene::describe(*sc)) << "\n";
+    if (!sc->source_file.empty()) log << "scene file: " << oneLine(sc->source_file) << "\n";
+  }
+  log << "|>>>\n";
+  std::string cpu = ompl::machine::getCPUInfo();
+  log << "<<<|\n" << cpu << (cpu.empty() || cpu.back() == '\n' ? "" : "\n") << "|>>>\n";
+  log << (sc ? sc->seed : 0) << " is the random seed\n";
+  log << logValue(result.budget * layers) << " seconds per run\n";
+  log << "0 MB per run\n";
+  log << result.runs << " runs per planner\n";
+  double total = 0.0;
+  for (std::size_t p = 0; p < result.planners.size(); ++p) {
+    for (int r = 0; r < result.runs; ++r) {
+      total += result.at(scene, p, static_cast<std::size_t>(r)).wall_seconds;
+    }
+  }
+  log << logValue(total) << " seconds spent to collect the data\n";
+  log << "0 enum types\n";
+  log << result.planners.size() << " planners\n";
+  static const char* kProperties[] = {"time REAL",
+                                      "solved BOOLEAN",
+                                      "success BOOLEAN",
+                                      "collided BOOLEAN",
+                                      "reached_goal BOOLEAN",
+                                      "collision_intensity REAL",
+                                      "distance REAL",
+                                      "homotopy_switches INTEGER",
+                                      "time_first_ms REAL",
+                                      "time_step_median_ms REAL",
+                                      "time_step_p95_ms REAL",
+                                      "time_to_goal REAL",
+                                      "min_clearance REAL",
+                                      "infeasible_steps INTEGER",
+                                      "steps INTEGER",
+                                      "final_goal_distance REAL",
+                                      "run_index INTEGER",
+                                      "episode_time REAL"};
+  for (std::size_t p = 0; p < result.planners.size(); ++p) {
+    const PlannerSpec& spec = result.planners[p];
+    log << "geometric_" << token(spec.label) << "\n";
+    log << spec.settings.size() << " common properties\n";
+    for (const auto& [k, v] : spec.settings) log << k << " = " << oneLine(v) << "\n";
+    log << sizeof(kProperties) / sizeof(kProperties[0]) << " properties for each run\n";
+    for (const char* prop : kProperties) log << prop << "\n";
+    log << result.runs << " runs\n";
+    for (int r = 0; r < result.runs; ++r) {
+      const EpisodeOutcome& e = result.at(scene, p, static_cast<std::size_t>(r));
+      const auto& m = e.metrics;
+      const double planning_ms =
+          m.time_first_ms + std::accumulate(m.step_times_ms.begin(), m.step_times_ms.end(), 0.0);
+      const std::vector<std::string> values = {
+          logValue(planning_ms / 1000.0),
+          m.success ? "1" : "0",
+          m.success ? "1" : "0",
+          m.collided ? "1" : "0",
+          m.reached_goal ? "1" : "0",
+          logValue(m.collision_intensity),
+          logValue(m.distance),
+          std::to_string(m.homotopy_switches),
+          logValue(m.time_first_ms),
+          logValue(m.time_step_median_ms),
+          logValue(m.time_step_p95_ms),
+          m.time_to_goal >= 0 ? logValue(m.time_to_goal) : std::string("nan"),
+          logValue(m.min_clearance),
+          std::to_string(m.infeasible_steps),
+          std::to_string(m.steps),
+          logValue(m.final_goal_distance),
+          std::to_string(e.run),
+          logValue(e.wall_seconds)};
+      for (const auto& v : values) log << v << "; ";
+      log << "\n";
+    }
+    log << ".\n";
+  }
+  return log.str();
+}
+
+std::string omplLogPath(const std::string& path, const std::string& scene, std::size_t scenes) {
+  const std::string marker = "{scene}";
+  const auto at = path.find(marker);
+  if (at != std::string::npos) {
+    return path.substr(0, at) + token(scene) + path.substr(at + marker.size());
+  }
+  if (scenes <= 1) return path;
+  const auto slash = path.find_last_of('/');
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash) ||
+      dot == (slash == std::string::npos ? 0 : slash + 1)) {
+    return path + "." + token(scene);
+  }
+  return path.substr(0, dot) + "." + token(scene) + path.substr(dot);
+}
+
+}  // namespace posh::bench
