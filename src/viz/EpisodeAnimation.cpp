@@ -41,7 +41,7 @@ constexpr const char* kRobotStyle = "fill=\"#d0d0d0\" stroke=\"#222\" stroke-wid
 constexpr double kMarginPx = 20.0;
 constexpr double kHeaderPx = 46.0;  // title and step counter above the workspace
 constexpr double kLegendPx = 50.0;  // two legend rows below the workspace
-constexpr long kTicks = 100000;  // keyTimes resolution (fractions of the loop)
+constexpr long kTicks = 100000;     // keyTimes resolution (fractions of the loop)
 
 // ---- number formatting ----------------------------------------------------------------------
 
@@ -88,8 +88,7 @@ std::string fraction(long tick) {
 // final state is held for `hold` seconds before the loop restarts.
 class Timeline {
  public:
-  Timeline(std::vector<double> step_times, double end_time, double seconds_per_step,
-           double hold)
+  Timeline(std::vector<double> step_times, double end_time, double seconds_per_step, double hold)
       : times_(std::move(step_times)), sps_(seconds_per_step) {
     times_.push_back(std::max(end_time, times_.empty() ? 0.0 : times_.back()));
     end_ = sps_ * static_cast<double>(times_.size() - 1);
@@ -529,7 +528,8 @@ class EpisodePainter {
 
   std::string counter(std::size_t k) const {
     int switches = 0;
-    for (std::size_t j = 0; j <= k && j < ep_.steps.size(); ++j) switches += ep_.steps[j].homotopy_switch;
+    for (std::size_t j = 0; j <= k && j < ep_.steps.size(); ++j)
+      switches += ep_.steps[j].homotopy_switch;
     std::string s = "step " + std::to_string(k + 1) + " / " + std::to_string(steps()) +
                     ", t = " + fixed(timeline_.stepTime(k), 2) + " s";
     std::string extra;
@@ -539,7 +539,8 @@ class EpisodePainter {
     }
     return "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(1)) +
            "\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">" + s +
-           (extra.empty() ? "" : "<tspan fill=\"#666\" font-size=\"12\">   (" + extra + ")</tspan>") +
+           (extra.empty() ? ""
+                          : "<tspan fill=\"#666\" font-size=\"12\">   (" + extra + ")</tspan>") +
            "</text>\n";
   }
 
@@ -552,8 +553,9 @@ class EpisodePainter {
 
   std::string endLabel() const {
     const auto& m = ep_.metrics;
-    std::string s = "end, t = " + fixed(timeline_.endTime(), 2) + " s: " +
-                    (m.success ? "success" : (m.reached_goal ? "goal reached" : "goal not reached"));
+    std::string s =
+        "end, t = " + fixed(timeline_.endTime(), 2) +
+        " s: " + (m.success ? "success" : (m.reached_goal ? "goal reached" : "goal not reached"));
     if (m.collided) s += ", collided (" + fixed(m.collision_intensity, 1) + " % of samples)";
     s += ", homotopy switches: " + std::to_string(m.homotopy_switches);
     return "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(1)) +
@@ -577,8 +579,8 @@ class EpisodePainter {
         {"best path", line(kPlanColour, 2.4, "")},
         {"previous best", line(kPreviousColour, 1.2, "")},
         {"travelled", line(kTravelColour, 2.5, "")},
-        {"collision", std::string("<circle cx=\"11\" cy=\"0\" r=\"3\" fill=\"") +
-                          kCollisionColour + "\"/>"},
+        {"collision",
+         std::string("<circle cx=\"11\" cy=\"0\" r=\"3\" fill=\"") + kCollisionColour + "\"/>"},
         {"robot", disc(kRobotStyle)},
         {"goal", disc("fill=\"#6cc36c\" stroke=\"#2a7a2a\"")},
         {"moving obstacle", disc(kMovingStyle)},
