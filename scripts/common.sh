@@ -12,6 +12,7 @@ POSH_PACKAGES=(
   libboost-program-options-dev libboost-serialization-dev libboost-filesystem-dev
   libboost-system-dev
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
+  ompl-demos  # ompl_benchmark_statistics, to turn posh bench --ompl-log into a database
 )
 
 posh_install_packages() {

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Install what is missing, build, then run the main demo and write its picture to out/.
+# Install what is missing, build, then run the main demo: the dynamic narrow passage online with
+# POSH and with GPMP2, each episode written as an animated SVG to out/.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 posh_install_packages
@@ -9,6 +10,15 @@ mkdir -p out
 POSH="$POSH_BUILD/posh"
 echo "== Validating every scene in scenes/"
 "$POSH" scene validate scenes/*.yaml
-echo "== Drawing narrow_passage"
-"$POSH" scene draw scenes/narrow_passage.yaml --svg out/narrow_passage.svg
-echo "Picture written to $POSH_ROOT/out/narrow_passage.svg"
+"$POSH" scene draw scenes/narrow_passage.yaml --svg out/narrow_passage.svg >/dev/null
+for planner in POSH GPMP2; do
+  echo
+  echo "== narrow_passage online with $planner"
+  "$POSH" run scenes/narrow_passage.yaml --planner "$planner" --seed 0 \
+    --svg "out/narrow_passage_${planner}.svg" --json "out/narrow_passage_${planner}.json"
+done
+echo
+echo "Pictures (open in a browser; the episodes are animated):"
+echo "  $POSH_ROOT/out/narrow_passage.svg         the scene at t = 0"
+echo "  $POSH_ROOT/out/narrow_passage_POSH.svg    POSH switching homotopy class around the guard"
+echo "  $POSH_ROOT/out/narrow_passage_GPMP2.svg   GPMP2 pushed into the guard"
