@@ -15,6 +15,9 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(POSH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(POSH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# BUILD_SHARED_LIBS (default OFF) makes libposh a shared library; both kinds install and export.
+
+include(GNUInstallDirs)
 
 # ---- dependencies (all Debian 12 packages) -------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -23,10 +26,12 @@ find_package(fcl REQUIRED)            # target fcl
 find_package(yaml-cpp REQUIRED)
 find_package(Boost REQUIRED COMPONENTS system filesystem serialization program_options)
 find_package(Threads REQUIRED)
-# CHOLMOD (SuiteSparse 5.12) has no CMake config on Debian.
-find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
-find_library(SUITESPARSECONFIG_LIBRARY suitesparseconfig REQUIRED)
+# OMPL (variables only on Debian) and CHOLMOD (SuiteSparse 5.12, no CMake config) as imported
+# targets posh::ompl and posh::cholmod; the same file is installed for poshConfig.cmake.
+include(${PROJECT_SOURCE_DIR}/cmake/poshDependencies.cmake)
+if(NOT POSH_DEPENDENCIES_FOUND)
+  message(FATAL_ERROR "${POSH_DEPENDENCIES_MESSAGE}")
+endif()
 
 # yaml-cpp 0.7 on Debian exports the target "yaml-cpp".
 if(TARGET yaml-cpp)
@@ -42,14 +47,17 @@ file(GLOB_RECURSE POSH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp
 list(FILTER POSH_SOURCES EXCLUDE REGEX "/src/apps/")
 add_library(posh_lib ${POSH_SOURCES})
 add_library(posh::posh ALIAS posh_lib)
-set_target_properties(posh_lib PROPERTIES OUTPUT_NAME posh)
+set_target_properties(posh_lib PROPERTIES
+  OUTPUT_NAME posh EXPORT_NAME posh  # installed as posh::posh, like the alias
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_compile_options(posh_lib PRIVATE ${POSH_WARNINGS})
 target_include_directories(posh_lib
   PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-# OMPL's headers, Eigen's and FCL's are in POSH's public headers.
-target_include_directories(posh_lib SYSTEM PUBLIC ${OMPL_INCLUDE_DIRS} ${CHOLMOD_INCLUDE_DIR})
+# OMPL's and Eigen's headers are in POSH's public headers; all of these are usage requirements
+# of posh::posh (in the build tree and in the installed package). yaml-cpp stays private (a
+# static libposh exports it as link-only).
 target_link_libraries(posh_lib
-  PUBLIC Eigen3::Eigen fcl ${OMPL_LIBRARIES} ${CHOLMOD_LIBRARY} ${SUITESPARSECONFIG_LIBRARY}
+  PUBLIC Eigen3::Eigen fcl posh::ompl posh::cholmod
          Boost::system Boost::filesystem Boost::serialization Threads::Threads
   PRIVATE ${POSH_YAML_TARGET})
 target_compile_definitions(posh_lib PUBLIC $<$<CONFIG:Release>:EIGEN_NO_DEBUG>)
@@ -59,24 +67,32 @@ file(GLOB POSH_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/apps/*.cp
 add_executable(posh ${POSH_APP_SOURCES})
 target_compile_options(posh PRIVATE ${POSH_WARNINGS})
 target_link_libraries(posh PRIVATE posh_lib)
+# Installed as posh::cli; finds a shared libposh next to it after installation.
+set_target_properties(posh PROPERTIES EXPORT_NAME cli
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # ---- demos ----------------------------------------------------------------------------------
+# Each demo takes an optional scene path; its default is a committed scene in POSH_SCENES_DIR.
 file(GLOB POSH_DEMO_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/demos/*.cpp)
+set(POSH_DEMO_TARGETS "")
 foreach(src ${POSH_DEMO_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(demo_${name} ${src})
   target_compile_options(demo_${name} PRIVATE ${POSH_WARNINGS})
+  target_compile_definitions(demo_${name} PRIVATE POSH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
   target_link_libraries(demo_${name} PRIVATE posh_lib)
+  list(APPEND POSH_DEMO_TARGETS demo_${name})
 endforeach()
 
 # ---- tests: one executable per layer folder under tests/ ------------------------------------
+# A folder with its own CMakeLists.txt (tests/consumer) is a separate project, not a layer.
 if(POSH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB POSH_TEST_DIRS LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/tests/*)
   foreach(dir ${POSH_TEST_DIRS})
-    if(IS_DIRECTORY ${dir})
+    if(IS_DIRECTORY ${dir} AND NOT EXISTS ${dir}/CMakeLists.txt)
       get_filename_component(layer ${dir} NAME)
       file(GLOB layer_sources CONFIGURE_DEPENDS ${dir}/*.cpp)
       if(layer_sources)
@@ -91,6 +107,27 @@ if(POSH_BUILD_TESTS)
       endif()
     endif()
   endforeach()
+
+  # tests/demos runs the demo programs: it needs them built and knows where they are.
+  if(TARGET test_demos)
+    target_compile_definitions(test_demos PRIVATE
+      POSH_DEMO_DIR="$<TARGET_FILE_DIR:demo_simple_setup>")
+    add_dependencies(test_demos ${POSH_DEMO_TARGETS})
+  endif()
+
+  # Installs this build into a scratch prefix, then configures, builds and runs the external
+  # project tests/consumer against it (find_package(posh) + posh::posh). See
+  # tests/consumer/run_consumer_test.cmake.
+  add_test(NAME install.consumer
+    COMMAND ${CMAKE_COMMAND}
+      -DPOSH_BINARY_DIR=${PROJECT_BINARY_DIR}
+      -DPOSH_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer-test
+      -DCONFIG=$<CONFIG>
+      -DGENERATOR=${CMAKE_GENERATOR}
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.cmake)
+  set_tests_properties(install.consumer PROPERTIES TIMEOUT 300 LABELS install)
 endif()
 
 # ---- benchmarks: one executable per file under bench/ ---------------------------------------
@@ -105,3 +142,43 @@ if(POSH_BUILD_BENCHMARKS)
     target_link_libraries(bench_${name} PRIVATE posh_lib benchmark::benchmark)
   endforeach()
 endif()
+
+# ---- install and package export -------------------------------------------------------------
+# cmake --install BUILD --prefix P installs:
+#   P/include/posh/...                          public headers
+#   P/<libdir>/libposh.a (or .so)               the library
+#   P/bin/posh                                  the command-line tool
+#   P/share/posh/scenes/*.yaml                  the example scenes
+#   P/<libdir>/cmake/posh/poshConfig.cmake ...  find_package(posh): posh::posh, posh::cli
+include(CMakePackageConfigHelpers)
+set(POSH_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/posh)
+set(POSH_INSTALL_SCENESDIR ${CMAKE_INSTALL_DATADIR}/posh/scenes)
+get_target_property(_posh_type posh_lib TYPE)
+if(_posh_type STREQUAL "SHARED_LIBRARY")
+  set(POSH_SHARED TRUE)
+else()
+  set(POSH_SHARED FALSE)
+endif()
+
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/posh
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
+install(TARGETS posh_lib posh EXPORT poshTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes/
+  DESTINATION ${POSH_INSTALL_SCENESDIR} FILES_MATCHING PATTERN "*.yaml")
+install(EXPORT poshTargets NAMESPACE posh:: DESTINATION ${POSH_INSTALL_CMAKEDIR})
+
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/poshConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/poshConfig.cmake
+  INSTALL_DESTINATION ${POSH_INSTALL_CMAKEDIR}
+  PATH_VARS POSH_INSTALL_SCENESDIR)
+# 0.x: a new minor version may break the API.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/poshConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES
+  ${PROJECT_BINARY_DIR}/poshConfig.cmake
+  ${PROJECT_BINARY_DIR}/poshConfigVersion.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/poshDependencies.cmake
+  DESTINATION ${POSH_INSTALL_CMAKEDIR})
