@@ -1,9 +1,10 @@
 // posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--threads N] [--budget S]
 //            [--set key=value ...] [--config FILE] [--json FILE] [--markdown FILE]
-//            [--ompl-log FILE]
+//            [--ompl-log FILE] [--plots DIR]
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -18,6 +19,7 @@
 #include "posh/bench/Benchmark.h"
 #include "posh/bench/Report.h"
 #include "posh/scene/SceneLoader.h"
+#include "posh/viz/BenchPlots.h"
 
 namespace posh::apps {
 
@@ -28,7 +30,8 @@ namespace fs = std::filesystem;
 const char* kBenchUsage =
     "usage: posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--threads N]\n"
     "                  [--budget SECONDS] [--set key=value ...] [--config FILE | --no-config]\n"
-    "                  [--json FILE] [--markdown FILE] [--ompl-log FILE] [--quiet] [--verbose]\n"
+    "                  [--json FILE] [--markdown FILE] [--ompl-log FILE] [--plots DIR]\n"
+    "                  [--quiet] [--verbose]\n"
     "  Monte-Carlo benchmark (DESIGN.md section 9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
     "  over threads. Prints the paper's tables (Markdown) at the end.\n"
@@ -45,6 +48,9 @@ const char* kBenchUsage =
     "  --ompl-log   OMPL benchmark log for ompl_benchmark_statistics / Planner Arena, one\n"
     "               experiment per scene: with several scenes FILE gets .<scene> before its\n"
     "               extension (or put {scene} in FILE)\n"
+    "  --plots      SVG bar charts of the tables into DIR (created if missing): per scene set\n"
+    "               <set>_success, _collision_intensity, _time_step (median, p95 whisker)\n"
+    "               and _time_first .svg, and DIR/index.html showing them all\n"
     "  --quiet      no progress lines on stderr\n"
     "  --verbose    OMPL's messages (off by default)\n"
     "exit codes: 0 benchmark ran, 1 runtime failure, 2 invalid input\n";
@@ -81,6 +87,20 @@ std::vector<std::string> defaultScenes() {
   return out;
 }
 
+/// Creates `dir` if missing and checks a file can be made in it. @throws UsageError.
+void checkWritableFolder(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir)) {
+    throw UsageError("cannot create folder " + dir + " for --plots" +
+                     (ec ? ": " + ec.message() : std::string()));
+  }
+  const fs::path probe = fs::path(dir) / ".posh_bench_write_test";
+  const bool ok = static_cast<bool>(std::ofstream(probe));
+  fs::remove(probe, ec);
+  if (!ok) throw UsageError("folder " + dir + " for --plots is not writable");
+}
+
 }  // namespace
 
 int benchCommand(const Args& args) {
@@ -90,7 +110,7 @@ int benchCommand(const Args& args) {
   }
   bench::BenchOptions options;
   std::vector<std::string> scene_files;
-  std::string config_file, json, markdown, ompl_log;
+  std::string config_file, json, markdown, ompl_log, plots;
   bool no_config = false, quiet = false, verbose = false;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -142,6 +162,8 @@ int benchCommand(const Args& args) {
         markdown = v;
       } else if (a == "--ompl-log") {
         ompl_log = v;
+      } else if (a == "--plots") {
+        plots = v;
       } else {
         throw UsageError("unknown option " + a);
       }
@@ -157,6 +179,7 @@ int benchCommand(const Args& args) {
         throw UsageError("no folder " + parent.string() + " for " + *out);
       }
     }
+    if (!plots.empty()) checkWritableFolder(plots);
     if (scene_files.empty()) {
       scene_files = defaultScenes();
       if (scene_files.empty()) {
@@ -224,6 +247,15 @@ int benchCommand(const Args& args) {
       const std::string path = bench::omplLogPath(ompl_log, result.scenes[s], result.scenes.size());
       writeFile(path, bench::toOmplLog(result, s));
       std::cout << "ompl log: " << path << "\n";
+    }
+  }
+  if (!plots.empty()) {
+    try {
+      const auto files = viz::writeBenchPlots(result, plots);
+      std::cout << "plots: " << files.size() - 1 << " charts, " << files.back() << "\n";
+    } catch (const std::runtime_error& e) {
+      std::cerr << "posh bench: " << e.what() << "\n";
+      return 1;
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

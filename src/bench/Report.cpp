@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
-#include <map>
 #include <numeric>
 #include <sstream>
 
@@ -220,29 +219,9 @@ std::string toMarkdown(const BenchResult& result) {
   }
   md << "\n";
 
-  // Scene sets in order of first appearance.
-  std::vector<std::string> sets;
-  std::map<std::string, std::vector<std::size_t>> members;
-  for (std::size_t s = 0; s < result.scenes.size(); ++s) {
-    const std::string set = sceneSet(result.scenes[s]);
-    if (!members.count(set)) sets.push_back(set);
-    members[set].push_back(s);
-  }
-  for (const auto& set : sets) {
-    const auto& scenes = members[set];
-    md << "## " << set;
-    if (scenes.size() > 1 || set != result.scenes[scenes[0]]) {
-      md << " (" << scenes.size() << " scene" << (scenes.size() == 1 ? "" : "s") << ", "
-         << scenes.size() * static_cast<std::size_t>(result.runs) << " runs per planner)";
-    } else {
-      md << " (" << result.runs << " runs per planner)";
-    }
-    md << "\n\n";
-    std::vector<Aggregate> columns;
-    for (std::size_t p = 0; p < result.planners.size(); ++p) {
-      columns.push_back(aggregate(result, p, scenes, set));
-    }
-    setTable(md, columns);
+  for (const auto& set : sceneSets(result)) {
+    md << "## " << set.name << " " << sceneSetRunsText(result, set) << "\n\n";
+    setTable(md, sceneSetAggregates(result, set));
     md << "\n";
   }
 
@@ -260,6 +239,35 @@ std::string toMarkdown(const BenchResult& result) {
        << fixed(a.infeasible_steps, 2) << " |\n";
   }
   return md.str();
+}
+
+std::vector<SceneSetGroup> sceneSets(const BenchResult& result) {
+  std::vector<SceneSetGroup> sets;
+  for (std::size_t s = 0; s < result.scenes.size(); ++s) {
+    const std::string name = sceneSet(result.scenes[s]);
+    auto it = std::find_if(sets.begin(), sets.end(),
+                           [&](const SceneSetGroup& g) { return g.name == name; });
+    if (it == sets.end()) it = sets.insert(sets.end(), SceneSetGroup{name, {}});
+    it->scenes.push_back(s);
+  }
+  return sets;
+}
+
+std::string sceneSetRunsText(const BenchResult& result, const SceneSetGroup& set) {
+  const std::size_t n = set.scenes.size();
+  if (n > 1 || (n == 1 && set.name != result.scenes.at(set.scenes[0]))) {
+    return "(" + std::to_string(n) + " scene" + (n == 1 ? "" : "s") + ", " +
+           std::to_string(n * static_cast<std::size_t>(result.runs)) + " runs per planner)";
+  }
+  return "(" + std::to_string(result.runs) + " runs per planner)";
+}
+
+std::vector<Aggregate> sceneSetAggregates(const BenchResult& result, const SceneSetGroup& set) {
+  std::vector<Aggregate> columns;
+  for (std::size_t p = 0; p < result.planners.size(); ++p) {
+    columns.push_back(aggregate(result, p, set.scenes, set.name));
+  }
+  return columns;
 }
 
 std::string toOmplLog(const BenchResult& result, std::size_t scene) {

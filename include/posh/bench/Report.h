@@ -21,6 +21,23 @@ std::string toJson(const BenchResult& result);
 
 std::string toMarkdown(const BenchResult& result);
 
+/// A scene set of the tables (and plots): the scenes whose sceneSet() is `name`.
+struct SceneSetGroup {
+  std::string name;                 ///< "forest", or the scene's own name
+  std::vector<std::size_t> scenes;  ///< indices into result.scenes, in input order
+};
+
+/// The scene sets of result.scenes in order of first appearance; one table of the Markdown
+/// report (and one set of --plots charts) each.
+std::vector<SceneSetGroup> sceneSets(const BenchResult& result);
+
+/// What a set's heading says after its name: "(2 scenes, 8 runs per planner)" for a set of
+/// several scenes or one named differently from its scene, else "(4 runs per planner)".
+std::string sceneSetRunsText(const BenchResult& result, const SceneSetGroup& set);
+
+/// One aggregate per planner (in column order) over the scenes of `set`, labelled set.name.
+std::vector<Aggregate> sceneSetAggregates(const BenchResult& result, const SceneSetGroup& set);
+
 /// The OMPL log of one scene (index into result.scenes).
 std::string toOmplLog(const BenchResult& result, std::size_t scene);
 
