@@ -1,8 +1,8 @@
 // posh plan SCENE --planner NAME [--set key=value ...] [--json FILE] [--svg FILE]
 #include <chrono>
-#include <limits>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 
@@ -59,13 +59,20 @@ PlanOptions parse(const Args& args) {
     }
     if (i + 1 >= args.size()) throw UsageError("option " + a + " needs a value");
     const std::string& v = args[++i];
-    if (a == "--planner") o.planner = v;
-    else if (a == "--set") o.parameters.insert(parseAssignment(a, v));
-    else if (a == "--time-limit") o.time_limit = parseNumber(a, v);
-    else if (a == "--seed") o.seed = parseCount(a, v);
-    else if (a == "--json") o.json = v;
-    else if (a == "--svg") o.svg = v;
-    else throw UsageError("unknown option " + a);
+    if (a == "--planner")
+      o.planner = v;
+    else if (a == "--set")
+      o.parameters.insert(parseAssignment(a, v));
+    else if (a == "--time-limit")
+      o.time_limit = parseNumber(a, v);
+    else if (a == "--seed")
+      o.seed = parseCount(a, v);
+    else if (a == "--json")
+      o.json = v;
+    else if (a == "--svg")
+      o.svg = v;
+    else
+      throw UsageError("unknown option " + a);
   }
   if (o.scene.empty()) throw UsageError("plan needs a SCENE file");
   if (!(o.time_limit > 0)) throw UsageError("--time-limit must be > 0");
@@ -169,8 +176,8 @@ int planCommand(const Args& args) {
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   const auto* gp = dynamic_cast<const planners::GraphPlanner*>(planner.get());
-  const auto& checker = dynamic_cast<const scene::SceneValidityChecker&>(
-      *si->getStateValidityChecker());
+  const auto& checker =
+      dynamic_cast<const scene::SceneValidityChecker&>(*si->getStateValidityChecker());
   std::shared_ptr<og::PathGeometric> path;
   if (pdef->hasSolution()) {
     path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
@@ -197,8 +204,9 @@ int planCommand(const Args& args) {
             << "iterations:     " << iterations << "\n"
             << "time_ms:        " << time_ms << "\n";
   if (gp) std::cout << "lm:             " << gp->lastSummary().report() << "\n";
-  if (path) std::cout << "path:           " << path->getStateCount() << " states, length "
-                      << path->length() << " m\n";
+  if (path)
+    std::cout << "path:           " << path->getStateCount() << " states, length " << path->length()
+              << " m\n";
 
   if (!o.json.empty()) {
     JsonWriter j;

@@ -89,14 +89,22 @@ int runCommand(const Args& args) {
       }
       if (i + 1 >= args.size()) throw UsageError("option " + a + " needs a value");
       const std::string& v = args[++i];
-      if (a == "--planner") options.planner = v;
-      else if (a == "--seed") options.run = parseCount(a, v);
-      else if (a == "--set") options.parameters.insert(parseAssignment(a, v));
-      else if (a == "--budget") options.budget = parseNumber(a, v);
-      else if (a == "--json") json = v;
-      else if (a == "--svg") svg = v;
-      else if (a == "--frames") frames = v;
-      else throw UsageError("unknown option " + a);
+      if (a == "--planner")
+        options.planner = v;
+      else if (a == "--seed")
+        options.run = parseCount(a, v);
+      else if (a == "--set")
+        options.parameters.insert(parseAssignment(a, v));
+      else if (a == "--budget")
+        options.budget = parseNumber(a, v);
+      else if (a == "--json")
+        json = v;
+      else if (a == "--svg")
+        svg = v;
+      else if (a == "--frames")
+        frames = v;
+      else
+        throw UsageError("unknown option " + a);
     }
     if (scene_file.empty()) throw UsageError("run needs a SCENE file");
     if (!(options.budget > 0)) throw UsageError("--budget must be > 0");
@@ -121,8 +129,8 @@ int runCommand(const Args& args) {
     return 2;
   }
   const auto& m = r.metrics;
-  std::cout << std::fixed << std::setprecision(3)
-            << "scene:               " << r.scene << " (run " << r.run << ")\n"
+  std::cout << std::fixed << std::setprecision(3) << "scene:               " << r.scene << " (run "
+            << r.run << ")\n"
             << "planner:             " << r.planner << "\n"
             << "success:             " << (m.success ? "yes" : "no") << "\n"
             << "collision_intensity: " << m.collision_intensity << " %\n"
@@ -132,8 +140,7 @@ int runCommand(const Args& args) {
             << "time_step_ms:        " << m.time_step_median_ms << " (median), "
             << m.time_step_p95_ms << " (p95)\n"
             << "time_to_goal:        "
-            << (m.time_to_goal >= 0 ? std::to_string(m.time_to_goal) + " s" : "not reached")
-            << "\n"
+            << (m.time_to_goal >= 0 ? std::to_string(m.time_to_goal) + " s" : "not reached") << "\n"
             << "min_clearance:       " << m.min_clearance << " m\n"
             << "infeasible_steps:    " << m.infeasible_steps << " of " << m.steps << "\n"
             << "final_goal_distance: " << m.final_goal_distance << " m\n";

@@ -19,7 +19,8 @@ const Subcommand kSubcommands[] = {
     {"scene", "validate, generate and draw scene files", posh::apps::sceneCommand},
     {"plan", "plan once at t = 0 with a planner chosen by name", posh::apps::planCommand},
     {"run", "one online episode among moving obstacles, with metrics", posh::apps::runCommand},
-    {"bench", "Monte-Carlo benchmark: the paper's tables, JSON, OMPL log", posh::apps::benchCommand},
+    {"bench", "Monte-Carlo benchmark: the paper's tables, JSON, OMPL log",
+     posh::apps::benchCommand},
 };
 
 void printUsage(std::ostream& os) {

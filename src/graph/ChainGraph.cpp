@@ -37,7 +37,8 @@ ChainGraph::ChainGraph(int chains, int layers, double interconnect_ratio)
   // Cross edges at the layers j where floor(j * R_I) steps up: R_I = 1 every layer, 0.5 every
   // other one, 0 none. Both ends must be chain nodes: 1 <= j and j + 1 <= N - 1.
   for (int j = 1; j + 1 <= inner; ++j) {
-    if (std::floor(j * interconnect_ratio + 1e-9) <= std::floor((j - 1) * interconnect_ratio + 1e-9)) {
+    if (std::floor(j * interconnect_ratio + 1e-9) <=
+        std::floor((j - 1) * interconnect_ratio + 1e-9)) {
       continue;
     }
     for (int c = 0; c + 1 < chains; ++c) {

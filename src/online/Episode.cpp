@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -49,7 +49,8 @@ Vector3d alongPolyline(const std::vector<Vector3d>& pts, double length) {
   if (pts.empty()) return Vector3d::Zero();
   for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
     const double seg = (pts[i + 1] - pts[i]).norm();
-    if (length <= seg) return seg > 0 ? Vector3d(pts[i] + (length / seg) * (pts[i + 1] - pts[i])) : pts[i];
+    if (length <= seg)
+      return seg > 0 ? Vector3d(pts[i] + (length / seg) * (pts[i + 1] - pts[i])) : pts[i];
     length -= seg;
   }
   return pts.back();
@@ -128,14 +129,16 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
         const double used =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         og::PathSimplifier simplifier(si);
-        simplifier.simplify(*path,
-                            ob::timedPlannerTerminationCondition(std::max(0.0, options.budget - used)));
+        simplifier.simplify(
+            *path, ob::timedPlannerTerminationCondition(std::max(0.0, options.budget - used)));
       }
     }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    if (step == 0) m.time_first_ms = ms;
-    else step_ms.push_back(ms);
+    if (step == 0)
+      m.time_first_ms = ms;
+    else
+      step_ms.push_back(ms);
 
     StepRecord record;
     record.time = t;
@@ -182,8 +185,10 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
         p = hermite(position, velocity, executed_end, target_velocity, s, dt);
       } else {
         // Sampling planners: along the followed polyline, the noise blended in linearly.
-        const Vector3d along = plan.empty() ? position
-                                            : Vector3d(position + (alongPolyline(plan, sc->robot.max_speed * dt * s) - measured));
+        const Vector3d along =
+            plan.empty() ? position
+                         : Vector3d(position +
+                                    (alongPolyline(plan, sc->robot.max_speed * dt * s) - measured));
         p = along + s * (executed_end - target);
       }
       const double clearance = truth.minDistance(p, t + s * dt) - radius;

@@ -29,9 +29,12 @@ namespace {
 
 const char* modeName(GraphPlannerMode mode) {
   switch (mode) {
-    case GraphPlannerMode::POSH: return "POSH";
-    case GraphPlannerMode::GPMP2: return "GPMP2";
-    case GraphPlannerMode::GPMPGraph: return "GPMPGraph";
+    case GraphPlannerMode::POSH:
+      return "POSH";
+    case GraphPlannerMode::GPMP2:
+      return "GPMP2";
+    case GraphPlannerMode::GPMPGraph:
+      return "GPMPGraph";
   }
   return "POSH";
 }
@@ -83,10 +86,10 @@ void GraphPlanner::declareParameters() {
   }
   declareParam<int>("support_states", this, &GraphPlanner::setSupportStates,
                     &GraphPlanner::getSupportStates, "0:200");
-  declareParam<double>("total_time", this, &GraphPlanner::setTotalTime,
-                       &GraphPlanner::getTotalTime, "0.:1.:100.");
-  declareParam<int>("check_inter", this, &GraphPlanner::setCheckInter,
-                    &GraphPlanner::getCheckInter, "0:20");
+  declareParam<double>("total_time", this, &GraphPlanner::setTotalTime, &GraphPlanner::getTotalTime,
+                       "0.:1.:100.");
+  declareParam<int>("check_inter", this, &GraphPlanner::setCheckInter, &GraphPlanner::getCheckInter,
+                    "0:20");
   declareParam<double>("qc", this, &GraphPlanner::setQc, &GraphPlanner::getQc, "0.01:0.1:10.");
   declareParam<double>("obstacle_sigma", this, &GraphPlanner::setObstacleSigma,
                        &GraphPlanner::getObstacleSigma, "0.001:0.01:1.");
@@ -180,7 +183,9 @@ void GraphPlanner::setLinearSolver(const std::string& name) {
   }
   throw std::invalid_argument("unknown linear_solver '" + name + "'; valid: " + valid);
 }
-void GraphPlanner::setTimeAware(bool on) { settings_.time_aware = on; }
+void GraphPlanner::setTimeAware(bool on) {
+  settings_.time_aware = on;
+}
 void GraphPlanner::setSdfResolution(double cell) {
   check(cell >= 0 && std::isfinite(cell), "sdf_resolution must be >= 0 (0 = auto)");
   sdf_resolution_ = cell;
@@ -190,8 +195,10 @@ void GraphPlanner::setSeedPlanner(const std::string& name) {
     const auto names = plannerNames();
     if (std::find(names.begin(), names.end(), name) == names.end() || name == "POSH" ||
         name == "GPMP2" || name == "GPMPGraph") {
-      throw std::invalid_argument("seed_planner must be empty, 'sampler' or an OMPL planner name "
-                                  "(RRTConnect, RRTstar, ...), not '" + name + "'");
+      throw std::invalid_argument(
+          "seed_planner must be empty, 'sampler' or an OMPL planner name "
+          "(RRTConnect, RRTstar, ...), not '" +
+          name + "'");
     }
   }
   seed_planner_ = name;
@@ -240,8 +247,7 @@ void GraphPlanner::setup() {
     // Someone else's checker: its clearance or validity already includes the robot's extent.
     ctx->robot_radius = 0.0;
     ctx->obstacles = 1;
-    if (base_checker->getSpecs().clearanceComputationType !=
-        ob::StateValidityCheckerSpecs::NONE) {
+    if (base_checker->getSpecs().clearanceComputationType != ob::StateValidityCheckerSpecs::NONE) {
       ctx->distance = std::make_unique<scene::ClearanceDistance>(si_);
       ctx->source_kind = "clearance";
     } else {
@@ -274,7 +280,9 @@ void GraphPlanner::clear() {
   last_summary_ = {};
 }
 
-double GraphPlanner::sceneTime() const { return context_->scene ? context_->scene->time() : 0.0; }
+double GraphPlanner::sceneTime() const {
+  return context_->scene ? context_->scene->time() : 0.0;
+}
 
 bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::PlannerStatus& status,
                                     bool online) {
@@ -341,8 +349,8 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
   if (!context_) return ob::PlannerStatus::CRASH;
   VectorXd start, goal;
   ob::PlannerStatus status;
-  const bool online = graph_ && graph_->built() && !graph_->atGoal() &&
-                      graph_->best().nodes.size() >= 2;
+  const bool online =
+      graph_ && graph_->built() && !graph_->atGoal() && graph_->best().nodes.size() >= 2;
   if (!readStartAndGoal(start, goal, status, online)) return status;
 
   if (online && (start - last_start_).norm() > 1e-12) {
@@ -353,10 +361,10 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
     commitStep(measured);
   } else if (!graph_ || (start - last_start_).norm() > 1e-12 || graph_->atGoal()) {
     graph::TrajectoryGraphSettings s = settings_;
-    const double horizon = total_time_ > 0 ? total_time_
+    const double horizon = total_time_ > 0                  ? total_time_
                            : context_->horizon_duration > 0 ? context_->horizon_duration
                                                             : 10.0;
-    s.support_states = support_states_ > 0 ? support_states_
+    s.support_states = support_states_ > 0             ? support_states_
                        : context_->horizon_layers >= 2 ? context_->horizon_layers
                                                        : 20;
     s.dt = horizon / s.support_states;
@@ -370,7 +378,7 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
     }
     try {
       graph_ = std::make_unique<graph::TrajectoryGraph>(s, context_->dimension,
-                                                         context_->distance.get());
+                                                        context_->distance.get());
     } catch (const std::invalid_argument& e) {
       OMPL_ERROR("%s: %s", getName().c_str(), e.what());
       return ob::PlannerStatus::ABORT;
@@ -416,8 +424,8 @@ std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
       seeder->setProblemDefinition(pdef);
       seeder->setup();
       const auto status = seeder->solve(ob::PlannerTerminationCondition(
-          [&ptc, t_end = std::chrono::steady_clock::now() +
-                         std::chrono::duration<double>(seed_time_)] {
+          [&ptc,
+           t_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seed_time_)] {
             return ptc() || std::chrono::steady_clock::now() > t_end;
           }));
       if (status != ob::PlannerStatus::EXACT_SOLUTION) continue;
@@ -515,9 +523,12 @@ void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
     states[n] = s;
     // Tag = chain index + 1 (0 for the shared root and goal).
     ob::PlannerDataVertex v(s, node.chain + 1);
-    if (static_cast<int>(n) == topo.root()) data.addStartVertex(v);
-    else if (static_cast<int>(n) == topo.goal()) data.addGoalVertex(v);
-    else data.addVertex(v);
+    if (static_cast<int>(n) == topo.root())
+      data.addStartVertex(v);
+    else if (static_cast<int>(n) == topo.goal())
+      data.addGoalVertex(v);
+    else
+      data.addVertex(v);
   }
   for (std::size_t e = 0; e < topo.edges().size(); ++e) {
     const auto& edge = topo.edge(e);

@@ -28,14 +28,10 @@ Factory make() {
 
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> r = {
-      {"POSH", make<POSH>()},
-      {"GPMP2", make<GPMP2>()},
-      {"GPMPGraph", make<GPMPGraph>()},
-      {"RRTXstatic", make<og::RRTXstatic>()},
-      {"RRTstar", make<og::RRTstar>()},
-      {"RRTConnect", make<og::RRTConnect>()},
-      {"BITstar", make<og::BITstar>()},
-      {"InformedRRTstar", make<og::InformedRRTstar>()},
+      {"POSH", make<POSH>()},           {"GPMP2", make<GPMP2>()},
+      {"GPMPGraph", make<GPMPGraph>()}, {"RRTXstatic", make<og::RRTXstatic>()},
+      {"RRTstar", make<og::RRTstar>()}, {"RRTConnect", make<og::RRTConnect>()},
+      {"BITstar", make<og::BITstar>()}, {"InformedRRTstar", make<og::InformedRRTstar>()},
       {"PRMstar", make<og::PRMstar>()},
   };
   return r;
@@ -51,8 +47,8 @@ const Factory& factory(const std::string& name) {
   for (const auto& [n, f] : registry()) {
     if (n == name) return f;
   }
-  throw std::invalid_argument("unknown planner '" + name + "'; valid planners: " +
-                              join(plannerNames()));
+  throw std::invalid_argument("unknown planner '" + name +
+                              "'; valid planners: " + join(plannerNames()));
 }
 
 }  // namespace

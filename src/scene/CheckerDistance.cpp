@@ -18,8 +18,9 @@ namespace {
 int realVectorDimension(const ob::SpaceInformationPtr& si) {
   const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(si->getStateSpace().get());
   if (rv == nullptr || (rv->getDimension() != 2 && rv->getDimension() != 3)) {
-    throw std::invalid_argument("distance from a validity checker needs a 2D/3D "
-                                "RealVectorStateSpace");
+    throw std::invalid_argument(
+        "distance from a validity checker needs a 2D/3D "
+        "RealVectorStateSpace");
   }
   return static_cast<int>(rv->getDimension());
 }
@@ -91,11 +92,13 @@ std::vector<double> squaredDistanceTo(const std::vector<char>& mask, char target
     const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
     for (int i2 = 0; i2 < n[a2]; ++i2) {
       for (int i1 = 0; i1 < n[a1]; ++i1) {
-        const std::size_t base = static_cast<std::size_t>(i1) * stride[a1] +
-                                 static_cast<std::size_t>(i2) * stride[a2];
-        for (int q = 0; q < len; ++q) line_in[q] = g[base + static_cast<std::size_t>(q) * stride[axis]];
+        const std::size_t base =
+            static_cast<std::size_t>(i1) * stride[a1] + static_cast<std::size_t>(i2) * stride[a2];
+        for (int q = 0; q < len; ++q)
+          line_in[q] = g[base + static_cast<std::size_t>(q) * stride[axis]];
         distanceTransform1D(line_in.data(), line_out.data(), len, v, z);
-        for (int q = 0; q < len; ++q) g[base + static_cast<std::size_t>(q) * stride[axis]] = line_out[q];
+        for (int q = 0; q < len; ++q)
+          g[base + static_cast<std::size_t>(q) * stride[axis]] = line_out[q];
       }
     }
   }
@@ -107,9 +110,14 @@ std::vector<double> squaredDistanceTo(const std::vector<char>& mask, char target
 // ---- ClearanceDistance ----------------------------------------------------------------------
 
 ClearanceDistance::ClearanceDistance(ob::SpaceInformationPtr si, double step)
-    : si_(std::move(si)), dim_(realVectorDimension(si_)), step_(step), scratch_(si_->allocState()) {}
+    : si_(std::move(si)),
+      dim_(realVectorDimension(si_)),
+      step_(step),
+      scratch_(si_->allocState()) {}
 
-ClearanceDistance::~ClearanceDistance() { si_->freeState(scratch_); }
+ClearanceDistance::~ClearanceDistance() {
+  si_->freeState(scratch_);
+}
 
 double ClearanceDistance::clearance(const Eigen::Vector3d& p) const {
   fromPosition(p, dim_, scratch_);
@@ -123,7 +131,8 @@ void ClearanceDistance::distances(const Eigen::Vector3d& p, double cutoff, doubl
   if (minDistance(p, t, &d) < cutoff) out.push_back(d);
 }
 
-double ClearanceDistance::minDistance(const Eigen::Vector3d& p, double, ObstacleDistance* nearest) const {
+double ClearanceDistance::minDistance(const Eigen::Vector3d& p, double,
+                                      ObstacleDistance* nearest) const {
   const double c = clearance(p);
   if (nearest) {
     nearest->obstacle = 0;

@@ -57,8 +57,8 @@ Scene generateForest(const ForestOptions& opt) {
       o.shape.radius = 0.5 * extent;
     } else {
       o.shape.kind = ShapeKind::Box2D;
-      o.shape.size = Vec3(
-          extent, roundTo(rng.uniform(opt.min_obstacle_size, opt.max_obstacle_size), 0.01), 0);
+      o.shape.size =
+          Vec3(extent, roundTo(rng.uniform(opt.min_obstacle_size, opt.max_obstacle_size), 0.01), 0);
       const double angle = roundTo(rng.uniform(-M_PI / 2, M_PI / 2), 0.001);
       o.rotation = Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
     }

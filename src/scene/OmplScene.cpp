@@ -109,7 +109,7 @@ double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double 
   const Workspace& ws = checker_->dynamicScene().scene().workspace;
   // The workspace is a box, so a segment between two points inside it stays inside.
   if (!ws.contains(a)) return 0.0;
-  const double length = (b - a).norm();  // [m]
+  const double length = (b - a).norm();           // [m]
   const double duration = length / robot_speed_;  // [s]
   // Robot and obstacles close in on each other at most this fast [m/s].
   const double closing_speed = robot_speed_ + obstacle_speed_;
@@ -128,10 +128,12 @@ double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double 
 
 bool SceneMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {
   const int d = checker_->dynamicScene().scene().dimension();
-  const bool ok = validFraction(toPosition(s1, d), toPosition(s2, d),
-                                checker_->dynamicScene().time()) >= 1.0;
-  if (ok) ++valid_;
-  else ++invalid_;
+  const bool ok =
+      validFraction(toPosition(s1, d), toPosition(s2, d), checker_->dynamicScene().time()) >= 1.0;
+  if (ok)
+    ++valid_;
+  else
+    ++invalid_;
   return ok;
 }
 

@@ -6,9 +6,9 @@
 
 namespace posh::viz {
 
-using scene::ShapeKind;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
+using scene::ShapeKind;
 
 namespace {
 
@@ -108,8 +108,10 @@ SvgCanvas makeCanvas(const scene::Scene& scene, double width_px) {
 void drawObstacle(SvgCanvas& canvas, const scene::Obstacle& o, const scene::ObstaclePose& pose,
                   const std::string& style) {
   const Footprint f = footprint(o, pose);
-  if (f.is_disc) canvas.circle(f.center, f.radius, style);
-  else canvas.polygon(f.polygon, style);
+  if (f.is_disc)
+    canvas.circle(f.center, f.radius, style);
+  else
+    canvas.polygon(f.polygon, style);
 }
 
 void drawScene(SvgCanvas& canvas, const scene::DynamicScene& dyn, double t,

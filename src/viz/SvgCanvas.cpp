@@ -40,8 +40,8 @@ void SvgCanvas::rect(const Eigen::Vector2d& lower, const Eigen::Vector2d& upper,
 
 void SvgCanvas::circle(const Eigen::Vector2d& center, double radius, const std::string& style) {
   const Eigen::Vector2d c = toPixel(center);
-  body_ << "<circle cx=\"" << c.x() << "\" cy=\"" << c.y() << "\" r=\"" << radius * scale_
-        << "\" " << style << "/>\n";
+  body_ << "<circle cx=\"" << c.x() << "\" cy=\"" << c.y() << "\" r=\"" << radius * scale_ << "\" "
+        << style << "/>\n";
 }
 
 void SvgCanvas::polygon(const std::vector<Eigen::Vector2d>& pts, const std::string& style) {
@@ -52,8 +52,7 @@ void SvgCanvas::polyline(const std::vector<Eigen::Vector2d>& pts, const std::str
   body_ << "<polyline points=\"" << points(pts) << "\" fill=\"none\" " << style << "/>\n";
 }
 
-void SvgCanvas::line(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                     const std::string& style) {
+void SvgCanvas::line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const std::string& style) {
   const Eigen::Vector2d p = toPixel(a), q = toPixel(b);
   body_ << "<line x1=\"" << p.x() << "\" y1=\"" << p.y() << "\" x2=\"" << q.x() << "\" y2=\""
         << q.y() << "\" " << style << "/>\n";
@@ -70,8 +69,8 @@ std::string SvgCanvas::str() const {
   std::ostringstream os;
   os << std::fixed << std::setprecision(2);
   os << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-     << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_ << "\" height=\""
-     << height_ << "\" viewBox=\"0 0 " << width_ << ' ' << height_ << "\">\n"
+     << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_ << "\" height=\"" << height_
+     << "\" viewBox=\"0 0 " << width_ << ' ' << height_ << "\">\n"
      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
      << body_.str() << "</svg>\n";
   return os.str();
@@ -89,11 +88,20 @@ std::string escapeXml(const std::string& s) {
   out.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;

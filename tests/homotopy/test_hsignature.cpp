@@ -58,7 +58,8 @@ TEST(HSignature, PathsThatDifferOnlyByCancellingCrossingsAreEqual) {
   const std::vector<Vector2d> obstacles = {{5, 5}, {8, 3}};
   const auto direct = signature({{0, 0}, {10, 0}}, obstacles);
   // A detour that crosses obstacle 0's ray, turns back and recrosses it, then continues below.
-  const auto detour = signature({{0, 0}, {4, 7}, {6, 7}, {6, 8}, {4, 8}, {4, 0}, {10, 0}}, obstacles);
+  const auto detour =
+      signature({{0, 0}, {4, 7}, {6, 7}, {6, 8}, {4, 8}, {4, 0}, {10, 0}}, obstacles);
   EXPECT_EQ(direct, detour);
   EXPECT_TRUE(direct.empty());
 }

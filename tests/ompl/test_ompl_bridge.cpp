@@ -115,8 +115,8 @@ TEST_F(OmplBridge, StateSpaceBoundsComeFromTheWorkspace) {
 TEST_F(OmplBridge, ClearanceIsExactAndValidityFollowsIt) {
   auto dyn = std::make_shared<DynamicScene>(std::make_shared<const Scene>(discScene()));
   auto si = posh::scene::makeSpaceInformation(dyn);
-  const auto* checker = dynamic_cast<const posh::scene::SceneValidityChecker*>(
-      si->getStateValidityChecker().get());
+  const auto* checker =
+      dynamic_cast<const posh::scene::SceneValidityChecker*>(si->getStateValidityChecker().get());
   ASSERT_NE(checker, nullptr);
   EXPECT_EQ(checker->getSpecs().clearanceComputationType, ob::StateValidityCheckerSpecs::EXACT);
   ob::ScopedState<> st(si);
@@ -174,9 +174,8 @@ TEST_F(OmplBridge, MotionValidatorSeesObstaclesThatMoveDuringTheSegment) {
 TEST_F(OmplBridge, RRTConnectAndRRTXstaticSolveAStaticScene) {
   auto dyn = loadDynamic("multi_obstacle");
   auto si = posh::scene::makeSpaceInformation(dyn);
-  for (const ob::PlannerPtr& planner :
-       {ob::PlannerPtr(std::make_shared<og::RRTConnect>(si)),
-        ob::PlannerPtr(std::make_shared<og::RRTXstatic>(si))}) {
+  for (const ob::PlannerPtr& planner : {ob::PlannerPtr(std::make_shared<og::RRTConnect>(si)),
+                                        ob::PlannerPtr(std::make_shared<og::RRTXstatic>(si))}) {
     const og::PathGeometric path = solveWith(dyn, planner, 1.0);
     expectPathValid(path, *dyn);
   }
@@ -187,9 +186,8 @@ TEST_F(OmplBridge, RRTConnectAndRRTXstaticSolveADynamicScene) {
   auto si = posh::scene::makeSpaceInformation(dyn);
   for (double t : {0.0, 3.0}) {
     if (t > dyn->time()) dyn->advance(t - dyn->time());
-    for (const ob::PlannerPtr& planner :
-         {ob::PlannerPtr(std::make_shared<og::RRTConnect>(si)),
-          ob::PlannerPtr(std::make_shared<og::RRTXstatic>(si))}) {
+    for (const ob::PlannerPtr& planner : {ob::PlannerPtr(std::make_shared<og::RRTConnect>(si)),
+                                          ob::PlannerPtr(std::make_shared<og::RRTXstatic>(si))}) {
       const og::PathGeometric path = solveWith(dyn, planner, 1.0);
       expectPathValid(path, *dyn);
     }

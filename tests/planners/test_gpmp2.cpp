@@ -26,7 +26,8 @@ struct PlanRun {
   std::shared_ptr<GPMP2> planner;
 };
 
-PlanRun runGpmp2(const std::shared_ptr<const Scene>& s, const std::map<std::string, std::string>& params = {}) {
+PlanRun runGpmp2(const std::shared_ptr<const Scene>& s,
+                 const std::map<std::string, std::string>& params = {}) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   auto dyn = std::make_shared<DynamicScene>(s);
   auto si = posh::scene::makeSpaceInformation(dyn);
@@ -72,8 +73,7 @@ TEST(GPMP2, FindsACollisionFreePathOnMultiObstacle) {
   ASSERT_TRUE(r.path);
   DynamicScene dyn(s);
   EXPECT_GE(minClearance(*r.path, dyn), 0.0);
-  EXPECT_NEAR(r.path->getState(0)->as<ob::RealVectorStateSpace::StateType>()->values[0], 0.0,
-              1e-3);
+  EXPECT_NEAR(r.path->getState(0)->as<ob::RealVectorStateSpace::StateType>()->values[0], 0.0, 1e-3);
   EXPECT_TRUE(r.planner->lastSummary().converged());
 }
 

@@ -38,8 +38,8 @@ PlannerFixture makeFixture(const std::string& scene, const std::string& planner_
   s.dyn = std::make_shared<DynamicScene>(loadCommittedScene(scene));
   s.si = posh::scene::makeSpaceInformation(s.dyn);
   s.pdef = makeProblem(s.si, s.dyn->scene());
-  s.planner = std::dynamic_pointer_cast<GraphPlanner>(
-      posh::planners::allocatePlanner(planner_name, s.si));
+  s.planner =
+      std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner(planner_name, s.si));
   s.planner->setProblemDefinition(s.pdef);
   s.planner->setup();
   return s;
@@ -149,8 +149,7 @@ TEST(POSH, AnAlwaysTerminatedConditionStopsBeforeTheFirstIteration) {
     const ob::PlannerStatus status = s.planner->solve(ob::plannerAlwaysTerminatingCondition());
     EXPECT_EQ(s.planner->lastSummary().iterations, 0) << name;
     EXPECT_EQ(s.planner->lastSummary().termination, posh::solver::TerminationReason::terminated);
-    EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
-                status == ob::PlannerStatus::EXACT_SOLUTION)
+    EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::EXACT_SOLUTION)
         << name << ": " << status.asString();
     // A tiny budget returns too, with some answer.
     s.planner->clear();
@@ -164,7 +163,8 @@ TEST(POSH, ReturnsWhenOnlyStartAndGoalAreValid) {
   auto si = squareSpace();
   si->setStateValidityChecker([](const ob::State* s) {
     const auto* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
-    return (std::hypot(v[0] - 2.0, v[1] - 9.4) < 1e-9) || (std::hypot(v[0] - 18.0, v[1] - 11.2) < 1e-9);
+    return (std::hypot(v[0] - 2.0, v[1] - 9.4) < 1e-9) ||
+           (std::hypot(v[0] - 18.0, v[1] - 11.2) < 1e-9);
   });
   si->setup();
   auto pdef = squareProblem(si);

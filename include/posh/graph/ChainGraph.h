@@ -15,7 +15,7 @@
 namespace posh::graph {
 
 struct GraphNode {
-  int layer = 0;  ///< 0 = root at construction; the goal is at layer N
+  int layer = 0;   ///< 0 = root at construction; the goal is at layer N
   int chain = -1;  ///< chain index, -1 for the shared root and goal
   bool alive = true;
   std::vector<int> out_edges;  ///< indices of edges leaving this node (alive or not)

@@ -24,12 +24,12 @@
 namespace posh::online {
 
 struct EpisodeOptions {
-  std::string planner = "POSH";  ///< any name of planners::plannerNames()
+  std::string planner = "POSH";                   ///< any name of planners::plannerNames()
   std::map<std::string, std::string> parameters;  ///< planner parameters (key=value)
   /// Monte-Carlo run index: seeds the obstacle motion and the noise. Run r of every planner
   /// sees the same world.
   std::uint64_t run = 0;
-  double budget = 0.5;  ///< wall-clock planning budget per step [s]
+  double budget = 0.5;        ///< wall-clock planning budget per step [s]
   int samples_per_step = 10;  ///< collision-check samples of the executed motion per step
   /// Goal tolerance [m]: success needs the final position this close to the goal (0 = the
   /// robot radius).
@@ -39,12 +39,12 @@ struct EpisodeOptions {
 
 /// What happened at one control step (recorded when EpisodeOptions::record).
 struct StepRecord {
-  double time = 0.0;  ///< scene time at the start of the step [s]
+  double time = 0.0;                                   ///< scene time at the start of the step [s]
   Eigen::Vector3d measured = Eigen::Vector3d::Zero();  ///< position the planner was given
-  std::vector<Eigen::Vector3d> plan;  ///< planned path from the measured state [m]
-  bool plan_feasible = false;  ///< the planner reported a collision-free plan
-  double compute_ms = 0.0;  ///< wall time of the planner call
-  std::string signature;  ///< h-signature of executed prefix + plan (2D; "" in 3D)
+  std::vector<Eigen::Vector3d> plan;                   ///< planned path from the measured state [m]
+  bool plan_feasible = false;    ///< the planner reported a collision-free plan
+  double compute_ms = 0.0;       ///< wall time of the planner call
+  std::string signature;         ///< h-signature of executed prefix + plan (2D; "" in 3D)
   bool homotopy_switch = false;  ///< signature differs from the previous step's
   /// Graph planners: the graph's edges as polylines (for pictures); empty otherwise.
   std::vector<std::vector<Eigen::Vector3d>> graph_edges;
@@ -55,15 +55,15 @@ struct EpisodeMetrics {
   bool collided = false;
   bool reached_goal = false;
   double collision_intensity = 0.0;  ///< % of executed samples in collision
-  double distance = 0.0;  ///< path length actually travelled [m]
+  double distance = 0.0;             ///< path length actually travelled [m]
   int homotopy_switches = 0;
-  double time_first_ms = 0.0;  ///< planner call at t = 0 [ms]
+  double time_first_ms = 0.0;        ///< planner call at t = 0 [ms]
   double time_step_median_ms = 0.0;  ///< planner calls at t > 0
   double time_step_p95_ms = 0.0;
   std::vector<double> step_times_ms;  ///< every planner call at t > 0, in step order [ms]
-  double time_to_goal = -1.0;  ///< first time within goal tolerance [s]; -1 if never
+  double time_to_goal = -1.0;         ///< first time within goal tolerance [s]; -1 if never
   double min_clearance = 0.0;  ///< smallest signed distance minus radius over the samples [m]
-  int infeasible_steps = 0;  ///< steps whose plan was not collision-free (or missing)
+  int infeasible_steps = 0;    ///< steps whose plan was not collision-free (or missing)
   int steps = 0;
   double final_goal_distance = 0.0;  ///< [m]
 };

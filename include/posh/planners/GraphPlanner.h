@@ -116,9 +116,9 @@ class GraphPlanner : public ompl::base::Planner {
   ompl::base::PlannerStatus optimizeAndReport(const ompl::base::PlannerTerminationCondition& ptc);
   double sceneTime() const;
   /// Chain seeds from seed_planner_ (empty when none or when seeding found nothing).
-  std::vector<std::vector<Eigen::VectorXd>> seedChains(const Eigen::VectorXd& start,
-                                                       const Eigen::VectorXd& goal, int chains,
-                                                       const ompl::base::PlannerTerminationCondition& ptc);
+  std::vector<std::vector<Eigen::VectorXd>> seedChains(
+      const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int chains,
+      const ompl::base::PlannerTerminationCondition& ptc);
   void declareParameters();
 
   GraphPlannerMode mode_;

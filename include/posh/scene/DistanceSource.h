@@ -12,7 +12,7 @@ namespace posh::scene {
 /// Signed distance of a point to one obstacle.
 struct ObstacleDistance {
   std::size_t obstacle = 0;  ///< index into the scene's obstacles
-  double distance = 0.0;  ///< centre-to-surface [m]; negative inside the obstacle
+  double distance = 0.0;     ///< centre-to-surface [m]; negative inside the obstacle
   /// d(distance)/d(point) (z = 0 in 2D): unit length for exact sources; inside an obstacle it
   /// points out along the shortest way out (the deepest-penetration direction). Sources that
   /// interpolate or difference (grid fields, clearance-only checkers) give their own derivative,

@@ -9,19 +9,19 @@
 namespace posh::scene {
 
 struct ForestOptions {
-  std::uint64_t seed = 1;  ///< layout seed; also the scene's motion seed
-  int obstacles = 0;  ///< 0: drawn uniformly from [15, 30]
-  double size = 50.0;  ///< square workspace side [m]
+  std::uint64_t seed = 1;          ///< layout seed; also the scene's motion seed
+  int obstacles = 0;               ///< 0: drawn uniformly from [15, 30]
+  double size = 50.0;              ///< square workspace side [m]
   double min_obstacle_size = 2.0;  ///< diameter / side length range [m]
   double max_obstacle_size = 5.0;
-  double max_speed = 1.0;  ///< obstacle speed bound [m/s]
-  double max_acceleration = 0.5;  ///< obstacle acceleration bound [m/s^2]
-  double keep_out = 5.0;  ///< no obstacle surface closer to start or goal at t = 0 [m]
-  double robot_radius = 1.0;  ///< [m]
-  double robot_max_speed = 3.0;  ///< [m/s]
-  double duration = 30.0;  ///< horizon [s]
-  double dt = 0.5;  ///< control period [s]
-  double execution_noise = 0.1;  ///< [m]
+  double max_speed = 1.0;            ///< obstacle speed bound [m/s]
+  double max_acceleration = 0.5;     ///< obstacle acceleration bound [m/s^2]
+  double keep_out = 5.0;             ///< no obstacle surface closer to start or goal at t = 0 [m]
+  double robot_radius = 1.0;         ///< [m]
+  double robot_max_speed = 3.0;      ///< [m/s]
+  double duration = 30.0;            ///< horizon [s]
+  double dt = 0.5;                   ///< control period [s]
+  double execution_noise = 0.1;      ///< [m]
   double localization_noise = 0.05;  ///< [m]
 };
 

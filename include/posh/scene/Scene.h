@@ -22,9 +22,9 @@ const char* toString(ShapeKind kind);
 /// Geometry of an obstacle in its own frame, centred on its reference point.
 struct Shape {
   ShapeKind kind = ShapeKind::Circle;
-  double radius = 0.0;  ///< circle, sphere, cylinder, capsule [m]
+  double radius = 0.0;       ///< circle, sphere, cylinder, capsule [m]
   Vec3 size = Vec3::Zero();  ///< box full side lengths [m]; Box2D uses x, y (z = 0)
-  double length = 0.0;  ///< cylinder / capsule length along the local z axis [m]
+  double length = 0.0;       ///< cylinder / capsule length along the local z axis [m]
   /// Polygon vertices relative to the reference point (the vertex centroid), counter-clockwise,
   /// convex, in the obstacle frame (which for a polygon equals the world frame at t = 0).
   std::vector<Eigen::Vector2d> vertices;
@@ -59,7 +59,7 @@ struct MotionSpec {
 struct Obstacle {
   std::string name;
   Shape shape;
-  Vec3 center = Vec3::Zero();  ///< reference point at t = 0 [m]
+  Vec3 center = Vec3::Zero();                              ///< reference point at t = 0 [m]
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< obstacle frame -> world, constant
   MotionSpec motion;
   int line = 0;  ///< line of the obstacle's entry in the scene file (1-based, 0 if unknown)
@@ -68,7 +68,7 @@ struct Obstacle {
 };
 
 struct Workspace {
-  int dimension = 2;  ///< 2 or 3
+  int dimension = 2;          ///< 2 or 3
   Vec3 lower = Vec3::Zero();  ///< [m]
   Vec3 upper = Vec3::Zero();  ///< [m]
 
@@ -76,19 +76,19 @@ struct Workspace {
 };
 
 struct Robot {
-  double radius = 0.5;  ///< disc / sphere radius [m]
+  double radius = 0.5;     ///< disc / sphere radius [m]
   double max_speed = 3.0;  ///< [m/s]
 };
 
 struct Horizon {
   double duration = 0.0;  ///< [s]
-  double dt = 0.5;  ///< control period = time between support states [s]
+  double dt = 0.5;        ///< control period = time between support states [s]
   /// Number of layers N = duration / dt (the loader guarantees dt divides duration).
   int layers() const;
 };
 
 struct Noise {
-  double execution = 0.0;  ///< std dev of the executed position [m]
+  double execution = 0.0;     ///< std dev of the executed position [m]
   double localization = 0.0;  ///< std dev of the measured position [m]
 };
 

@@ -26,8 +26,8 @@ SvgCanvas makeCanvas(const scene::Scene& scene, double width_px = 800.0);
 
 struct SceneDrawingOptions {
   bool motion_traces = true;  ///< dotted lines of where moving obstacles go over the horizon
-  bool labels = true;  ///< obstacle names, start/goal labels
-  std::string title;  ///< drawn top-left when non-empty
+  bool labels = true;         ///< obstacle names, start/goal labels
+  std::string title;          ///< drawn top-left when non-empty
 };
 
 /// Draws `scene` at time t [s].
