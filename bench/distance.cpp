@@ -82,6 +82,7 @@ void registerScene(const std::string& name, const std::shared_ptr<Fixture>& f) {
                             SceneDistanceOptions::Narrowphase::FclClosedForm}) {
         SceneDistanceOptions o;
         o.use_broadphase = broadphase;
+        o.broadphase_min_obstacles = 0;  // measure the tree itself, whatever the obstacle count
         o.narrowphase = np;
         const std::string label =
             "distances/" + name + (moving ? "/moving" : "/static") +
@@ -94,6 +95,7 @@ void registerScene(const std::string& name, const std::shared_ptr<Fixture>& f) {
   for (const bool broadphase : {true, false}) {
     SceneDistanceOptions o;
     o.use_broadphase = broadphase;
+    o.broadphase_min_obstacles = 0;
     benchmark::RegisterBenchmark(
         ("minDistance/" + name + (broadphase ? "/broadphase" : "/brute")).c_str(), benchMinDistance,
         f, o);
