@@ -49,8 +49,9 @@ std::string LevenbergMarquardtSummary::report() const {
   std::ostringstream os;
   os << "LM: " << toString(termination) << ", " << iterations << " iterations (" << accepted_steps
      << " accepted), cost " << initial_cost << " -> " << final_cost << ", " << time_total * 1e3
-     << " ms (linearize " << time_linearize * 1e3 << ", factorize " << time_factorize * 1e3
-     << ", solve " << time_solve * 1e3 << ")";
+     << " ms (linearize " << time_linearize * 1e3 << ", analyze " << time_analyze * 1e3
+     << ", factorize " << time_factorize * 1e3 << ", solve " << time_solve * 1e3 << ", evaluate "
+     << time_evaluate * 1e3 << ")";
   return os.str();
 }
 
