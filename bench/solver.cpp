@@ -21,6 +21,7 @@
 
 #include "posh/factors/GpPriorFactor.h"
 #include "posh/factors/PriorFactor.h"
+#include "posh/solver/BlockCholeskySolver.h"
 #include "posh/solver/LevenbergMarquardt.h"
 #include "posh/solver/LinearSolver.h"
 #include "posh/solver/Problem.h"
@@ -92,7 +93,7 @@ const Eigen::SparseMatrix<double>& dampedMatrix(solver::Problem& p) {
   return ne.matrix();
 }
 
-const char* kBackEnds[] = {"cholmod", "cholmod_supernodal", "eigen_ldlt"};
+const char* kBackEnds[] = {"cholmod", "cholmod_supernodal", "eigen_ldlt", "block_cholesky"};
 
 void BM_Factorize(benchmark::State& st) {
   const std::string name = kBackEnds[st.range(0)];
@@ -100,13 +101,13 @@ void BM_Factorize(benchmark::State& st) {
   auto p = makeChain(unknowns / (2 * D));
   const auto& A = dampedMatrix(*p);
   auto solver = solver::makeLinearSolver(name);
-  solver->analyzePattern(A);
+  solver->analyzePattern(A, 2 * D);
   for (auto _ : st) benchmark::DoNotOptimize(solver->factorize(A));
   st.SetLabel(name);
   st.counters["unknowns"] = unknowns;
 }
 BENCHMARK(BM_Factorize)
-    ->ArgsProduct({{0, 1, 2}, {400, 2000, 4000, 16000}})
+    ->ArgsProduct({{0, 1, 2, 3}, {400, 2000, 4000, 16000}})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_AnalyzePattern(benchmark::State& st) {
@@ -114,16 +115,16 @@ void BM_AnalyzePattern(benchmark::State& st) {
   auto p = makeChain(static_cast<int>(st.range(1)) / (2 * D));
   const auto& A = dampedMatrix(*p);
   auto solver = solver::makeLinearSolver(name);
-  for (auto _ : st) solver->analyzePattern(A);
+  for (auto _ : st) solver->analyzePattern(A, 2 * D);
   st.SetLabel(name);
 }
-BENCHMARK(BM_AnalyzePattern)->ArgsProduct({{0, 1, 2}, {2000}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AnalyzePattern)->ArgsProduct({{0, 1, 2, 3}, {2000}})->Unit(benchmark::kMicrosecond);
 
-// range(0): back-end index, or 3 = Eigen SimplicialLDLT with natural ordering (no AMD).
+// range(0): back-end index, or 4 = Eigen SimplicialLDLT with natural ordering (no AMD).
 void BM_FactorizeMultiChain(benchmark::State& st) {
   auto p = makeMultiChain(4, 100);  // 402 states, 1608 unknowns
   const auto& A = dampedMatrix(*p);
-  if (st.range(0) == 3) {
+  if (st.range(0) == 4) {
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::NaturalOrdering<int>>
         natural;
     natural.analyzePattern(A);
@@ -136,9 +137,11 @@ void BM_FactorizeMultiChain(benchmark::State& st) {
   } else {
     const std::string name = kBackEnds[st.range(0)];
     auto solver = solver::makeLinearSolver(name);
-    solver->analyzePattern(A);
+    solver->analyzePattern(A, 2 * D);
     for (auto _ : st) benchmark::DoNotOptimize(solver->factorize(A));
     st.SetLabel(name);
+    if (const auto* block = dynamic_cast<const solver::BlockCholeskySolver*>(solver.get()))
+      st.counters["nnzL_blocks"] = static_cast<double>(block->factorBlocks());
     if (name == "eigen_ldlt") {
       Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Upper, Eigen::AMDOrdering<int>> amd(
           A);
@@ -148,7 +151,7 @@ void BM_FactorizeMultiChain(benchmark::State& st) {
   st.counters["nnzA_upper"] = static_cast<double>(A.nonZeros());
   st.counters["unknowns"] = static_cast<double>(A.rows());
 }
-BENCHMARK(BM_FactorizeMultiChain)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FactorizeMultiChain)->DenseRange(0, 4)->Unit(benchmark::kMicrosecond);
 
 void BM_LinearizeChain(benchmark::State& st) {
   auto p = makeChain(1000);
@@ -188,7 +191,7 @@ void BM_LmIteration(benchmark::State& st) {
   st.SetLabel(name);
   st.counters["unknowns"] = static_cast<double>(x0.size());
 }
-BENCHMARK(BM_LmIteration)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LmIteration)->DenseRange(0, 3)->Unit(benchmark::kMicrosecond);
 
 // range(0): support states; range(1): 0 = solve to convergence (default tolerances), k > 0 =
 // exactly k iterations (separates the cost per iteration from the iteration count).

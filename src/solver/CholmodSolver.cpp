@@ -35,7 +35,7 @@ std::string CholmodSolver::name() const {
   return mode_ == Mode::Simplicial ? "cholmod" : "cholmod_supernodal";
 }
 
-void CholmodSolver::analyzePattern(const Eigen::SparseMatrix<double>& upper) {
+void CholmodSolver::analyzePattern(const Eigen::SparseMatrix<double>& upper, int /*block_dim*/) {
   impl_->factorized = false;
   if (mode_ == Mode::Simplicial)
     impl_->simplicial.analyzePattern(upper);

@@ -2,7 +2,7 @@
 
 namespace posh::solver {
 
-void EigenLdltSolver::analyzePattern(const Eigen::SparseMatrix<double>& upper) {
+void EigenLdltSolver::analyzePattern(const Eigen::SparseMatrix<double>& upper, int /*block_dim*/) {
   ldlt_.analyzePattern(upper);
   factorized_ = false;
 }

@@ -102,7 +102,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
 
   if (ne.patternId() != analyzed_pattern_) {
     t0 = Clock::now();
-    linear_solver_->analyzePattern(ne.matrix());
+    linear_solver_->analyzePattern(ne.matrix(), ne.blockDim());
     s.time_analyze += secondsSince(t0);
     analyzed_pattern_ = ne.patternId();
     ++analyses_;

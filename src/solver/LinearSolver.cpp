@@ -2,20 +2,22 @@
 
 #include <stdexcept>
 
+#include "posh/solver/BlockCholeskySolver.h"
 #include "posh/solver/CholmodSolver.h"
 #include "posh/solver/EigenLdltSolver.h"
 
 namespace posh::solver {
 
 std::vector<std::string> linearSolverNames() {
-  return {"cholmod", "cholmod_supernodal", "eigen_ldlt"};
+  return {"block_cholesky", "cholmod", "cholmod_supernodal", "eigen_ldlt"};
 }
 
 std::string defaultLinearSolverName() {
-  return "eigen_ldlt";
+  return "block_cholesky";
 }
 
 std::unique_ptr<LinearSolver> makeLinearSolver(const std::string& name) {
+  if (name == "block_cholesky") return std::make_unique<BlockCholeskySolver>();
   if (name == "cholmod") return std::make_unique<CholmodSolver>(CholmodSolver::Mode::Simplicial);
   if (name == "cholmod_supernodal")
     return std::make_unique<CholmodSolver>(CholmodSolver::Mode::Supernodal);

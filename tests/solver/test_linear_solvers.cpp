@@ -4,6 +4,7 @@
 
 #include <random>
 
+#include "posh/solver/BlockCholeskySolver.h"
 #include "posh/solver/LinearSolver.h"
 
 namespace {
@@ -12,7 +13,7 @@ using namespace posh::solver;
 
 // Upper triangle of a random SPD block-tridiagonal matrix with an extra "root" block coupled to
 // every block (the shape of a multi-chain graph).
-Eigen::SparseMatrix<double> randomSpdUpper(int blocks, int n, unsigned seed) {
+Eigen::SparseMatrix<double> randomSpdUpper(int blocks, int n, unsigned seed, bool root = true) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g;
   const int dim = blocks * n;
@@ -23,7 +24,7 @@ Eigen::SparseMatrix<double> randomSpdUpper(int blocks, int n, unsigned seed) {
         J(b * n + r, b * n + c) = g(rng) + (r == c ? 3.0 : 0.0);
         if (b + 1 < blocks) J(dim + b * n + r, (b + 1) * n + c) = g(rng);
         if (b + 1 < blocks) J(dim + b * n + r, b * n + c) = g(rng);
-        if (b > 0) J(2 * dim + b * n + r, c) = 0.1 * g(rng);
+        if (root && b > 0) J(2 * dim + b * n + r, c) = 0.1 * g(rng);
       }
   }
   const Eigen::MatrixXd H = J.transpose() * J;
@@ -45,7 +46,7 @@ TEST(LinearSolver, BackEndsMatchDenseSolveAndReuseAnalysis) {
   const Eigen::VectorXd ref = dense.llt().solve(b);
   for (const auto& name : linearSolverNames()) {
     auto s = makeLinearSolver(name);
-    s->analyzePattern(A);
+    s->analyzePattern(A, 4);
     Eigen::VectorXd x;
     ASSERT_TRUE(s->factorize(A)) << name;
     ASSERT_TRUE(s->solve(b, x)) << name;
@@ -64,7 +65,7 @@ TEST(LinearSolver, IndefiniteMatrixFailsCleanly) {
   Eigen::SparseMatrix<double> A = randomSpdUpper(5, 4, 9);
   for (const auto& name : linearSolverNames()) {
     auto s = makeLinearSolver(name);
-    s->analyzePattern(A);
+    s->analyzePattern(A, 4);
     Eigen::SparseMatrix<double> bad = A;
     bad.coeffRef(7, 7) = -50.0;
     EXPECT_FALSE(s->factorize(bad)) << name;
@@ -76,6 +77,48 @@ TEST(LinearSolver, IndefiniteMatrixFailsCleanly) {
     EXPECT_TRUE(s->factorize(A)) << name;  // recovers
     EXPECT_TRUE(s->solve(Eigen::VectorXd::Ones(A.rows()), x)) << name;
   }
+}
+
+TEST(BlockCholesky, EveryBlockSizeMatchesDenseSolve) {
+  for (const int n : {1, 2, 3, 4, 6}) {  // 2, 4, 6 use the fixed-size kernels
+    const Eigen::SparseMatrix<double> A = randomSpdUpper(12, n, 21 + static_cast<unsigned>(n));
+    const Eigen::MatrixXd dense = Eigen::MatrixXd(A).selfadjointView<Eigen::Upper>();
+    const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), 1.0, -3.0);
+    BlockCholeskySolver s;
+    s.analyzePattern(A, n);
+    Eigen::VectorXd x;
+    ASSERT_TRUE(s.factorize(A)) << n;
+    ASSERT_TRUE(s.solve(b, x)) << n;
+    EXPECT_LT((x - dense.llt().solve(b)).cwiseAbs().maxCoeff(), 1e-10) << n;
+    // A scalar view of the same matrix (block_dim 1) gives the same answer.
+    BlockCholeskySolver scalar;
+    scalar.analyzePattern(A, 1);
+    Eigen::VectorXd y;
+    ASSERT_TRUE(scalar.factorize(A));
+    ASSERT_TRUE(scalar.solve(b, y));
+    EXPECT_LT((x - y).cwiseAbs().maxCoeff(), 1e-10) << n;
+  }
+}
+
+TEST(BlockCholesky, ChainHasNoFillAndSharedRootLittle) {
+  BlockCholeskySolver s;
+  s.analyzePattern(randomSpdUpper(40, 4, 3, false), 4);
+  EXPECT_EQ(s.factorBlocks(), 2u * 40u - 1u);  // block tridiagonal: L has the same pattern
+  // A root block coupled to every block: AMD eliminates it last, so it adds one block per
+  // column instead of filling the whole matrix (natural order with the root first would).
+  s.analyzePattern(randomSpdUpper(40, 4, 3, true), 4);
+  EXPECT_LE(s.factorBlocks(), 3u * 40u);
+}
+
+TEST(BlockCholesky, RejectsABlockSizeThatDoesNotDivideTheMatrix) {
+  const Eigen::SparseMatrix<double> A = randomSpdUpper(5, 4, 1);
+  BlockCholeskySolver s;
+  EXPECT_THROW(s.analyzePattern(A, 3), std::invalid_argument);
+  EXPECT_THROW(s.analyzePattern(A, 0), std::invalid_argument);
+  Eigen::VectorXd x;
+  EXPECT_FALSE(s.solve(Eigen::VectorXd::Ones(A.rows()), x));  // nothing factorised
+  s.analyzePattern(A, 4);
+  EXPECT_THROW(s.factorize(randomSpdUpper(6, 4, 1)), std::logic_error);  // another pattern
 }
 
 }  // namespace

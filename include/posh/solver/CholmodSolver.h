@@ -19,7 +19,7 @@ class CholmodSolver final : public LinearSolver {
   ~CholmodSolver() override;
 
   std::string name() const override;
-  void analyzePattern(const Eigen::SparseMatrix<double>& upper) override;
+  void analyzePattern(const Eigen::SparseMatrix<double>& upper, int block_dim) override;
   bool factorize(const Eigen::SparseMatrix<double>& upper) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
 

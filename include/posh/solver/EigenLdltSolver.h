@@ -14,7 +14,7 @@ namespace posh::solver {
 class EigenLdltSolver final : public LinearSolver {
  public:
   std::string name() const override { return "eigen_ldlt"; }
-  void analyzePattern(const Eigen::SparseMatrix<double>& upper) override;
+  void analyzePattern(const Eigen::SparseMatrix<double>& upper, int block_dim) override;
   bool factorize(const Eigen::SparseMatrix<double>& upper) override;
   bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override;
 

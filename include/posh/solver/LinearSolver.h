@@ -26,7 +26,9 @@ class LinearSolver {
   /// Name accepted by makeLinearSolver().
   virtual std::string name() const = 0;
   /// Symbolic analysis of A's pattern. The pattern must stay the same until the next call.
-  virtual void analyzePattern(const Eigen::SparseMatrix<double>& upper) = 0;
+  /// `block_dim` is the size of A's square blocks (one per variable, NormalEquations::blockDim());
+  /// scalar back-ends ignore it.
+  virtual void analyzePattern(const Eigen::SparseMatrix<double>& upper, int block_dim) = 0;
   /// Numeric factorisation of A (same pattern as analysed). @return false if A is not
   /// (numerically) positive definite or the factorisation failed; never throws for that.
   virtual bool factorize(const Eigen::SparseMatrix<double>& upper) = 0;
@@ -34,11 +36,12 @@ class LinearSolver {
   virtual bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
 };
 
-/// Names of the available back-ends: "cholmod" (CHOLMOD simplicial LL^T), "cholmod_supernodal"
-/// (CHOLMOD supernodal LL^T), "eigen_ldlt" (Eigen SimplicialLDLT).
+/// Names of the available back-ends: "block_cholesky" (our block-sparse LL^T, see
+/// BlockCholeskySolver), "cholmod" (CHOLMOD simplicial LL^T), "cholmod_supernodal" (CHOLMOD
+/// supernodal LL^T), "eigen_ldlt" (Eigen SimplicialLDLT).
 std::vector<std::string> linearSolverNames();
 
-/// The back-end chosen by bench/solver.cpp for the block-tridiagonal GP systems: "eigen_ldlt".
+/// The back-end chosen by bench/solver.cpp for the GP systems: "block_cholesky".
 std::string defaultLinearSolverName();
 
 /// Create a back-end by name. @throws std::invalid_argument for an unknown name (the message

@@ -35,6 +35,8 @@ class NormalEquations {
 
   /// Number of unknowns (numVariables * blockDim) of the current pattern.
   int dimension() const { return dimension_; }
+  /// Size of one variable's block (the matrix is made of blockDim x blockDim blocks).
+  int blockDim() const { return block_dim_; }
 
   /// Evaluate every factor with Jacobians at x (slot order, dimension() doubles), fill H and g.
   /// Damping previously set is cleared (H holds the plain J^T J). @return the cost

@@ -1,0 +1,298 @@
+#include "posh/solver/BlockCholeskySolver.h"
+
+#include <Eigen/OrderingMethods>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace posh::solver {
+
+namespace {
+
+template <int N>
+using BlockMap = Eigen::Map<Eigen::Matrix<double, N, N>>;
+template <int N>
+using VectorMap = Eigen::Map<Eigen::Matrix<double, N, 1>>;
+
+// In-place Cholesky of the lower triangle of a column-major n x n block (the upper triangle is
+// neither read nor written). The diagonal keeps 1 / L(k, k), so that the kernels below multiply
+// instead of divide. False unless every pivot is positive and finite.
+template <int N>
+bool denseCholesky(double* a, int n) {
+  for (int k = 0; k < n; ++k) {
+    double d = a[k * n + k];
+    for (int m = 0; m < k; ++m) d -= a[m * n + k] * a[m * n + k];
+    if (!(d > 0.0) || !std::isfinite(d)) return false;
+    const double inv = 1.0 / std::sqrt(d);
+    a[k * n + k] = inv;
+    for (int i = k + 1; i < n; ++i) {
+      double s = a[k * n + i];
+      for (int m = 0; m < k; ++m) s -= a[m * n + i] * a[m * n + k];
+      a[k * n + i] = s * inv;
+    }
+  }
+  return true;
+}
+
+// X <- X L^-T for a column-major n x n X and the factor L of denseCholesky (inverse diagonal).
+template <int N>
+void solveRightLowerTransposed(const double* l, double* x, int n) {
+  for (int c = 0; c < n; ++c) {
+    const double inv = l[c * n + c];
+    for (int r = 0; r < n; ++r) {
+      double s = x[c * n + r];
+      for (int m = 0; m < c; ++m) s -= x[m * n + r] * l[m * n + c];
+      x[c * n + r] = s * inv;
+    }
+  }
+}
+
+// y <- L^-1 y.
+template <int N>
+void forwardSubstitute(const double* l, double* y, int n) {
+  for (int r = 0; r < n; ++r) {
+    double s = y[r];
+    for (int m = 0; m < r; ++m) s -= l[m * n + r] * y[m];
+    y[r] = s * l[r * n + r];
+  }
+}
+
+// y <- L^-T y.
+template <int N>
+void backSubstitute(const double* l, double* y, int n) {
+  for (int r = n - 1; r >= 0; --r) {
+    double s = y[r];
+    for (int m = r + 1; m < n; ++m) s -= l[r * n + m] * y[m];
+    y[r] = s * l[r * n + r];
+  }
+}
+
+}  // namespace
+
+void BlockCholeskySolver::analyzePattern(const Eigen::SparseMatrix<double>& upper, int block_dim) {
+  factorized_ = false;
+  if (block_dim < 1 || upper.rows() != upper.cols() || upper.rows() % block_dim != 0)
+    throw std::invalid_argument("BlockCholeskySolver: a square matrix whose dimension (" +
+                                std::to_string(upper.rows()) + ") is a multiple of block_dim (" +
+                                std::to_string(block_dim) + ") is required");
+  n_ = block_dim;
+  blocks_ = static_cast<int>(upper.rows()) / n_;
+  nnz_ = upper.nonZeros();
+  const int* outer = upper.outerIndexPtr();
+  const int* inner = upper.innerIndexPtr();
+
+  // Symmetric block pattern, then AMD on it: the elimination order of the blocks.
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(static_cast<std::size_t>(2 * nnz_ / (n_ * n_) + blocks_ + 1));
+  for (int b = 0; b < blocks_; ++b) triplets.emplace_back(b, b, 1.0);
+  for (int c = 0; c < upper.cols(); ++c)
+    for (int p = outer[c]; p < outer[c + 1]; ++p) {
+      const int br = inner[p] / n_, bc = c / n_;
+      if (br != bc) {
+        triplets.emplace_back(br, bc, 1.0);
+        triplets.emplace_back(bc, br, 1.0);
+      }
+    }
+  Eigen::SparseMatrix<double> pattern(blocks_, blocks_);
+  pattern.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
+  Eigen::AMDOrdering<int>()(pattern, amd);
+  // Eigen's orderings return P^-1 (new -> old), as SimplicialCholesky uses them.
+  order_.assign(amd.indices().data(), amd.indices().data() + blocks_);
+  std::vector<int> position(static_cast<std::size_t>(blocks_));
+  for (int k = 0; k < blocks_; ++k) position[static_cast<std::size_t>(order_[k])] = k;
+
+  // Strictly lower block pattern of the permuted matrix, by column.
+  std::vector<std::vector<int>> lower(static_cast<std::size_t>(blocks_));
+  for (int c = 0; c < blocks_; ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(pattern, c); it; ++it) {
+      const int pr = position[static_cast<std::size_t>(it.row())];
+      const int pc = position[static_cast<std::size_t>(c)];
+      if (pr > pc) lower[static_cast<std::size_t>(pc)].push_back(pr);
+    }
+
+  // Symbolic factorisation: column j of L = A's column j plus its elimination-tree children's
+  // columns (their rows below j).
+  std::vector<std::vector<int>> children(static_cast<std::size_t>(blocks_));
+  std::vector<int> mark(static_cast<std::size_t>(blocks_), -1);
+  column_start_.assign(1, 0);
+  block_rows_.clear();
+  for (int j = 0; j < blocks_; ++j) {
+    const std::size_t begin = block_rows_.size();
+    block_rows_.push_back(j);
+    mark[static_cast<std::size_t>(j)] = j;
+    auto add = [&](int i) {
+      if (mark[static_cast<std::size_t>(i)] != j) {
+        mark[static_cast<std::size_t>(i)] = j;
+        block_rows_.push_back(i);
+      }
+    };
+    for (int i : lower[static_cast<std::size_t>(j)]) add(i);
+    for (int c : children[static_cast<std::size_t>(j)])
+      for (int q = column_start_[static_cast<std::size_t>(c)] + 1;
+           q < column_start_[static_cast<std::size_t>(c) + 1]; ++q)
+        add(block_rows_[static_cast<std::size_t>(q)]);
+    std::sort(block_rows_.begin() + static_cast<std::ptrdiff_t>(begin) + 1, block_rows_.end());
+    column_start_.push_back(static_cast<int>(block_rows_.size()));
+    if (block_rows_.size() > begin + 1)  // parent = first row below the diagonal
+      children[static_cast<std::size_t>(block_rows_[begin + 1])].push_back(j);
+  }
+
+  // Block index of L(i, k); every column is sorted (diagonal first, rows ascending).
+  auto blockIndex = [&](int i, int k) {
+    const auto first = block_rows_.begin() + column_start_[static_cast<std::size_t>(k)];
+    const auto last = block_rows_.begin() + column_start_[static_cast<std::size_t>(k) + 1];
+    const auto it = std::lower_bound(first, last, i);
+    if (it == last || *it != i) throw std::logic_error("BlockCholeskySolver: symbolic fill bug");
+    return static_cast<int>(it - block_rows_.begin());
+  };
+
+  update_start_.assign(1, 0);
+  update_target_.clear();
+  for (int j = 0; j < blocks_; ++j) {
+    const int begin = column_start_[static_cast<std::size_t>(j)] + 1;
+    const int end = column_start_[static_cast<std::size_t>(j) + 1];
+    for (int a = begin; a < end; ++a)
+      for (int b = begin; b <= a; ++b)
+        update_target_.push_back(blockIndex(block_rows_[static_cast<std::size_t>(a)],
+                                            block_rows_[static_cast<std::size_t>(b)]));
+    update_start_.push_back(static_cast<int>(update_target_.size()));
+  }
+
+  // Where every stored entry of A goes; the diagonal blocks keep their lower triangle.
+  const std::size_t nn = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
+  scatter_.resize(static_cast<std::size_t>(nnz_));
+  for (int c = 0; c < upper.cols(); ++c)
+    for (int p = outer[c]; p < outer[c + 1]; ++p) {
+      const int r = inner[p];
+      const int pr = position[static_cast<std::size_t>(r / n_)];
+      const int pc = position[static_cast<std::size_t>(c / n_)];
+      int row = r % n_, col = c % n_;
+      int bi = 0;
+      if (pr > pc) {
+        bi = blockIndex(pr, pc);
+      } else if (pr < pc) {
+        bi = blockIndex(pc, pr);
+        std::swap(row, col);
+      } else {
+        bi = column_start_[static_cast<std::size_t>(pr)];
+        if (row < col) std::swap(row, col);
+      }
+      scatter_[static_cast<std::size_t>(p)] =
+          static_cast<std::size_t>(bi) * nn + static_cast<std::size_t>(col * n_ + row);
+    }
+  values_.assign(block_rows_.size() * nn, 0.0);
+  work_.resize(upper.rows());
+}
+
+bool BlockCholeskySolver::factorize(const Eigen::SparseMatrix<double>& upper) {
+  factorized_ = false;
+  if (upper.nonZeros() != nnz_ || upper.rows() != static_cast<Eigen::Index>(blocks_) * n_)
+    throw std::logic_error("BlockCholeskySolver::factorize: pattern differs from the analysed one");
+  const double* a = upper.valuePtr();
+  if (!Eigen::Map<const Eigen::VectorXd>(a, nnz_).allFinite()) return false;
+  std::fill(values_.begin(), values_.end(), 0.0);
+  for (std::size_t p = 0; p < scatter_.size(); ++p) values_[scatter_[p]] = a[p];
+  switch (n_) {
+    case 2:
+      factorized_ = factorizeImpl<2>();
+      break;
+    case 4:
+      factorized_ = factorizeImpl<4>();
+      break;
+    case 6:
+      factorized_ = factorizeImpl<6>();
+      break;
+    default:
+      factorized_ = factorizeImpl<Eigen::Dynamic>();
+  }
+  return factorized_;
+}
+
+template <int N>
+bool BlockCholeskySolver::factorizeImpl() {
+  const int n = N == Eigen::Dynamic ? n_ : N;
+  const std::size_t nn = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+  double* v = values_.data();
+  for (int j = 0; j < blocks_; ++j) {
+    const int begin = column_start_[static_cast<std::size_t>(j)];
+    const int end = column_start_[static_cast<std::size_t>(j) + 1];
+    double* ljj = v + static_cast<std::size_t>(begin) * nn;
+    if (!denseCholesky<N>(ljj, n)) return false;
+    for (int q = begin + 1; q < end; ++q)
+      solveRightLowerTransposed<N>(ljj, v + static_cast<std::size_t>(q) * nn, n);
+    // Right-looking update of the trailing blocks this column touches.
+    const int* target = update_target_.data() + update_start_[static_cast<std::size_t>(j)];
+    for (int a = begin + 1; a < end; ++a) {
+      const BlockMap<N> lij(v + static_cast<std::size_t>(a) * nn, n, n);
+      for (int b = begin + 1; b <= a; ++b, ++target) {
+        const BlockMap<N> lkj(v + static_cast<std::size_t>(b) * nn, n, n);
+        BlockMap<N> lik(v + static_cast<std::size_t>(*target) * nn, n, n);
+        lik.noalias() -= lij.lazyProduct(lkj.transpose());
+      }
+    }
+  }
+  return true;
+}
+
+bool BlockCholeskySolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  if (!factorized_ || b.size() != work_.size()) return false;
+  for (int k = 0; k < blocks_; ++k)
+    work_.segment(static_cast<Eigen::Index>(k) * n_, n_) =
+        b.segment(static_cast<Eigen::Index>(order_[static_cast<std::size_t>(k)]) * n_, n_);
+  switch (n_) {
+    case 2:
+      solveImpl<2>(work_);
+      break;
+    case 4:
+      solveImpl<4>(work_);
+      break;
+    case 6:
+      solveImpl<6>(work_);
+      break;
+    default:
+      solveImpl<Eigen::Dynamic>(work_);
+  }
+  x.resize(b.size());
+  for (int k = 0; k < blocks_; ++k)
+    x.segment(static_cast<Eigen::Index>(order_[static_cast<std::size_t>(k)]) * n_, n_) =
+        work_.segment(static_cast<Eigen::Index>(k) * n_, n_);
+  return x.allFinite();
+}
+
+template <int N>
+void BlockCholeskySolver::solveImpl(Eigen::VectorXd& y) const {
+  const int n = N == Eigen::Dynamic ? n_ : N;
+  const std::size_t nn = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
+  const double* v = values_.data();
+  auto segment = [&](int block) { return y.data() + static_cast<std::ptrdiff_t>(block) * n; };
+  for (int j = 0; j < blocks_; ++j) {  // L z = y
+    const int begin = column_start_[static_cast<std::size_t>(j)];
+    const int end = column_start_[static_cast<std::size_t>(j) + 1];
+    forwardSubstitute<N>(v + static_cast<std::size_t>(begin) * nn, segment(j), n);
+    const VectorMap<N> yj(segment(j), n);
+    for (int q = begin + 1; q < end; ++q) {
+      VectorMap<N> yi(segment(block_rows_[static_cast<std::size_t>(q)]), n);
+      yi.noalias() -=
+          Eigen::Map<const Eigen::Matrix<double, N, N>>(v + static_cast<std::size_t>(q) * nn, n, n)
+              .lazyProduct(yj);
+    }
+  }
+  for (int j = blocks_ - 1; j >= 0; --j) {  // L^T x = z
+    const int begin = column_start_[static_cast<std::size_t>(j)];
+    const int end = column_start_[static_cast<std::size_t>(j) + 1];
+    VectorMap<N> yj(segment(j), n);
+    for (int q = begin + 1; q < end; ++q) {
+      const VectorMap<N> yi(segment(block_rows_[static_cast<std::size_t>(q)]), n);
+      yj.noalias() -=
+          Eigen::Map<const Eigen::Matrix<double, N, N>>(v + static_cast<std::size_t>(q) * nn, n, n)
+              .transpose()
+              .lazyProduct(yi);
+    }
+    backSubstitute<N>(v + static_cast<std::size_t>(begin) * nn, segment(j), n);
+  }
+}
+
+}  // namespace posh::solver
