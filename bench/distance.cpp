@@ -1,5 +1,6 @@
 // SceneDistance timing: ns per distances() query of one robot sphere at the planning cut-off
-// (robot radius + 1 m), at random points of the workspace, with and without the FCL broadphase,
+// (robot radius + 1 m), at random points of the workspace, by a scan of every obstacle (brute),
+// the FCL AABB tree (broadphase) or our cell grid (grid),
 // with our exact narrowphase and with FCL's closed forms; on every scenes/forest_*.yaml that
 // exists (and the other scenes/*.yaml), a synthetic 25-obstacle 50 m forest and a 200-obstacle 150
 // m forest. Variants:
@@ -77,16 +78,18 @@ void benchMinDistance(benchmark::State& state, std::shared_ptr<Fixture> f, Scene
 
 void registerScene(const std::string& name, const std::shared_ptr<Fixture>& f) {
   for (const bool moving : {false, true}) {
-    for (const bool broadphase : {true, false}) {
+    for (const int mode : {0, 1, 2}) {  // brute, AABB tree, grid
       for (const auto np : {SceneDistanceOptions::Narrowphase::Exact,
                             SceneDistanceOptions::Narrowphase::FclClosedForm}) {
         SceneDistanceOptions o;
-        o.use_broadphase = broadphase;
+        o.use_broadphase = mode == 1;
         o.broadphase_min_obstacles = 0;  // measure the tree itself, whatever the obstacle count
+        o.use_grid = mode == 2;
+        o.grid_min_obstacles = 0;
         o.narrowphase = np;
+        const char* mode_name[] = {"/brute", "/broadphase", "/grid"};
         const std::string label =
-            "distances/" + name + (moving ? "/moving" : "/static") +
-            (broadphase ? "/broadphase" : "/brute") +
+            "distances/" + name + (moving ? "/moving" : "/static") + mode_name[mode] +
             (np == SceneDistanceOptions::Narrowphase::Exact ? "/exact" : "/fcl");
         benchmark::RegisterBenchmark(label.c_str(), benchDistances, f, o, moving);
       }
@@ -96,6 +99,7 @@ void registerScene(const std::string& name, const std::shared_ptr<Fixture>& f) {
     SceneDistanceOptions o;
     o.use_broadphase = broadphase;
     o.broadphase_min_obstacles = 0;
+    o.use_grid = false;
     benchmark::RegisterBenchmark(
         ("minDistance/" + name + (broadphase ? "/broadphase" : "/brute")).c_str(), benchMinDistance,
         f, o);

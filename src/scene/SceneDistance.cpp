@@ -37,6 +37,7 @@
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "distance_geometry.h"
 
@@ -63,6 +64,12 @@ constexpr double kAabbHalfHeight2D = 1.0;
 // Extra half width of the broadphase query box [m], so that rounding in the AABBs never drops
 // an obstacle whose exact distance is just below the cut-off.
 constexpr double kQueryMargin = 1.0e-6;
+
+// The cell grid: smallest cell edge [m], most cells, and the largest cut-off it is built for [m]
+// (a larger cut-off, e.g. infinity, scans every obstacle instead).
+constexpr double kGridMinCell = 0.25;
+constexpr std::size_t kGridMaxCells = std::size_t{1} << 16;
+constexpr double kGridMaxCutoff = 50.0;
 
 // First query radius of minDistance's growing-radius broadphase search [m]; grows x4.
 constexpr double kMinDistanceInitialRadius = 2.0;
@@ -128,6 +135,20 @@ struct SceneDistance::Impl {
   double cached_scene_time = std::numeric_limits<double>::quiet_NaN();
   bool tree_stale = false;  // moving objects' AABBs changed since the last tree refit
   int queries_since_move = 0;
+
+  // Uniform cell grid over the obstacles at the cached poses: cell k lists (ascending) every
+  // obstacle whose bounding ball, inflated by `cutoff`, overlaps the cell.
+  struct Grid {
+    bool enabled = false;  // options and obstacle count allow it
+    bool valid = false;    // built for the current poses
+    int queries_since_move = 0;
+    double cutoff = 0.0;  // built for query cut-offs up to this [m]
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    double inv_cell = 1.0;  // 1 / cell edge [1/m]
+    int size[3] = {0, 0, 0};
+    std::vector<int> cell_start;  // CSR over cells, size cells + 1
+    std::vector<std::size_t> items;
+  } grid;
 
   ~Impl() { manager.reset(); }
 
@@ -285,9 +306,99 @@ struct SceneDistance::Impl {
       if (!bodies[i].moving) continue;
       place(bodies[i], predicted ? scene.predictedPose(i, t) : scene.pose(i, t));
     }
-    // The objects' AABBs are current; the tree is refitted lazily (useTree()).
+    // The objects' AABBs are current; the tree is refitted lazily (useTree()), the grid rebuilt
+    // lazily (useGrid()).
     tree_stale = true;
     queries_since_move = 0;
+    grid.valid = false;
+    grid.queries_since_move = 0;
+  }
+
+  // Cell coordinate of x along axis a (may lie outside [0, size[a])). Monotone in x, so a point
+  // inside an obstacle's inflated box maps into the box's cell range.
+  long cellCoordinate(int a, double x) const {
+    return static_cast<long>(std::floor((x - grid.origin[a]) * grid.inv_cell));
+  }
+
+  void buildGrid(double cutoff) {
+    const int axes = dim;
+    const double c = std::max(cutoff, 0.0) + kQueryMargin;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d hi = -lo;
+    for (const Body& b : bodies) {
+      lo = lo.cwiseMin(b.center - Eigen::Vector3d::Constant(b.bound + c));
+      hi = hi.cwiseMax(b.center + Eigen::Vector3d::Constant(b.bound + c));
+    }
+    if (axes == 2) lo.z() = hi.z() = 0.0;
+    double edge = std::max(c, kGridMinCell);
+    std::size_t cells = 0;
+    for (;; edge *= 1.5) {
+      cells = 1;
+      for (int a = 0; a < axes; ++a) {
+        grid.size[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / edge)) + 1;
+        cells *= static_cast<std::size_t>(grid.size[a]);
+      }
+      if (cells <= kGridMaxCells) break;
+    }
+    if (axes == 2) grid.size[2] = 1;
+    grid.origin = lo;
+    grid.inv_cell = 1.0 / edge;
+    grid.cutoff = cutoff;
+    // Two passes (count, then fill) in obstacle order, so every cell's list is ascending.
+    grid.cell_start.assign(cells + 1, 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      for (std::size_t i = 0; i < bodies.size(); ++i) {
+        long first[3] = {0, 0, 0}, last[3] = {0, 0, 0};
+        for (int a = 0; a < axes; ++a) {
+          const double r = bodies[i].bound + c;
+          first[a] = std::max(0L, cellCoordinate(a, bodies[i].center[a] - r));
+          last[a] = std::min(static_cast<long>(grid.size[a]) - 1,
+                             cellCoordinate(a, bodies[i].center[a] + r));
+        }
+        for (long z = first[2]; z <= last[2]; ++z)
+          for (long y = first[1]; y <= last[1]; ++y)
+            for (long x = first[0]; x <= last[0]; ++x) {
+              const std::size_t k =
+                  static_cast<std::size_t>((z * grid.size[1] + y) * grid.size[0] + x);
+              if (pass == 0)
+                ++grid.cell_start[k + 1];
+              else
+                grid.items[static_cast<std::size_t>(grid.cell_start[k]++)] = i;
+            }
+      }
+      if (pass == 0) {
+        for (std::size_t k = 0; k < cells; ++k) grid.cell_start[k + 1] += grid.cell_start[k];
+        grid.items.resize(static_cast<std::size_t>(grid.cell_start[cells]));
+      } else {  // the fill advanced every start to the next cell's: shift back
+        for (std::size_t k = cells; k > 0; --k) grid.cell_start[k] = grid.cell_start[k - 1];
+        grid.cell_start[0] = 0;
+      }
+    }
+    grid.valid = true;
+  }
+
+  // Whether a query with this cut-off may use the grid; (re)builds it once enough queries were
+  // made at the current poses, or when the cut-off grew.
+  bool useGrid(double cutoff) {
+    if (!grid.enabled || !(cutoff <= kGridMaxCutoff)) return false;
+    if (grid.valid && cutoff <= grid.cutoff) return true;
+    if (!grid.valid && grid.queries_since_move++ < options.broadphase_refresh_after) return false;
+    buildGrid(grid.valid ? std::max(cutoff, grid.cutoff) : cutoff);
+    return true;
+  }
+
+  // The grid cell's obstacles for p, or an empty range when p lies outside the grid (then every
+  // obstacle is farther than the cut-off).
+  std::pair<const std::size_t*, const std::size_t*> gridCell(const Eigen::Vector3d& p) const {
+    long k = 0;
+    for (int a = dim - 1; a >= 0; --a) {
+      const long x = cellCoordinate(a, p[a]);
+      if (x < 0 || x >= grid.size[a]) return {nullptr, nullptr};
+      k = k * grid.size[a] + x;
+    }
+    const std::size_t* items = grid.items.data();
+    return {items + grid.cell_start[static_cast<std::size_t>(k)],
+            items + grid.cell_start[static_cast<std::size_t>(k) + 1]};
   }
 
   // Whether this query may use the tree; refits it once enough queries were made at this time.
@@ -437,6 +548,8 @@ SceneDistance::SceneDistance(const DynamicScene& scene, SceneDistanceOptions opt
     if (b.moving) m.moving_objects.push_back(b.object.get());
   }
   m.candidates.reserve(n);
+  m.grid.enabled = m.options.use_grid &&
+                   n >= static_cast<std::size_t>(std::max(0, m.options.grid_min_obstacles));
   m.query = std::make_unique<BroadphaseObject>(std::make_shared<fcl::Sphered>(1.0));
   m.probe = std::make_shared<fcl::Sphered>(kProbeRadius);
   // Below broadphase_min_obstacles the tree is never built: useTree() then always scans.
@@ -467,7 +580,14 @@ void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
   m.ensurePoses(scene_, t);
   const Eigen::Vector3d q(p.x(), p.y(), m.dim == 2 ? 0.0 : p.z());
   ObstacleDistance od;
-  if (m.useTree()) {
+  if (m.useGrid(cutoff)) {
+    const auto [first, last] = m.gridCell(q);
+    for (const std::size_t* it = first; it != last; ++it) {
+      if (m.beyond(*it, q, cutoff)) continue;
+      m.evaluate(*it, q, od);
+      if (od.distance < cutoff) out.push_back(od);
+    }
+  } else if (m.useTree()) {
     m.gather(q, std::max(cutoff, 0.0));
     for (const std::size_t i : m.candidates) {
       if (m.beyond(i, q, cutoff)) continue;

@@ -189,6 +189,7 @@ TEST_P(Accuracy, MatchesAnalyticDistanceAndFiniteDifferences) {
     World w = makeWorld(dim, {o});
     Options brute;
     brute.use_broadphase = false;
+    brute.use_grid = false;
     Options fcl;
     fcl.narrowphase = Options::Narrowphase::FclClosedForm;
     const SceneDistance exact(*w.dynamic), exact_brute(*w.dynamic, brute), via_fcl(*w.dynamic, fcl);
@@ -281,24 +282,32 @@ std::vector<Obstacle> randomScene(int dim, int count, double moving_fraction,
   return obstacles;
 }
 
-void checkBroadphaseAgainstBruteForce(int dim, int count, std::uint64_t seed, int refresh_after);
+void checkBroadphaseAgainstBruteForce(int dim, int count, std::uint64_t seed, int refresh_after,
+                                      bool grid);
 
 void checkBroadphaseAgainstBruteForce(int dim, int count, std::uint64_t seed) {
-  // refresh_after = 0: the tree is refitted at once after every move; the default (64) mixes
-  // brute-force queries before the lazy refit with tree queries after it.
-  for (const int refresh_after : {0, Options().broadphase_refresh_after}) {
-    SCOPED_TRACE("broadphase_refresh_after " + std::to_string(refresh_after));
-    checkBroadphaseAgainstBruteForce(dim, count, seed, refresh_after);
-  }
+  // refresh_after = 0: the tree is refitted (the grid rebuilt) at once after every move; the
+  // default (64) mixes brute-force queries before the lazy refresh with broadphase queries after.
+  for (const bool grid : {false, true})
+    for (const int refresh_after : {0, Options().broadphase_refresh_after}) {
+      SCOPED_TRACE(std::string(grid ? "grid" : "AABB tree") + ", broadphase_refresh_after " +
+                   std::to_string(refresh_after));
+      checkBroadphaseAgainstBruteForce(dim, count, seed, refresh_after, grid);
+    }
 }
 
-void checkBroadphaseAgainstBruteForce(int dim, int count, std::uint64_t seed, int refresh_after) {
+void checkBroadphaseAgainstBruteForce(int dim, int count, std::uint64_t seed, int refresh_after,
+                                      bool grid) {
   std::mt19937_64 rng(seed);
   World w = makeWorld(dim, randomScene(dim, count, 0.5, rng));
   Options brute_options;
   brute_options.use_broadphase = false;
+  brute_options.use_grid = false;
   Options broad_options;
   broad_options.broadphase_refresh_after = refresh_after;
+  broad_options.use_grid = grid;
+  broad_options.grid_min_obstacles = 0;
+  broad_options.broadphase_min_obstacles = 0;
   const SceneDistance broad(*w.dynamic, broad_options), brute(*w.dynamic, brute_options);
   std::uniform_real_distribution<double> pos(-45.0, 45.0), cut(0.0, 8.0);
   std::vector<ObstacleDistance> a, b;
@@ -387,9 +396,13 @@ TEST(Penetration, ReportsEveryOverlappingObstacleWithItsOwnDepth) {
       2, {testing::circleObstacle({0.0, 0.0}, 2.0), testing::circleObstacle({2.0, 0.0}, 2.0),
           testing::box2DObstacle({0.5, -0.75}, 6.0, 2.0, 0.0),
           testing::circleObstacle({30.0, 0.0}, 2.0)});
-  for (const bool broadphase : {true, false}) {
+  for (const int mode : {0, 1, 2}) {  // scan, AABB tree, grid
     Options options;
-    options.use_broadphase = broadphase;
+    options.use_broadphase = mode == 1;
+    options.broadphase_min_obstacles = 0;
+    options.use_grid = mode == 2;
+    options.grid_min_obstacles = 0;
+    options.broadphase_refresh_after = 0;
     const SceneDistance sd(*w.dynamic, options);
     std::vector<ObstacleDistance> out;
     sd.distances(Vec3(0.5, 0.0, 0.0), 1.0, 0.0, out);
@@ -488,16 +501,20 @@ TEST(Degenerate, EmptySceneHasNoObstacles) {
 TEST(HotPath, QueriesDoNotAllocate) {
   std::mt19937_64 rng(11);
   World w = makeWorld(2, randomScene(2, 120, 0.5, rng));
-  // Brute force, broadphase with the lazy refit, broadphase refitted at every move.
-  for (const int mode : {0, 1, 2}) {
+  // Brute force, AABB tree with the lazy refit, tree refitted at every move, lazy grid (the
+  // grid's arrays are sized once per build, so a build after every move may grow them).
+  for (const int mode : {0, 1, 2, 3}) {
     Options options;
-    options.use_broadphase = mode != 0;
+    options.use_broadphase = mode == 1 || mode == 2;
+    options.use_grid = mode == 3;
     options.broadphase_refresh_after = mode == 2 ? 0 : options.broadphase_refresh_after;
     const SceneDistance sd(*w.dynamic, options);
     std::vector<ObstacleDistance> out;
     out.reserve(w.scene->obstacles.size());
     std::uniform_real_distribution<double> pos(-45.0, 45.0);
-    sd.distances(Vec3::Zero(), 3.0, 1.0, out);  // warm up
+    // Warm up, long enough for the lazy grid build (its arrays are allocated then).
+    for (int j = 0; j <= options.broadphase_refresh_after; ++j)
+      sd.distances(Vec3::Zero(), 3.0, 1.0, out);
     const long before = g_allocations.load();
     double sink = 0.0;
     for (int j = 0; j < 2000; ++j) {

@@ -1,9 +1,11 @@
 #pragma once
 // Exact signed distances from a robot sphere centre to the obstacles of a DynamicScene, through
 // FCL 0.7 with its defects worked around (DESIGN.md §7):
-//  - broadphase: an FCL dynamic AABB tree over the obstacles (AABBs recomputed after every
-//    transform change, as setTransform does not refresh them); a custom callback gathers every
-//    obstacle within the cut-off instead of stopping at the first penetrating pair. Used only
+//  - broadphase: a uniform cell grid over the obstacles' bounding balls at the cached poses
+//    (SceneDistanceOptions::use_grid, the default for finite cut-offs from 8 obstacles up), else
+//    an FCL dynamic AABB tree over the obstacles (AABBs recomputed after every transform change,
+//    as setTransform does not refresh them) with a custom callback that gathers every obstacle
+//    within the cut-off instead of stopping at the first penetrating pair. The tree is used only
 //    for scenes with many obstacles (SceneDistanceOptions::broadphase_min_obstacles); below
 //    that a linear scan with bounding-ball rejection is faster;
 //  - narrowphase: exact closed-form point-to-shape geometry (box, disc/sphere, cylinder, capsule,
@@ -23,6 +25,14 @@
 namespace posh::scene {
 
 struct SceneDistanceOptions {
+  /// Use a uniform cell grid over the obstacles' bounding balls (rebuilt lazily when the poses
+  /// change, see broadphase_refresh_after) for distances() with a finite cut-off; it takes
+  /// precedence over the AABB tree. A query then tests only its cell's obstacles (exact: results
+  /// are identical to the scan). bench_distance, static, one run: forest_01 (25 obstacles)
+  /// 28 ns per query against 73 (scan) and 156 (tree); 200 obstacles 31 against 484 and 275.
+  bool use_grid = true;
+  /// With use_grid, use the grid only for scenes with at least this many obstacles.
+  int grid_min_obstacles = 8;
   /// Use the FCL broadphase (dynamic AABB tree). Off: every obstacle is tested.
   bool use_broadphase = true;
   /// With use_broadphase, build and use the tree only for scenes with at least this many
@@ -41,11 +51,12 @@ struct SceneDistanceOptions {
   /// capsule} pairs (FCL's own closed forms), the exact routines for everything else. Both agree
   /// to rounding; the FCL path exists to cross-check and benchmark FCL.
   enum class Narrowphase { Exact, FclClosedForm } narrowphase = Narrowphase::Exact;
-  /// With moving obstacles: after the query time changes, the broadphase tree is refitted only
-  /// once this many queries have been made at the new time; until then those queries test every
-  /// obstacle (exact either way: results are identical). Refitting costs ~0.2 us per moving
-  /// obstacle, as much as tens of brute-force queries, so alternating query times (predicted
-  /// poses, one time per factor layer) would otherwise pay it on every query. 0: refit at once.
+  /// With moving obstacles: after the query time changes, the broadphase tree is refitted (and
+  /// the grid rebuilt) only once this many queries have been made at the new time; until then
+  /// those queries test every obstacle (exact either way: results are identical). Refitting costs
+  /// ~0.2 us per moving obstacle, as much as tens of brute-force queries, so alternating query
+  /// times (predicted poses, one time per factor layer) would otherwise pay it on every query. 0:
+  /// refit at once.
   int broadphase_refresh_after = 64;
 };
 
