@@ -39,7 +39,7 @@ void NormalEquations::rebuild() {
 
   layouts_.clear();
   layouts_.reserve(problem_.factors_.size());
-  std::size_t error_size = 0, jacobian_size = 0, num_pairs = 0;
+  std::size_t error_size = 0, jacobian_size = 0, num_pairs = 0;  // of the largest factor
   for (const auto& entry : problem_.factors_) {
     FactorLayout L;
     L.factor = entry.factor.get();
@@ -48,13 +48,12 @@ void NormalEquations::rebuild() {
     for (int k = 0; k < L.num_keys; ++k)
       L.slots[static_cast<std::size_t>(k)] =
           values.slot(L.factor->keys()[static_cast<std::size_t>(k)]);
-    L.error_offset = error_size;
-    L.jacobian_offset = jacobian_size;
     L.pair_begin = num_pairs;
     L.num_pairs = L.num_keys * (L.num_keys + 1) / 2;
-    error_size += static_cast<std::size_t>(L.max_rows);
-    jacobian_size += static_cast<std::size_t>(L.num_keys) * static_cast<std::size_t>(L.max_rows) *
-                     static_cast<std::size_t>(n);
+    error_size = std::max(error_size, static_cast<std::size_t>(L.max_rows));
+    jacobian_size = std::max(jacobian_size, static_cast<std::size_t>(L.num_keys) *
+                                                static_cast<std::size_t>(L.max_rows) *
+                                                static_cast<std::size_t>(n));
     num_pairs += static_cast<std::size_t>(L.num_pairs);
     for (int a = 0; a < L.num_keys; ++a)
       for (int b = a + 1; b < L.num_keys; ++b) {
@@ -121,8 +120,8 @@ void NormalEquations::rebuild() {
       }
   }
 
-  errors_.assign(error_size, 0.0);
-  jacobians_.assign(jacobian_size, 0.0);
+  error_scratch_.assign(error_size, 0.0);
+  jacobian_scratch_.assign(jacobian_size, 0.0);
   block_scratch_.setZero(n, n);
   gradient_.setZero(dimension_);
   hessian_diagonal_.setZero(dimension_);
@@ -143,10 +142,10 @@ double NormalEquations::linearizeImpl(const Eigen::VectorXd& x) {
     double* js[Factor::kMaxKeys];
     for (int k = 0; k < L.num_keys; ++k) {
       xs[k] = x.data() + L.slots[static_cast<std::size_t>(k)] * n;
-      js[k] = jacobians_.data() + L.jacobian_offset +
+      js[k] = jacobian_scratch_.data() +
               static_cast<std::size_t>(k) * static_cast<std::size_t>(L.max_rows * n);
     }
-    double* e = errors_.data() + L.error_offset;
+    double* e = error_scratch_.data();
     const int rows = L.factor->evaluate(xs, n, e, js);
     if (rows < 0 || rows > L.max_rows)
       throw std::logic_error("Factor returned " + std::to_string(rows) + " rows, maxRows() is " +
@@ -214,7 +213,7 @@ double NormalEquations::evaluateCost(const Eigen::VectorXd& x) {
     const double* xs[Factor::kMaxKeys];
     for (int k = 0; k < L.num_keys; ++k)
       xs[k] = x.data() + L.slots[static_cast<std::size_t>(k)] * n;
-    double* e = errors_.data() + L.error_offset;
+    double* e = error_scratch_.data();
     const int rows = L.factor->evaluate(xs, n, e, nullptr);
     if (rows < 0 || rows > L.max_rows)
       throw std::logic_error("Factor returned " + std::to_string(rows) + " rows, maxRows() is " +

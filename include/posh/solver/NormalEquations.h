@@ -74,9 +74,7 @@ class NormalEquations {
     int num_keys = 0;
     int max_rows = 0;
     std::array<int, Factor::kMaxKeys> slots{};
-    std::size_t error_offset = 0;     // into errors_
-    std::size_t jacobian_offset = 0;  // into jacobians_; block k at + k * max_rows * dim
-    std::size_t pair_begin = 0;       // into pairs_
+    std::size_t pair_begin = 0;  // into pairs_
     int num_pairs = 0;
   };
   struct PairLayout {
@@ -101,8 +99,12 @@ class NormalEquations {
   std::vector<PairLayout> pairs_;
   std::vector<int> column_starts_;   // valuePtr offset of a block's entries in one column
   std::vector<int> diagonal_index_;  // valuePtr offset of each diagonal entry
-  std::vector<double> errors_;
-  std::vector<double> jacobians_;
+  // Scratch for one factor's error and Jacobian blocks (block k at k * max_rows * blockDim),
+  // sized for the largest factor: each factor is folded into H and g right after it is
+  // evaluated, so per-factor buffers (megabytes for a forest graph, zeroed on every pattern
+  // change) would only cost cache misses and page faults.
+  std::vector<double> error_scratch_;
+  std::vector<double> jacobian_scratch_;
   Eigen::MatrixXd block_scratch_;  // for block sizes without a fixed-size kernel
 
   Eigen::SparseMatrix<double> matrix_;
