@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace posh::solver {
 
@@ -83,18 +84,24 @@ void BlockCholeskySolver::analyzePattern(const Eigen::SparseMatrix<double>& uppe
   const int* outer = upper.outerIndexPtr();
   const int* inner = upper.innerIndexPtr();
 
-  // Symmetric block pattern, then AMD on it: the elimination order of the blocks.
-  std::vector<Eigen::Triplet<double>> triplets;
-  triplets.reserve(static_cast<std::size_t>(2 * nnz_ / (n_ * n_) + blocks_ + 1));
-  for (int b = 0; b < blocks_; ++b) triplets.emplace_back(b, b, 1.0);
-  for (int c = 0; c < upper.cols(); ++c)
+  // The distinct off-diagonal blocks (row block < column block, as A is upper), then AMD on the
+  // block graph (AMDOrdering symmetrises the pattern itself): the elimination order of the blocks.
+  std::vector<std::pair<int, int>> block_pairs;
+  std::vector<int> seen(static_cast<std::size_t>(blocks_), -1);  // seen[br] = last bc listing it
+  for (int c = 0; c < upper.cols(); ++c) {
+    const int bc = c / n_;
     for (int p = outer[c]; p < outer[c + 1]; ++p) {
-      const int br = inner[p] / n_, bc = c / n_;
-      if (br != bc) {
-        triplets.emplace_back(br, bc, 1.0);
-        triplets.emplace_back(bc, br, 1.0);
+      const int br = inner[p] / n_;
+      if (br < bc && seen[static_cast<std::size_t>(br)] != bc) {
+        seen[static_cast<std::size_t>(br)] = bc;
+        block_pairs.emplace_back(br, bc);
       }
     }
+  }
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(block_pairs.size() + static_cast<std::size_t>(blocks_));
+  for (int b = 0; b < blocks_; ++b) triplets.emplace_back(b, b, 1.0);
+  for (const auto& [br, bc] : block_pairs) triplets.emplace_back(br, bc, 1.0);
   Eigen::SparseMatrix<double> pattern(blocks_, blocks_);
   pattern.setFromTriplets(triplets.begin(), triplets.end());
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> amd;
@@ -104,19 +111,35 @@ void BlockCholeskySolver::analyzePattern(const Eigen::SparseMatrix<double>& uppe
   std::vector<int> position(static_cast<std::size_t>(blocks_));
   for (int k = 0; k < blocks_; ++k) position[static_cast<std::size_t>(order_[k])] = k;
 
-  // Strictly lower block pattern of the permuted matrix, by column.
-  std::vector<std::vector<int>> lower(static_cast<std::size_t>(blocks_));
-  for (int c = 0; c < blocks_; ++c)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(pattern, c); it; ++it) {
-      const int pr = position[static_cast<std::size_t>(it.row())];
-      const int pc = position[static_cast<std::size_t>(c)];
-      if (pr > pc) lower[static_cast<std::size_t>(pc)].push_back(pr);
+  // Strictly lower block pattern of the permuted matrix, by column (flat: lower_start, lower_rows).
+  std::vector<int> lower_start(static_cast<std::size_t>(blocks_) + 1, 0);
+  std::vector<int> lower_rows(block_pairs.size());
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const auto& [br, bc] : block_pairs) {
+      const int pr = position[static_cast<std::size_t>(br)];
+      const int pc = position[static_cast<std::size_t>(bc)];
+      const auto column = static_cast<std::size_t>(std::min(pr, pc));
+      if (pass == 0)
+        ++lower_start[column + 1];
+      else
+        lower_rows[static_cast<std::size_t>(lower_start[column]++)] = std::max(pr, pc);
     }
+    if (pass == 0) {
+      for (int j = 0; j < blocks_; ++j)
+        lower_start[static_cast<std::size_t>(j) + 1] += lower_start[static_cast<std::size_t>(j)];
+    } else {  // the fill advanced every start to the next column's
+      for (int j = blocks_; j > 0; --j)
+        lower_start[static_cast<std::size_t>(j)] = lower_start[static_cast<std::size_t>(j) - 1];
+      lower_start[0] = 0;
+    }
+  }
 
   // Symbolic factorisation: column j of L = A's column j plus its elimination-tree children's
-  // columns (their rows below j).
-  std::vector<std::vector<int>> children(static_cast<std::size_t>(blocks_));
+  // columns (their rows below j). Children as linked lists: first_child[j], next_sibling[c].
+  std::vector<int> first_child(static_cast<std::size_t>(blocks_), -1);
+  std::vector<int> next_sibling(static_cast<std::size_t>(blocks_), -1);
   std::vector<int> mark(static_cast<std::size_t>(blocks_), -1);
+  block_rows_.reserve(static_cast<std::size_t>(blocks_) + lower_rows.size());
   column_start_.assign(1, 0);
   block_rows_.clear();
   for (int j = 0; j < blocks_; ++j) {
@@ -129,15 +152,21 @@ void BlockCholeskySolver::analyzePattern(const Eigen::SparseMatrix<double>& uppe
         block_rows_.push_back(i);
       }
     };
-    for (int i : lower[static_cast<std::size_t>(j)]) add(i);
-    for (int c : children[static_cast<std::size_t>(j)])
+    for (int q = lower_start[static_cast<std::size_t>(j)];
+         q < lower_start[static_cast<std::size_t>(j) + 1]; ++q)
+      add(lower_rows[static_cast<std::size_t>(q)]);
+    for (int c = first_child[static_cast<std::size_t>(j)]; c >= 0;
+         c = next_sibling[static_cast<std::size_t>(c)])
       for (int q = column_start_[static_cast<std::size_t>(c)] + 1;
            q < column_start_[static_cast<std::size_t>(c) + 1]; ++q)
         add(block_rows_[static_cast<std::size_t>(q)]);
     std::sort(block_rows_.begin() + static_cast<std::ptrdiff_t>(begin) + 1, block_rows_.end());
     column_start_.push_back(static_cast<int>(block_rows_.size()));
-    if (block_rows_.size() > begin + 1)  // parent = first row below the diagonal
-      children[static_cast<std::size_t>(block_rows_[begin + 1])].push_back(j);
+    if (block_rows_.size() > begin + 1) {  // parent = first row below the diagonal
+      const auto parent = static_cast<std::size_t>(block_rows_[begin + 1]);
+      next_sibling[static_cast<std::size_t>(j)] = first_child[parent];
+      first_child[parent] = j;
+    }
   }
 
   // Block index of L(i, k); every column is sorted (diagonal first, rows ascending).
@@ -164,25 +193,23 @@ void BlockCholeskySolver::analyzePattern(const Eigen::SparseMatrix<double>& uppe
   // Where every stored entry of A goes; the diagonal blocks keep their lower triangle.
   const std::size_t nn = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
   scatter_.resize(static_cast<std::size_t>(nnz_));
-  for (int c = 0; c < upper.cols(); ++c)
+  for (int c = 0; c < upper.cols(); ++c) {
+    const int pc = position[static_cast<std::size_t>(c / n_)];
+    int last_block_row = -1, bi = 0;  // a column's entries come in runs of one block row
     for (int p = outer[c]; p < outer[c + 1]; ++p) {
       const int r = inner[p];
       const int pr = position[static_cast<std::size_t>(r / n_)];
-      const int pc = position[static_cast<std::size_t>(c / n_)];
-      int row = r % n_, col = c % n_;
-      int bi = 0;
-      if (pr > pc) {
-        bi = blockIndex(pr, pc);
-      } else if (pr < pc) {
-        bi = blockIndex(pc, pr);
-        std::swap(row, col);
-      } else {
-        bi = column_start_[static_cast<std::size_t>(pr)];
-        if (row < col) std::swap(row, col);
+      if (r / n_ != last_block_row) {
+        last_block_row = r / n_;
+        bi = pr > pc ? blockIndex(pr, pc)
+                     : (pr < pc ? blockIndex(pc, pr) : column_start_[static_cast<std::size_t>(pr)]);
       }
+      int row = r % n_, col = c % n_;
+      if (pr < pc || (pr == pc && row < col)) std::swap(row, col);  // stored in the lower part
       scatter_[static_cast<std::size_t>(p)] =
           static_cast<std::size_t>(bi) * nn + static_cast<std::size_t>(col * n_ + row);
     }
+  }
   values_.assign(block_rows_.size() * nn, 0.0);
   work_.resize(upper.rows());
 }
