@@ -171,6 +171,7 @@ void GraphPlanner::setLmRelativeTolerance(double tol) {
 void GraphPlanner::setLmLambdaInitial(double l) {
   check(l > 0 && std::isfinite(l), "lm_lambda_initial must be > 0");
   settings_.lm.lambda_initial = l;
+  settings_.lm.lambda_min = l;  // the floor follows the start value (see LevenbergMarquardtOptions)
 }
 void GraphPlanner::setLinearSolver(const std::string& name) {
   std::string valid;

@@ -56,9 +56,13 @@ struct LevenbergMarquardtOptions {
   double lambda_initial = 1e-5;  ///< initial damping (as in the POSH paper)
   DampingMode damping = DampingMode::Marquardt;
   LambdaPolicy lambda_policy = LambdaPolicy::Fixed;
-  double lambda_up = 10.0;            ///< factor on a rejected step / failed factorisation (Fixed)
-  double lambda_down = 0.1;           ///< factor on an accepted step (Fixed)
-  double lambda_min = 1e-12;          ///< lambda never goes below this
+  double lambda_up = 10.0;   ///< factor on a rejected step / failed factorisation (Fixed)
+  double lambda_down = 0.1;  ///< factor on an accepted step (Fixed)
+  /// Lambda never goes below this. Default = lambda_initial: with hinge costs the Gauss-Newton
+  /// model is over-optimistic whenever a step brings new points near an obstacle, and a lambda
+  /// decayed to 1e-12 then needed a streak of 7-9 rejected steps to climb back (GPMP2 on
+  /// multi_obstacle: 85 iterations with a 1e-12 floor, 58 with this one, same optimum).
+  double lambda_min = 1e-5;
   double lambda_max = 1e10;           ///< exceeding it ends with lambda_overflow
   double min_diagonal = 1e-6;         ///< Marquardt: lower clamp of diag(J^T J) (makes H + D PD)
   double max_diagonal = 1e32;         ///< Marquardt: upper clamp of diag(J^T J)
