@@ -69,6 +69,8 @@ constexpr double kQueryMargin = 1.0e-6;
 // (a larger cut-off, e.g. infinity, scans every obstacle instead).
 constexpr double kGridMinCell = 0.25;
 constexpr std::size_t kGridMaxCells = std::size_t{1} << 16;
+// Most (cell, obstacle) entries, so that huge obstacles cannot make the grid huge (8 MB).
+constexpr std::size_t kGridMaxItems = std::size_t{1} << 20;
 constexpr double kGridMaxCutoff = 50.0;
 
 // First query radius of minDistance's growing-radius broadphase search [m]; grows x4.
@@ -330,31 +332,44 @@ struct SceneDistance::Impl {
       hi = hi.cwiseMax(b.center + Eigen::Vector3d::Constant(b.bound + c));
     }
     if (axes == 2) lo.z() = hi.z() = 0.0;
-    double edge = std::max(c, kGridMinCell);
+    grid.origin = lo;
+    grid.size[2] = 1;
+    // Cell range of body i along axis a, clamped to the grid.
+    auto range = [&](std::size_t i, int a, long& first, long& last) {
+      const double r = bodies[i].bound + c;
+      first = std::max(0L, cellCoordinate(a, bodies[i].center[a] - r));
+      last =
+          std::min(static_cast<long>(grid.size[a]) - 1, cellCoordinate(a, bodies[i].center[a] + r));
+    };
+    // The finest cells within both budgets (large obstacles span many cells).
     std::size_t cells = 0;
-    for (;; edge *= 1.5) {
+    for (double edge = std::max(c, kGridMinCell);; edge *= 1.5) {
+      grid.inv_cell = 1.0 / edge;
       cells = 1;
       for (int a = 0; a < axes; ++a) {
         grid.size[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / edge)) + 1;
         cells *= static_cast<std::size_t>(grid.size[a]);
       }
-      if (cells <= kGridMaxCells) break;
+      if (cells > kGridMaxCells) continue;
+      std::size_t items = 0;
+      for (std::size_t i = 0; i < bodies.size(); ++i) {
+        std::size_t spanned = 1;
+        for (int a = 0; a < axes; ++a) {
+          long first = 0, last = 0;
+          range(i, a, first, last);
+          spanned *= static_cast<std::size_t>(last - first + 1);
+        }
+        items += spanned;
+      }
+      if (items <= std::max(kGridMaxItems, bodies.size()) || cells == 1) break;
     }
-    if (axes == 2) grid.size[2] = 1;
-    grid.origin = lo;
-    grid.inv_cell = 1.0 / edge;
     grid.cutoff = cutoff;
     // Two passes (count, then fill) in obstacle order, so every cell's list is ascending.
     grid.cell_start.assign(cells + 1, 0);
     for (int pass = 0; pass < 2; ++pass) {
       for (std::size_t i = 0; i < bodies.size(); ++i) {
         long first[3] = {0, 0, 0}, last[3] = {0, 0, 0};
-        for (int a = 0; a < axes; ++a) {
-          const double r = bodies[i].bound + c;
-          first[a] = std::max(0L, cellCoordinate(a, bodies[i].center[a] - r));
-          last[a] = std::min(static_cast<long>(grid.size[a]) - 1,
-                             cellCoordinate(a, bodies[i].center[a] + r));
-        }
+        for (int a = 0; a < axes; ++a) range(i, a, first[a], last[a]);
         for (long z = first[2]; z <= last[2]; ++z)
           for (long y = first[1]; y <= last[1]; ++y)
             for (long x = first[0]; x <= last[0]; ++x) {

@@ -357,6 +357,37 @@ TEST(Broadphase, EqualsBruteForce2DWithMovingObstacles) {
   checkBroadphaseAgainstBruteForce(2, 320, 6);  // minDistance uses the tree above 200
 }
 
+TEST(Broadphase, GridWithHugeObstaclesEqualsBruteForce) {
+  // 300 discs of radius 100-300 m over a 40 m square: at the finest cells every disc would span
+  // every cell (20 M entries), so the grid coarsens until it fits its entry budget.
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> pos(-20.0, 20.0), radius(100.0, 300.0);
+  std::vector<Obstacle> obstacles;
+  for (int i = 0; i < 300; ++i)
+    obstacles.push_back(testing::circleObstacle({pos(rng), pos(rng)}, radius(rng)));
+  World w = makeWorld(2, obstacles);
+  Options grid_options, brute_options;
+  grid_options.broadphase_refresh_after = 0;
+  brute_options.use_grid = false;
+  brute_options.use_broadphase = false;
+  const SceneDistance grid(*w.dynamic, grid_options), brute(*w.dynamic, brute_options);
+  std::uniform_real_distribution<double> probe(-350.0, 350.0);
+  std::vector<ObstacleDistance> a, b;
+  std::size_t reported = 0;
+  for (int j = 0; j < 400; ++j) {
+    const Vec3 p(probe(rng), probe(rng), 0.0);
+    grid.distances(p, 1.5, 0.0, a);
+    brute.distances(p, 1.5, 0.0, b);
+    ASSERT_EQ(a.size(), b.size()) << p.transpose();
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      ASSERT_EQ(a[k].obstacle, b[k].obstacle);
+      ASSERT_EQ(a[k].distance, b[k].distance);
+    }
+    reported += a.size();
+  }
+  EXPECT_GT(reported, 100u);
+}
+
 TEST(Broadphase, EqualsBruteForce3DWithMovingObstacles) {
   checkBroadphaseAgainstBruteForce(3, 30, 4);
   checkBroadphaseAgainstBruteForce(3, 200, 5);
