@@ -319,7 +319,10 @@ struct SceneDistance::Impl {
   // Cell coordinate of x along axis a (may lie outside [0, size[a])). Monotone in x, so a point
   // inside an obstacle's inflated box maps into the box's cell range.
   long cellCoordinate(int a, double x) const {
-    return static_cast<long>(std::floor((x - grid.origin[a]) * grid.inv_cell));
+    // Clamped first, so a far-away, infinite or NaN point cannot overflow the conversion (NaN
+    // lands outside the grid: no obstacle, as the scan also reports none).
+    const double v = std::floor((x - grid.origin[a]) * grid.inv_cell);
+    return static_cast<long>(v > -1e9 ? std::min(v, 1e9) : -1e9);
   }
 
   void buildGrid(double cutoff) {

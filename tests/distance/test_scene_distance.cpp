@@ -386,6 +386,13 @@ TEST(Broadphase, GridWithHugeObstaclesEqualsBruteForce) {
     reported += a.size();
   }
   EXPECT_GT(reported, 100u);
+  // Far, infinite and NaN points: outside the grid, and as the scan says, nothing near.
+  for (const double x : {1e300, -1e300, testing::kInf, std::nan("")}) {
+    grid.distances(Vec3(x, 0.0, 0.0), 1.5, 0.0, a);
+    brute.distances(Vec3(x, 0.0, 0.0), 1.5, 0.0, b);
+    EXPECT_EQ(a.size(), b.size()) << x;
+    EXPECT_TRUE(a.empty()) << x;
+  }
 }
 
 TEST(Broadphase, EqualsBruteForce3DWithMovingObstacles) {
