@@ -210,6 +210,23 @@ void BlockCholeskySolver::analyzePattern(const Eigen::SparseMatrix<double>& uppe
           static_cast<std::size_t>(bi) * nn + static_cast<std::size_t>(col * n_ + row);
     }
   }
+  // Blocks that the scatter does not overwrite completely (fill-in, sparse blocks of A, diagonal
+  // blocks whose lower triangle A leaves partly empty) must be zeroed before each gather.
+  std::vector<int> covered(block_rows_.size(), 0);
+  std::vector<char> written(block_rows_.size() * nn, 0);  // distinct positions only
+  for (const std::size_t target : scatter_)
+    if (!written[target]) {
+      written[target] = 1;
+      ++covered[target / nn];
+    }
+  zero_blocks_.clear();
+  for (int j = 0; j < blocks_; ++j)
+    for (int q = column_start_[static_cast<std::size_t>(j)];
+         q < column_start_[static_cast<std::size_t>(j) + 1]; ++q) {
+      const bool diagonal = q == column_start_[static_cast<std::size_t>(j)];
+      const int full = diagonal ? n_ * (n_ + 1) / 2 : n_ * n_;
+      if (covered[static_cast<std::size_t>(q)] < full) zero_blocks_.push_back(q);
+    }
   values_.assign(block_rows_.size() * nn, 0.0);
   work_.resize(upper.rows());
 }
@@ -218,9 +235,13 @@ bool BlockCholeskySolver::factorize(const Eigen::SparseMatrix<double>& upper) {
   factorized_ = false;
   if (upper.nonZeros() != nnz_ || upper.rows() != static_cast<Eigen::Index>(blocks_) * n_)
     throw std::logic_error("BlockCholeskySolver::factorize: pattern differs from the analysed one");
+  // No finiteness pre-check: every entry of A reaches a pivot (an off-diagonal block updates its
+  // row's diagonal block), and a non-finite pivot fails denseCholesky.
   const double* a = upper.valuePtr();
-  if (!Eigen::Map<const Eigen::VectorXd>(a, nnz_).allFinite()) return false;
-  std::fill(values_.begin(), values_.end(), 0.0);
+  const std::size_t nn = static_cast<std::size_t>(n_) * static_cast<std::size_t>(n_);
+  for (const int q : zero_blocks_)
+    std::fill_n(values_.begin() + static_cast<std::ptrdiff_t>(static_cast<std::size_t>(q) * nn), nn,
+                0.0);
   for (std::size_t p = 0; p < scatter_.size(); ++p) values_[scatter_[p]] = a[p];
   switch (n_) {
     case 2:

@@ -2,7 +2,9 @@
 
 #include <Eigen/Dense>
 
+#include <limits>
 #include <random>
+#include <utility>
 
 #include "posh/solver/BlockCholeskySolver.h"
 #include "posh/solver/LinearSolver.h"
@@ -108,6 +110,24 @@ TEST(BlockCholesky, ChainHasNoFillAndSharedRootLittle) {
   // column instead of filling the whole matrix (natural order with the root first would).
   s.analyzePattern(randomSpdUpper(40, 4, 3, true), 4);
   EXPECT_LE(s.factorBlocks(), 3u * 40u);
+}
+
+TEST(BlockCholesky, NonFiniteOffDiagonalEntriesFailTheFactorisation) {
+  // The back-end has no finiteness pre-check: an off-diagonal NaN or infinity must still reach
+  // a pivot through the updates and fail there.
+  const Eigen::SparseMatrix<double> A = randomSpdUpper(8, 4, 13);
+  for (const double bad : {std::nan(""), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+    for (const auto& [r, c] : {std::pair<int, int>{1, 6}, {29, 31}, {0, 31}, {2, 3}}) {
+      Eigen::SparseMatrix<double> B = A;
+      B.coeffRef(r, c) = bad;  // upper triangle (r < c); (29, 31) is in the last block
+      BlockCholeskySolver s;
+      s.analyzePattern(B, 4);
+      EXPECT_FALSE(s.factorize(B)) << bad << " at " << r << "," << c;
+      Eigen::VectorXd x;
+      EXPECT_FALSE(s.solve(Eigen::VectorXd::Ones(B.rows()), x));
+    }
+  }
 }
 
 TEST(BlockCholesky, RejectsABlockSizeThatDoesNotDivideTheMatrix) {

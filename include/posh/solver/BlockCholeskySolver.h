@@ -45,6 +45,7 @@ class BlockCholeskySolver final : public LinearSolver {
   std::vector<double> values_;  // n*n per block, column-major
   // values_ index of every nonzero of A's upper triangle, in A's storage order.
   std::vector<std::size_t> scatter_;
+  std::vector<int> zero_blocks_;  // blocks the scatter leaves partly unwritten
   // For column j's off-diagonal blocks (i, k) with i >= k: the block of L(i, k), listed per
   // column in loop order; update_start_[j] is column j's first entry.
   std::vector<int> update_start_;
