@@ -45,6 +45,7 @@ void NormalEquations::rebuild() {
     L.factor = entry.factor.get();
     L.num_keys = static_cast<int>(L.factor->keys().size());
     L.max_rows = L.factor->maxRows();
+    L.constant = L.factor->constantJacobian();
     for (int k = 0; k < L.num_keys; ++k)
       L.slots[static_cast<std::size_t>(k)] =
           values.slot(L.factor->keys()[static_cast<std::size_t>(k)]);
@@ -120,6 +121,7 @@ void NormalEquations::rebuild() {
       }
   }
 
+  constant_valid_ = false;
   error_scratch_.assign(error_size, 0.0);
   jacobian_scratch_.assign(jacobian_size, 0.0);
   block_scratch_.setZero(n, n);
@@ -130,57 +132,76 @@ void NormalEquations::rebuild() {
 }
 
 template <int N>
+void NormalEquations::addPairs(const FactorLayout& L, int rows, double* const* js, double* dest) {
+  using JacobianBlock = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor>>;
+  const int n = block_dim_;
+  for (int p = 0; p < L.num_pairs; ++p) {
+    const PairLayout& P = pairs_[L.pair_begin + static_cast<std::size_t>(p)];
+    const JacobianBlock Jlo(js[P.lo], rows, n);
+    const JacobianBlock Jhi(js[P.hi], rows, n);
+    const int* starts = column_starts_.data() + P.column_starts;
+    const bool diagonal = P.lo == P.hi;
+    // lazyProduct: coefficient-based, never allocates, fastest for these tiny blocks.
+    if constexpr (N == Eigen::Dynamic) {
+      block_scratch_.noalias() = Jlo.transpose().lazyProduct(Jhi);
+      for (int c = 0; c < n; ++c) {
+        double* col = dest + starts[c];
+        const int rmax = diagonal ? c + 1 : n;
+        for (int r = 0; r < rmax; ++r) col[r] += block_scratch_(r, c);
+      }
+    } else {
+      const Eigen::Matrix<double, N, N> B = Jlo.transpose().lazyProduct(Jhi);
+      for (int c = 0; c < N; ++c) {
+        double* col = dest + starts[c];
+        const int rmax = diagonal ? c + 1 : N;
+        for (int r = 0; r < rmax; ++r) col[r] += B(r, c);
+      }
+    }
+  }
+}
+
+template <int N>
 double NormalEquations::linearizeImpl(const Eigen::VectorXd& x) {
   using JacobianBlock = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor>>;
   const int n = block_dim_;
-  double* values = matrix_.valuePtr();
-  std::fill(values, values + matrix_.nonZeros(), 0.0);
-  gradient_.setZero();
-  double cost = 0.0;
-  for (const FactorLayout& L : layouts_) {
-    const double* xs[Factor::kMaxKeys];
-    double* js[Factor::kMaxKeys];
+  const std::size_t nnz = static_cast<std::size_t>(matrix_.nonZeros());
+  // Evaluates factor L at x with Jacobians into the scratch buffers; returns its row count.
+  const double* xs[Factor::kMaxKeys];
+  double* js[Factor::kMaxKeys];
+  auto evaluate = [&](const FactorLayout& L) {
     for (int k = 0; k < L.num_keys; ++k) {
       xs[k] = x.data() + L.slots[static_cast<std::size_t>(k)] * n;
       js[k] = jacobian_scratch_.data() +
               static_cast<std::size_t>(k) * static_cast<std::size_t>(L.max_rows * n);
     }
-    double* e = error_scratch_.data();
-    const int rows = L.factor->evaluate(xs, n, e, js);
+    const int rows = L.factor->evaluate(xs, n, error_scratch_.data(), js);
     if (rows < 0 || rows > L.max_rows)
       throw std::logic_error("Factor returned " + std::to_string(rows) + " rows, maxRows() is " +
                              std::to_string(L.max_rows));
+    return rows;
+  };
+  // J^T J of the factors with constant Jacobians, once per structure.
+  if (!constant_valid_) {
+    constant_values_.assign(nnz, 0.0);
+    for (const FactorLayout& L : layouts_)
+      if (L.constant) addPairs<N>(L, evaluate(L), js, constant_values_.data());
+    constant_valid_ = true;
+  }
+  double* values = matrix_.valuePtr();
+  std::copy(constant_values_.begin(), constant_values_.end(), values);
+  gradient_.setZero();
+  double cost = 0.0;
+  for (const FactorLayout& L : layouts_) {
+    const int rows = evaluate(L);
     if (rows == 0) continue;
-    const Eigen::Map<const Eigen::VectorXd> ev(e, rows);
+    const Eigen::Map<const Eigen::VectorXd> ev(error_scratch_.data(), rows);
     cost += 0.5 * ev.squaredNorm();
     for (int k = 0; k < L.num_keys; ++k) {
       const JacobianBlock J(js[k], rows, n);
       gradient_.segment(L.slots[static_cast<std::size_t>(k)] * n, n).noalias() +=
           J.transpose().lazyProduct(ev);
     }
-    for (int p = 0; p < L.num_pairs; ++p) {
-      const PairLayout& P = pairs_[L.pair_begin + static_cast<std::size_t>(p)];
-      const JacobianBlock Jlo(js[P.lo], rows, n);
-      const JacobianBlock Jhi(js[P.hi], rows, n);
-      const int* starts = column_starts_.data() + P.column_starts;
-      const bool diagonal = P.lo == P.hi;
-      // lazyProduct: coefficient-based, never allocates, fastest for these tiny blocks.
-      if constexpr (N == Eigen::Dynamic) {
-        block_scratch_.noalias() = Jlo.transpose().lazyProduct(Jhi);
-        for (int c = 0; c < n; ++c) {
-          double* col = values + starts[c];
-          const int rmax = diagonal ? c + 1 : n;
-          for (int r = 0; r < rmax; ++r) col[r] += block_scratch_(r, c);
-        }
-      } else {
-        const Eigen::Matrix<double, N, N> B = Jlo.transpose().lazyProduct(Jhi);
-        for (int c = 0; c < N; ++c) {
-          double* col = values + starts[c];
-          const int rmax = diagonal ? c + 1 : N;
-          for (int r = 0; r < rmax; ++r) col[r] += B(r, c);
-        }
-      }
-    }
+    if (!L.constant) addPairs<N>(L, rows, js, values);
   }
   for (int i = 0; i < dimension_; ++i)
     hessian_diagonal_[i] = values[diagonal_index_[static_cast<std::size_t>(i)]];

@@ -28,6 +28,7 @@ class LinearFactor final : public Factor {
     }
     return rows;
   }
+  bool constantJacobian() const override { return true; }
   const std::vector<Eigen::MatrixXd>& A() const { return A_; }
   const Eigen::VectorXd& b() const { return b_; }
 

@@ -130,4 +130,34 @@ TEST(NormalEquations, PatternRebuiltOnlyOnStructuralChange) {
   EXPECT_EQ(p.patternBuilds(), 3u);
 }
 
+TEST(NormalEquations, ConstantJacobianPartIsReusedAndRefreshedOnStructuralChange) {
+  // Linear factors (constant Jacobians, J^T J formed once per structure) mixed with nonlinear
+  // ranges; the assembly must match the dense one at every x, and after factors change.
+  Problem p(2);
+  for (Key k = 0; k < 6; ++k) p.addVariable(k, Eigen::Vector2d(k, 0.3 * k));
+  std::vector<FactorId> linear;
+  for (Key k = 0; k + 1 < 6; ++k) {
+    p.addFactor(std::make_shared<RangeFactor>(k, k + 1, 1.0, 0.5));
+    linear.push_back(p.addFactor(std::make_shared<LinearFactor>(
+        std::vector<Key>{k, k + 1},
+        std::vector<Eigen::MatrixXd>{Eigen::Matrix2d::Identity(),
+                                     -2.0 * Eigen::Matrix2d::Identity()},
+        Eigen::Vector2d(0.1, -0.2))));
+  }
+  expectAssemblyMatchesDense(p);
+  for (int step = 0; step < 3; ++step) {  // new x, same structure: the constant part is reused
+    p.value(3) += Eigen::Vector2d(0.4, -0.1);
+    expectAssemblyMatchesDense(p);
+  }
+  EXPECT_EQ(p.patternBuilds(), 1u);
+  EXPECT_TRUE(p.removeFactor(linear[2]));  // structure changes: the constant part must follow
+  expectAssemblyMatchesDense(p);
+  p.addFactor(std::make_shared<LinearFactor>(
+      std::vector<Key>{0, 5},
+      std::vector<Eigen::MatrixXd>{3.0 * Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity()},
+      Eigen::Vector2d(1.0, 0.0)));
+  expectAssemblyMatchesDense(p);
+  EXPECT_EQ(p.patternBuilds(), 3u);
+}
+
 }  // namespace

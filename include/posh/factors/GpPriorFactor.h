@@ -28,6 +28,8 @@ class GpPriorFactor final : public solver::Factor {
 
   int evaluate(const double* const* x, int block_dim, double* error,
                double* const* jacobians) const override;
+  /// Linear error: the Jacobians are constant.
+  bool constantJacobian() const override { return true; }
 
   double dt() const { return dt_; }
   /// Unwhitened error Phi(dt) x_i - x_j.

@@ -21,6 +21,8 @@ class PriorFactor final : public solver::Factor {
 
   int evaluate(const double* const* x, int block_dim, double* error,
                double* const* jacobians) const override;
+  /// Linear error: the Jacobians are constant.
+  bool constantJacobian() const override { return true; }
 
   const Eigen::VectorXd& measured() const { return measured_; }
   const Eigen::VectorXd& sigmas() const { return sigmas_; }

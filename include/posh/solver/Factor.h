@@ -57,6 +57,11 @@ class Factor {
   virtual int evaluate(const double* const* x, int block_dim, double* error,
                        double* const* jacobians) const = 0;
 
+  /// True if the row count and the Jacobian blocks never depend on x (a linear error, e.g. a GP
+  /// prior). The optimiser then forms this factor's J^T J once per graph structure. A factor
+  /// that says so must keep its Jacobian fixed for its whole lifetime.
+  virtual bool constantJacobian() const { return false; }
+
  private:
   std::vector<Key> keys_;
   int max_rows_;

@@ -73,6 +73,7 @@ class NormalEquations {
     const Factor* factor = nullptr;
     int num_keys = 0;
     int max_rows = 0;
+    bool constant = false;  // Factor::constantJacobian(): J^T J is in constant_values_
     std::array<int, Factor::kMaxKeys> slots{};
     std::size_t pair_begin = 0;  // into pairs_
     int num_pairs = 0;
@@ -86,6 +87,9 @@ class NormalEquations {
   void rebuild();
   template <int N>
   double linearizeImpl(const Eigen::VectorXd& x);
+  // Adds the factor's J^T J blocks (rows rows, Jacobians js) to the value array dest.
+  template <int N>
+  void addPairs(const FactorLayout& L, int rows, double* const* js, double* dest);
 
   const Problem& problem_;
   std::uint64_t synced_version_ = 0;
@@ -103,6 +107,11 @@ class NormalEquations {
   // sized for the largest factor: each factor is folded into H and g right after it is
   // evaluated, so per-factor buffers (megabytes for a forest graph, zeroed on every pattern
   // change) would only cost cache misses and page faults.
+  // Sum of J^T J over the factors with constant Jacobians (matrix_'s value layout), computed at
+  // the first linearize() after a pattern change: every later one starts from it instead of
+  // from zero and skips those factors' products (GP priors and priors, half of the assembly).
+  std::vector<double> constant_values_;
+  bool constant_valid_ = false;
   std::vector<double> error_scratch_;
   std::vector<double> jacobian_scratch_;
   Eigen::MatrixXd block_scratch_;  // for block sizes without a fixed-size kernel
