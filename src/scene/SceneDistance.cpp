@@ -321,8 +321,10 @@ struct SceneDistance::Impl {
   long cellCoordinate(int a, double x) const {
     // Clamped first, so a far-away, infinite or NaN point cannot overflow the conversion (NaN
     // lands outside the grid: no obstacle, as the scan also reports none).
-    const double v = std::floor((x - grid.origin[a]) * grid.inv_cell);
-    return static_cast<long>(v > -1e9 ? std::min(v, 1e9) : -1e9);
+    double v = (x - grid.origin[a]) * grid.inv_cell;
+    v = v > -1e9 ? std::min(v, 1e9) : -1e9;
+    const long i = static_cast<long>(v);  // truncates towards zero: floor for v < 0 below
+    return i - (static_cast<double>(i) > v ? 1 : 0);
   }
 
   void buildGrid(double cutoff) {
