@@ -67,6 +67,13 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
   query_->safety_distance = s.safety_distance;
   query_->sigma = s.obstacle_sigma;
   query_->time_aware = s.time_aware;
+  for (int k = 1; k <= s.check_inter; ++k) {
+    const double tau = k * s.dt / (s.check_inter + 1);
+    if (dimension == 2)
+      interpolators2_.emplace_back(tau, s.dt);
+    else
+      interpolators3_.emplace_back(tau, s.dt);
+  }
   lm_ = std::make_unique<solver::LevenbergMarquardt>(s.lm);
 }
 
@@ -201,14 +208,16 @@ void TrajectoryGraph::addEdgeFactors(int edge) {
         e.from, e.to, dt, settings_.qc * gp::SpaceMatrix<3>::Identity(), scale));
   }
   for (int k = 1; k <= settings_.check_inter; ++k) {
-    const double tau = k * dt / (settings_.check_inter + 1);
+    // Lambda and Psi depend only on tau and dt (a scale of Qc cancels), so every edge shares
+    // the check_inter interpolators made in the constructor.
+    const std::size_t i = static_cast<std::size_t>(k - 1);
     std::shared_ptr<factors::ObstacleFactorBase> f;
     if (dim_ == 2) {
-      f = std::make_shared<factors::InterpolatedObstacleFactor<2>>(e.from, e.to, query_, tau, dt,
-                                                                   offset, settings_.max_obstacles);
+      f = std::make_shared<factors::InterpolatedObstacleFactor<2>>(
+          e.from, e.to, query_, interpolators2_[i], offset, settings_.max_obstacles);
     } else {
-      f = std::make_shared<factors::InterpolatedObstacleFactor<3>>(e.from, e.to, query_, tau, dt,
-                                                                   offset, settings_.max_obstacles);
+      f = std::make_shared<factors::InterpolatedObstacleFactor<3>>(
+          e.from, e.to, query_, interpolators3_[i], offset, settings_.max_obstacles);
     }
     edge_obstacle_[edge].push_back(f);
     ef.interpolated.push_back(problem_->addFactor(f));

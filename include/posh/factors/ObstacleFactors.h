@@ -183,6 +183,14 @@ class InterpolatedObstacleFactor final : public ObstacleFactorBase {
                              double time_offset, int max_obstacles)
       : ObstacleFactorBase({key_i, key_j}, std::move(query), time_offset, max_obstacles),
         interpolator_(tau, dt) {}
+  /// The same with a precomputed interpolator (a graph's edges share a few of them: building
+  /// Lambda and Psi for every factor was most of the graph construction time).
+  InterpolatedObstacleFactor(solver::Key key_i, solver::Key key_j,
+                             std::shared_ptr<const ObstacleQuery> query,
+                             const gp::GpInterpolator<D>& interpolator, double time_offset,
+                             int max_obstacles)
+      : ObstacleFactorBase({key_i, key_j}, std::move(query), time_offset, max_obstacles),
+        interpolator_(interpolator) {}
 
   int evaluate(const double* const* x, int block_dim, double* error,
                double* const* jacobians) const override;

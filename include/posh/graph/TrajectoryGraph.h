@@ -133,6 +133,10 @@ class TrajectoryGraph {
   TrajectoryGraphSettings settings_;
   int dim_;
   std::shared_ptr<factors::ObstacleQuery> query_;
+  // The check_inter interpolation points of an edge, shared by every edge (one set per
+  // dimension; only the graph's own is filled).
+  std::vector<gp::GpInterpolator<2>> interpolators2_;
+  std::vector<gp::GpInterpolator<3>> interpolators3_;
   std::unique_ptr<ChainGraph> topology_;
   std::unique_ptr<solver::Problem> problem_;
   std::unique_ptr<solver::LevenbergMarquardt> lm_;
