@@ -181,7 +181,10 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
 
     trial_ = x + step_;
     t0 = Clock::now();
-    const double trial_cost = ne.evaluateCost(trial_);
+    // A trial above cost * (1 + tol) is rejected and not "converged" whatever its exact value,
+    // so its evaluation may stop there (same decisions, less work on rejected steps).
+    const double trial_cost =
+        ne.evaluateCost(trial_, cost * (1.0 + o.relative_tolerance) + o.absolute_tolerance);
     s.time_evaluate += secondsSince(t0);
     // Model decrease of the damped quadratic: 0.5 * (dx^T D dx - g^T dx) > 0 for a PD system.
     const double predicted =

@@ -224,7 +224,7 @@ double NormalEquations::linearize(const Eigen::VectorXd& x) {
   }
 }
 
-double NormalEquations::evaluateCost(const Eigen::VectorXd& x) {
+double NormalEquations::evaluateCost(const Eigen::VectorXd& x, double stop_above) {
   sync();
   if (x.size() != dimension_)
     throw std::invalid_argument("NormalEquations::evaluateCost: x has the wrong size");
@@ -240,6 +240,7 @@ double NormalEquations::evaluateCost(const Eigen::VectorXd& x) {
       throw std::logic_error("Factor returned " + std::to_string(rows) + " rows, maxRows() is " +
                              std::to_string(L.max_rows));
     cost += 0.5 * Eigen::Map<const Eigen::VectorXd>(e, rows).squaredNorm();
+    if (cost > stop_above) return cost;  // every term is >= 0: the rest can only add
   }
   return cost;
 }

@@ -160,4 +160,17 @@ TEST(NormalEquations, ConstantJacobianPartIsReusedAndRefreshedOnStructuralChange
   EXPECT_EQ(p.patternBuilds(), 3u);
 }
 
+TEST(NormalEquations, EvaluateCostStopsOnceTheBoundIsExceeded) {
+  Problem p(2);
+  for (Key k = 0; k < 4; ++k) p.addVariable(k, Eigen::Vector2d(2.0 * k, 0.0));
+  for (Key k = 0; k + 1 < 4; ++k) p.addFactor(std::make_shared<RangeFactor>(k, k + 1, 1.0, 1.0));
+  NormalEquations& ne = p.normalEquations();
+  const double full = ne.evaluateCost(p.values().data());
+  EXPECT_GT(full, 0.0);
+  EXPECT_EQ(ne.evaluateCost(p.values().data(), full), full);  // not exceeded: the full sum
+  const double partial = ne.evaluateCost(p.values().data(), 0.1 * full);
+  EXPECT_GT(partial, 0.1 * full);  // exceeded: a partial sum above the bound, at most the cost
+  EXPECT_LT(partial, full);
+}
+
 }  // namespace

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "posh/solver/Factor.h"
@@ -45,7 +46,11 @@ class NormalEquations {
   double linearize(const Eigen::VectorXd& x);
 
   /// Cost at x without Jacobians; does not touch H or g.
-  double evaluateCost(const Eigen::VectorXd& x);
+  /// Stops early, returning the partial sum, once that exceeds `stop_above` (the terms are
+  /// non-negative, so the full cost would exceed it too): a caller that only needs to know
+  /// whether x beats a bound saves the rest of the evaluation.
+  double evaluateCost(const Eigen::VectorXd& x,
+                      double stop_above = std::numeric_limits<double>::infinity());
 
   /// Upper triangle of J^T J + diag(damping) (see setDamping), compressed column storage.
   const Eigen::SparseMatrix<double>& matrix() const { return matrix_; }
