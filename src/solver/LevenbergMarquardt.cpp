@@ -183,8 +183,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
     t0 = Clock::now();
     // A trial above cost * (1 + tol) is rejected and not "converged" whatever its exact value,
     // so its evaluation may stop there (same decisions, less work on rejected steps).
-    const double trial_cost =
-        ne.evaluateCost(trial_, cost * (1.0 + o.relative_tolerance) + o.absolute_tolerance);
+    const double trial_cost = ne.evaluateCost(trial_, cost * (1.0 + o.relative_tolerance));
     s.time_evaluate += secondsSince(t0);
     // Model decrease of the damped quadratic: 0.5 * (dx^T D dx - g^T dx) > 0 for a PD system.
     const double predicted =
