@@ -160,9 +160,18 @@ struct Setup {
 };
 
 void reportSummary(benchmark::State& st, const planners::GraphPlanner& p, bool exact) {
-  st.counters["lm_iterations"] = p.lastSummary().iterations;
-  st.counters["lm_accepted"] = p.lastSummary().accepted_steps;
+  const auto& s = p.lastSummary();
+  st.counters["lm_iterations"] = s.iterations;
+  st.counters["lm_accepted"] = s.accepted_steps;
   st.counters["exact"] = exact ? 1.0 : 0.0;
+  // Where the last solve's LM time went [us, wall]; the rest of a solve is graph building, path
+  // search and the OMPL adapter.
+  st.counters["lin_us"] = 1e6 * s.time_linearize;
+  st.counters["ana_us"] = 1e6 * s.time_analyze;
+  st.counters["fac_us"] = 1e6 * s.time_factorize;
+  st.counters["sol_us"] = 1e6 * s.time_solve;
+  st.counters["eval_us"] = 1e6 * s.time_evaluate;
+  st.counters["lm_us"] = 1e6 * s.time_total;
 }
 
 // ---- (a) GPMP2 on multi_obstacle ---------------------------------------------------------------
@@ -278,6 +287,7 @@ void poshForest(benchmark::State& st, bool replan) {
   }
   Samples samples;
   int exact = 0, solves = 0;
+  double lin = 0, ana = 0, fac = 0, sol = 0, eval = 0, lm = 0, iterations = 0;
   for (auto _ : st) {
     double total = 0;
     for (auto& s : setups) {
@@ -293,12 +303,28 @@ void poshForest(benchmark::State& st, bool replan) {
       total += t;
       exact += status == ob::PlannerStatus::EXACT_SOLUTION ? 1 : 0;
       ++solves;
+      const auto& sum = s->planner->lastSummary();
+      lin += sum.time_linearize;
+      ana += sum.time_analyze;
+      fac += sum.time_factorize;
+      sol += sum.time_solve;
+      eval += sum.time_evaluate;
+      lm += sum.time_total;
+      iterations += sum.iterations;
     }
     st.SetIterationTime(total / static_cast<double>(setups.size()));
   }
   samples.report(st);
   st.counters["exact_fraction"] = static_cast<double>(exact) / std::max(1, solves);
-  st.counters["lm_iterations"] = setups.back()->planner->lastSummary().iterations;
+  // Means per solve of the LM's phases [us, wall] and of its iteration count.
+  const double n = std::max(1, solves);
+  st.counters["lm_iterations"] = iterations / n;
+  st.counters["lin_us"] = 1e6 * lin / n;
+  st.counters["ana_us"] = 1e6 * ana / n;
+  st.counters["fac_us"] = 1e6 * fac / n;
+  st.counters["sol_us"] = 1e6 * sol / n;
+  st.counters["eval_us"] = 1e6 * eval / n;
+  st.counters["lm_us"] = 1e6 * lm / n;
   st.SetLabel(st.range(0) <= 13 ? forestName(static_cast<int>(st.range(0))) : "all forests");
 }
 

@@ -181,9 +181,11 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
 
     trial_ = x + step_;
     t0 = Clock::now();
-    // A trial above cost * (1 + tol) is rejected and not "converged" whatever its exact value,
-    // so its evaluation may stop there (same decisions, less work on rejected steps).
-    const double trial_cost = ne.evaluateCost(trial_, cost * (1.0 + o.relative_tolerance));
+    // The trial is linearised, not only evaluated: if it is accepted, that is the next
+    // linearisation (each factor evaluated once per step instead of twice). A trial above
+    // cost * (1 + tol) is rejected and not "converged" whatever its exact value, so its
+    // evaluation may stop there (same decisions, less work on rejected steps).
+    const double trial_cost = ne.linearizeTrial(trial_, cost * (1.0 + o.relative_tolerance));
     s.time_evaluate += secondsSince(t0);
     // Model decrease of the damped quadratic: 0.5 * (dx^T D dx - g^T dx) > 0 for a PD system.
     const double predicted =
@@ -203,9 +205,8 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
         lambda *= o.lambda_down;
       }
       lambda = std::max(lambda, o.lambda_min);
-      t0 = Clock::now();
-      cost = ne.linearize(x);
-      s.time_linearize += secondsSince(t0);
+      ne.acceptTrial();
+      cost = trial_cost;
       if (o.record_history) s.cost_history.push_back(cost);
       if (relative_decrease < o.relative_tolerance) {
         s.termination = TerminationReason::converged_relative;

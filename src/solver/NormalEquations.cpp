@@ -78,10 +78,11 @@ void NormalEquations::rebuild() {
     nnz += static_cast<std::size_t>(n) * (off * static_cast<std::size_t>(n)) +
            static_cast<std::size_t>(n * (n + 1) / 2);
   }
-  matrix_ = Eigen::SparseMatrix<double>(dimension_, dimension_);
-  matrix_.resizeNonZeros(static_cast<Eigen::Index>(nnz));
-  int* outer = matrix_.outerIndexPtr();
-  int* inner = matrix_.innerIndexPtr();
+  Eigen::SparseMatrix<double>& matrix = current_.matrix;
+  matrix = Eigen::SparseMatrix<double>(dimension_, dimension_);
+  matrix.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+  int* outer = matrix.outerIndexPtr();
+  int* inner = matrix.innerIndexPtr();
   diagonal_index_.assign(static_cast<std::size_t>(dimension_), 0);
   int pos = 0;
   for (int b = 0; b < num_vars; ++b) {
@@ -96,7 +97,7 @@ void NormalEquations::rebuild() {
     }
   }
   outer[dimension_] = pos;
-  std::fill(matrix_.valuePtr(), matrix_.valuePtr() + nnz, 0.0);
+  std::fill(matrix.valuePtr(), matrix.valuePtr() + nnz, 0.0);
 
   // Where each factor's Jacobian-product blocks land in valuePtr.
   pairs_.assign(num_pairs, PairLayout{});
@@ -125,8 +126,10 @@ void NormalEquations::rebuild() {
   error_scratch_.assign(error_size, 0.0);
   jacobian_scratch_.assign(jacobian_size, 0.0);
   block_scratch_.setZero(n, n);
-  gradient_.setZero(dimension_);
-  hessian_diagonal_.setZero(dimension_);
+  current_.gradient.setZero(dimension_);
+  current_.hessian_diagonal.setZero(dimension_);
+  trial_ = current_;
+  trial_complete_ = false;
   pattern_id_ = next_pattern_id.fetch_add(1);
   ++pattern_builds_;
 }
@@ -161,10 +164,11 @@ void NormalEquations::addPairs(const FactorLayout& L, int rows, double* const* j
 }
 
 template <int N>
-double NormalEquations::linearizeImpl(const Eigen::VectorXd& x) {
+double NormalEquations::linearizeImpl(const Eigen::VectorXd& x, double stop_above,
+                                      Linearization& out) {
   using JacobianBlock = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor>>;
   const int n = block_dim_;
-  const std::size_t nnz = static_cast<std::size_t>(matrix_.nonZeros());
+  const std::size_t nnz = static_cast<std::size_t>(out.matrix.nonZeros());
   // Evaluates factor L at x with Jacobians into the scratch buffers; returns its row count.
   const double* xs[Factor::kMaxKeys];
   double* js[Factor::kMaxKeys];
@@ -187,41 +191,66 @@ double NormalEquations::linearizeImpl(const Eigen::VectorXd& x) {
       if (L.constant) addPairs<N>(L, evaluate(L), js, constant_values_.data());
     constant_valid_ = true;
   }
-  double* values = matrix_.valuePtr();
+  double* values = out.matrix.valuePtr();
   std::copy(constant_values_.begin(), constant_values_.end(), values);
-  gradient_.setZero();
+  Eigen::VectorXd& gradient = out.gradient;
+  gradient.setZero();
   double cost = 0.0;
   for (const FactorLayout& L : layouts_) {
     const int rows = evaluate(L);
     if (rows == 0) continue;
     const Eigen::Map<const Eigen::VectorXd> ev(error_scratch_.data(), rows);
     cost += 0.5 * ev.squaredNorm();
+    if (cost > stop_above) return cost;  // every term is >= 0: the rest can only add
     for (int k = 0; k < L.num_keys; ++k) {
       const JacobianBlock J(js[k], rows, n);
-      gradient_.segment(L.slots[static_cast<std::size_t>(k)] * n, n).noalias() +=
+      gradient.segment(L.slots[static_cast<std::size_t>(k)] * n, n).noalias() +=
           J.transpose().lazyProduct(ev);
     }
     if (!L.constant) addPairs<N>(L, rows, js, values);
   }
   for (int i = 0; i < dimension_; ++i)
-    hessian_diagonal_[i] = values[diagonal_index_[static_cast<std::size_t>(i)]];
+    out.hessian_diagonal[i] = values[diagonal_index_[static_cast<std::size_t>(i)]];
   return cost;
 }
 
-double NormalEquations::linearize(const Eigen::VectorXd& x) {
+double NormalEquations::linearizeInto(const Eigen::VectorXd& x, double stop_above,
+                                      Linearization& out) {
   sync();
-  if (x.size() != dimension_)
-    throw std::invalid_argument("NormalEquations::linearize: x has the wrong size");
+  if (x.size() != dimension_) throw std::invalid_argument("NormalEquations: x has the wrong size");
   switch (fixed_size_kernels_ ? block_dim_ : 0) {
     case 2:
-      return linearizeImpl<2>(x);
+      return linearizeImpl<2>(x, stop_above, out);
     case 4:
-      return linearizeImpl<4>(x);
+      return linearizeImpl<4>(x, stop_above, out);
     case 6:
-      return linearizeImpl<6>(x);
+      return linearizeImpl<6>(x, stop_above, out);
     default:
-      return linearizeImpl<Eigen::Dynamic>(x);
+      return linearizeImpl<Eigen::Dynamic>(x, stop_above, out);
   }
+}
+
+double NormalEquations::linearize(const Eigen::VectorXd& x) {
+  trial_complete_ = false;
+  return linearizeInto(x, std::numeric_limits<double>::infinity(), current_);
+}
+
+double NormalEquations::linearizeTrial(const Eigen::VectorXd& x, double stop_above) {
+  trial_complete_ = false;
+  const double cost = linearizeInto(x, stop_above, trial_);
+  // linearizeInto() may have rebuilt the structure (sync), which resets trial_complete_; a cost
+  // above the bound means it stopped early (or would have been rejected anyway).
+  trial_complete_ = !(cost > stop_above);
+  return cost;
+}
+
+void NormalEquations::acceptTrial() {
+  if (!trial_complete_ || synced_version_ != problem_.structureVersion())
+    throw std::logic_error("NormalEquations::acceptTrial: no complete trial linearisation");
+  current_.matrix.swap(trial_.matrix);
+  current_.gradient.swap(trial_.gradient);
+  current_.hessian_diagonal.swap(trial_.hessian_diagonal);
+  trial_complete_ = false;
 }
 
 double NormalEquations::evaluateCost(const Eigen::VectorXd& x, double stop_above) {
@@ -246,9 +275,10 @@ double NormalEquations::evaluateCost(const Eigen::VectorXd& x, double stop_above
 }
 
 void NormalEquations::setDamping(const Eigen::VectorXd& damping) {
-  double* values = matrix_.valuePtr();
+  double* values = current_.matrix.valuePtr();
   for (int i = 0; i < dimension_; ++i)
-    values[diagonal_index_[static_cast<std::size_t>(i)]] = hessian_diagonal_[i] + damping[i];
+    values[diagonal_index_[static_cast<std::size_t>(i)]] =
+        current_.hessian_diagonal[i] + damping[i];
 }
 
 }  // namespace posh::solver

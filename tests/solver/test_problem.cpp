@@ -173,4 +173,59 @@ TEST(NormalEquations, EvaluateCostStopsOnceTheBoundIsExceeded) {
   EXPECT_LT(partial, full);
 }
 
+// A trial linearisation leaves the current one alone until accepted, then equals linearize() at
+// the trial point to the bit; an early-stopped or outdated trial cannot be accepted.
+TEST(NormalEquations, TrialLinearizationIsSwappedInOnlyWhenComplete) {
+  Problem p(2);
+  for (Key k = 0; k < 4; ++k) p.addVariable(k, Eigen::Vector2d(2.0 * k, 0.3 * k));
+  for (Key k = 0; k + 1 < 4; ++k) p.addFactor(std::make_shared<RangeFactor>(k, k + 1, 1.0, 1.0));
+  p.addFactor(std::make_shared<RangeFactor>(0, 3, 2.5, 0.5));
+  NormalEquations& ne = p.normalEquations();
+  const Eigen::VectorXd x0 = p.values().data();
+  Eigen::VectorXd x1 = x0;
+  x1 += Eigen::VectorXd::LinSpaced(x1.size(), -0.4, 0.7);
+
+  // Reference linearisation at x1.
+  const double cost1 = ne.linearize(x1);
+  const Eigen::MatrixXd H1(ne.matrix());
+  const Eigen::VectorXd g1 = ne.gradient(), d1 = ne.hessianDiagonal();
+
+  ne.linearize(x0);
+  const Eigen::MatrixXd H0(ne.matrix());
+  const Eigen::VectorXd g0 = ne.gradient();
+  EXPECT_EQ(ne.linearizeTrial(x1), cost1);
+  EXPECT_EQ(ne.linearizeTrial(x1), ne.evaluateCost(x1));
+  // Not accepted yet: the current linearisation is still x0's.
+  EXPECT_EQ(Eigen::MatrixXd(ne.matrix()), H0);
+  EXPECT_EQ(ne.gradient(), g0);
+  ne.acceptTrial();
+  EXPECT_EQ(Eigen::MatrixXd(ne.matrix()), H1);
+  EXPECT_EQ(ne.gradient(), g1);
+  EXPECT_EQ(ne.hessianDiagonal(), d1);
+  EXPECT_THROW(ne.acceptTrial(), std::logic_error);  // each trial is accepted once
+
+  // Damping set on the current linearisation is not carried into an accepted trial.
+  ne.setDamping(Eigen::VectorXd::Constant(x0.size(), 5.0));
+  ne.linearizeTrial(x1);
+  ne.acceptTrial();
+  EXPECT_EQ(Eigen::MatrixXd(ne.matrix()), H1);
+
+  // Stopped early: partial cost above the bound, not acceptable, current untouched.
+  ne.linearize(x0);
+  const double partial = ne.linearizeTrial(x1, 0.1 * cost1);
+  EXPECT_GT(partial, 0.1 * cost1);
+  EXPECT_LE(partial, cost1);
+  EXPECT_THROW(ne.acceptTrial(), std::logic_error);
+  EXPECT_EQ(Eigen::MatrixXd(ne.matrix()), H0);
+
+  // A structural change between trial and acceptance invalidates the trial.
+  ne.linearizeTrial(x1);
+  p.addFactor(std::make_shared<RangeFactor>(1, 3, 1.0, 1.0));
+  EXPECT_THROW(ne.acceptTrial(), std::logic_error);
+  // A plain linearize() in between does too.
+  ne.linearizeTrial(p.values().data());
+  ne.linearize(p.values().data());
+  EXPECT_THROW(ne.acceptTrial(), std::logic_error);
+}
+
 }  // namespace

@@ -87,11 +87,14 @@ struct LevenbergMarquardtSummary {
   double initial_cost = 0.0;
   double final_cost = 0.0;
   double final_lambda = 0.0;
-  double time_linearize = 0.0;  ///< evaluating factors with Jacobians and assembling H, g
+  /// Evaluating the factors with Jacobians and assembling H, g at the initial point (the
+  /// linearisation of an accepted step is done with its trial, in time_evaluate).
+  double time_linearize = 0.0;
   double time_analyze = 0.0;    ///< symbolic analysis (only when the pattern changed)
   double time_factorize = 0.0;  ///< numeric factorisation
   double time_solve = 0.0;      ///< triangular solves
-  double time_evaluate = 0.0;   ///< cost-only evaluations of trial points
+  /// Trial points: their cost and linearisation, stopped early once the cost shows rejection.
+  double time_evaluate = 0.0;
   double time_total = 0.0;
   bool pattern_rebuilt = false;  ///< the normal-equation pattern was (re)built by this call
   bool analyzed = false;         ///< the symbolic analysis was (re)done by this call

@@ -45,6 +45,22 @@ class NormalEquations {
   /// @throws std::logic_error if a factor reports more rows than its maxRows().
   double linearize(const Eigen::VectorXd& x);
 
+  /// Linearise at a trial point x into a second set of buffers, leaving matrix(), gradient()
+  /// and hessianDiagonal() untouched; acceptTrial() then makes it current. This is what LM does
+  /// with a trial step: the cost decides acceptance, and an accepted point needs its
+  /// linearisation anyway, so evaluating the factors once with Jacobians replaces a cost-only
+  /// evaluation followed by a full one (every distance query made twice).
+  /// Stops early like evaluateCost() once the partial cost exceeds `stop_above`; such a trial
+  /// cannot be accepted. @return the cost (the partial sum when stopped early), bit-identical to
+  /// evaluateCost(x) and linearize(x).
+  double linearizeTrial(const Eigen::VectorXd& x,
+                        double stop_above = std::numeric_limits<double>::infinity());
+  /// Make the last linearizeTrial() the current linearisation (O(1): swaps buffers; damping is
+  /// cleared as after linearize()).
+  /// @throws std::logic_error if there is no complete trial (none, stopped early, or the
+  /// structure or another linearisation came in between).
+  void acceptTrial();
+
   /// Cost at x without Jacobians; does not touch H or g.
   /// Stops early, returning the partial sum, once that exceeds `stop_above` (the terms are
   /// non-negative, so the full cost would exceed it too): a caller that only needs to know
@@ -53,11 +69,11 @@ class NormalEquations {
                       double stop_above = std::numeric_limits<double>::infinity());
 
   /// Upper triangle of J^T J + diag(damping) (see setDamping), compressed column storage.
-  const Eigen::SparseMatrix<double>& matrix() const { return matrix_; }
-  /// J^T e from the last linearize().
-  const Eigen::VectorXd& gradient() const { return gradient_; }
+  const Eigen::SparseMatrix<double>& matrix() const { return current_.matrix; }
+  /// J^T e from the last linearize() (or accepted trial).
+  const Eigen::VectorXd& gradient() const { return current_.gradient; }
   /// Diagonal of the undamped J^T J from the last linearize().
-  const Eigen::VectorXd& hessianDiagonal() const { return hessian_diagonal_; }
+  const Eigen::VectorXd& hessianDiagonal() const { return current_.hessian_diagonal; }
 
   /// Set matrix()'s diagonal to hessianDiagonal() + damping (damping has dimension() entries).
   /// Only the diagonal is rewritten, so trying another LM lambda costs O(n), not O(nnz).
@@ -89,9 +105,18 @@ class NormalEquations {
     std::size_t column_starts = 0;  // into column_starts_: blockDim entries, one per column
   };
 
+  // H (upper triangle with its pattern), g and diag(H) of one linearisation point.
+  struct Linearization {
+    Eigen::SparseMatrix<double> matrix;
+    Eigen::VectorXd gradient;
+    Eigen::VectorXd hessian_diagonal;
+  };
+
   void rebuild();
+  // Fills `out` at x; stops (leaving `out` partial) once the cost exceeds stop_above.
   template <int N>
-  double linearizeImpl(const Eigen::VectorXd& x);
+  double linearizeImpl(const Eigen::VectorXd& x, double stop_above, Linearization& out);
+  double linearizeInto(const Eigen::VectorXd& x, double stop_above, Linearization& out);
   // Adds the factor's J^T J blocks (rows rows, Jacobians js) to the value array dest.
   template <int N>
   void addPairs(const FactorLayout& L, int rows, double* const* js, double* dest);
@@ -112,7 +137,7 @@ class NormalEquations {
   // sized for the largest factor: each factor is folded into H and g right after it is
   // evaluated, so per-factor buffers (megabytes for a forest graph, zeroed on every pattern
   // change) would only cost cache misses and page faults.
-  // Sum of J^T J over the factors with constant Jacobians (matrix_'s value layout), computed at
+  // Sum of J^T J over the factors with constant Jacobians (the matrix's value layout), computed at
   // the first linearize() after a pattern change: every later one starts from it instead of
   // from zero and skips those factors' products (GP priors and priors, half of the assembly).
   std::vector<double> constant_values_;
@@ -121,9 +146,9 @@ class NormalEquations {
   std::vector<double> jacobian_scratch_;
   Eigen::MatrixXd block_scratch_;  // for block sizes without a fixed-size kernel
 
-  Eigen::SparseMatrix<double> matrix_;
-  Eigen::VectorXd gradient_;
-  Eigen::VectorXd hessian_diagonal_;
+  Linearization current_;
+  Linearization trial_;  // same pattern as current_; see linearizeTrial()
+  bool trial_complete_ = false;
 };
 
 }  // namespace posh::solver
