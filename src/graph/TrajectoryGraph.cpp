@@ -387,6 +387,30 @@ VectorXd TrajectoryGraph::state(int node) const {
   return problem_->value(node);
 }
 
+namespace {
+// The states of densePath(): Lambda and Psi depend only on tau and dt, so they are built once per
+// call for the per_edge interpolation times instead of once per interpolated state.
+template <int D>
+void appendDensePath(const solver::Problem& problem, const GraphPath& path, int per_edge, double dt,
+                     std::vector<VectorXd>& out, std::vector<double>* times) {
+  std::vector<gp::GpInterpolator<D>> gains;
+  gains.reserve(static_cast<std::size_t>(per_edge));
+  for (int k = 1; k <= per_edge; ++k) gains.emplace_back(k * dt / (per_edge + 1), dt);
+  for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
+    const gp::State<D> xi = problem.value(path.nodes[i]);
+    const gp::State<D> xj = problem.value(path.nodes[i + 1]);
+    out.emplace_back(xi);
+    if (times) times->push_back(i * dt);
+    for (const auto& g : gains) {
+      out.emplace_back(g.interpolate(xi, xj));
+      if (times) times->push_back(i * dt + g.tau());
+    }
+  }
+  out.emplace_back(problem.value(path.nodes.back()));
+  if (times) times->push_back((path.nodes.size() - 1) * dt);
+}
+}  // namespace
+
 std::vector<VectorXd> TrajectoryGraph::densePath(const GraphPath& path, int per_edge,
                                                  std::vector<double>* times) const {
   std::vector<VectorXd> out;
@@ -395,20 +419,10 @@ std::vector<VectorXd> TrajectoryGraph::densePath(const GraphPath& path, int per_
   const std::size_t count = (path.nodes.size() - 1) * static_cast<std::size_t>(per_edge + 1) + 1;
   out.reserve(count);
   if (times) times->reserve(count);
-  const double dt = settings_.dt;
-  for (std::size_t i = 0; i + 1 < path.nodes.size(); ++i) {
-    const auto xi = problem_->value(path.nodes[i]);
-    const auto xj = problem_->value(path.nodes[i + 1]);
-    out.emplace_back(xi);
-    if (times) times->push_back(i * dt);
-    for (int k = 1; k <= per_edge; ++k) {
-      const double tau = k * dt / (per_edge + 1);
-      out.push_back(interpolate(xi, xj, tau));
-      if (times) times->push_back(i * dt + tau);
-    }
-  }
-  out.emplace_back(problem_->value(path.nodes.back()));
-  if (times) times->push_back((path.nodes.size() - 1) * dt);
+  if (dim_ == 2)
+    appendDensePath<2>(*problem_, path, per_edge, settings_.dt, out, times);
+  else
+    appendDensePath<3>(*problem_, path, per_edge, settings_.dt, out, times);
   return out;
 }
 
