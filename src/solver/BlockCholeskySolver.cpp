@@ -50,6 +50,21 @@ void solveRightLowerTransposed(const double* l, double* x, int n) {
   }
 }
 
+// L^-1 of the factor of denseCholesky (lower triangle, inverse diagonal); zero above.
+template <int N>
+Eigen::Matrix<double, N, N> lowerInverse(const double* l) {
+  Eigen::Matrix<double, N, N> inv = Eigen::Matrix<double, N, N>::Zero();
+  for (int c = 0; c < N; ++c) {
+    inv(c, c) = l[c * N + c];
+    for (int r = c + 1; r < N; ++r) {
+      double s = 0.0;
+      for (int m = c; m < r; ++m) s -= l[m * N + r] * inv(m, c);
+      inv(r, c) = s * l[r * N + r];
+    }
+  }
+  return inv;
+}
+
 // y <- L^-1 y.
 template <int N>
 void forwardSubstitute(const double* l, double* y, int n) {
@@ -269,8 +284,20 @@ bool BlockCholeskySolver::factorizeImpl() {
     const int end = column_start_[static_cast<std::size_t>(j) + 1];
     double* ljj = v + static_cast<std::size_t>(begin) * nn;
     if (!denseCholesky<N>(ljj, n)) return false;
-    for (int q = begin + 1; q < end; ++q)
-      solveRightLowerTransposed<N>(ljj, v + static_cast<std::size_t>(q) * nn, n);
+    if constexpr (N == Eigen::Dynamic) {
+      for (int q = begin + 1; q < end; ++q)
+        solveRightLowerTransposed<N>(ljj, v + static_cast<std::size_t>(q) * nn, n);
+    } else if (begin + 1 < end) {
+      // L_ij <- A_ij L_jj^-T as a product with the explicit inverse: one small triangular
+      // inversion per column, then a fixed-size (vectorised) product per block instead of a
+      // scalar substitution per block.
+      const Eigen::Matrix<double, N, N> inv_t = lowerInverse<N>(ljj).transpose();
+      for (int q = begin + 1; q < end; ++q) {
+        BlockMap<N> lij(v + static_cast<std::size_t>(q) * nn, n, n);
+        const Eigen::Matrix<double, N, N> product = lij.lazyProduct(inv_t);
+        lij = product;
+      }
+    }
     // Right-looking update of the trailing blocks this column touches.
     const int* target = update_target_.data() + update_start_[static_cast<std::size_t>(j)];
     for (int a = begin + 1; a < end; ++a) {
