@@ -167,6 +167,7 @@ void reportSummary(benchmark::State& st, const planners::GraphPlanner& p, bool e
   // Where the last solve's LM time went [us, wall]; the rest of a solve is graph building, path
   // search and the OMPL adapter.
   st.counters["lin_us"] = 1e6 * s.time_linearize;
+  st.counters["pat_us"] = 1e6 * s.time_pattern;
   st.counters["ana_us"] = 1e6 * s.time_analyze;
   st.counters["fac_us"] = 1e6 * s.time_factorize;
   st.counters["sol_us"] = 1e6 * s.time_solve;
@@ -287,7 +288,7 @@ void poshForest(benchmark::State& st, bool replan) {
   }
   Samples samples;
   int exact = 0, solves = 0;
-  double lin = 0, ana = 0, fac = 0, sol = 0, eval = 0, lm = 0, iterations = 0;
+  double pat = 0, lin = 0, ana = 0, fac = 0, sol = 0, eval = 0, lm = 0, iterations = 0;
   for (auto _ : st) {
     double total = 0;
     for (auto& s : setups) {
@@ -305,6 +306,7 @@ void poshForest(benchmark::State& st, bool replan) {
       ++solves;
       const auto& sum = s->planner->lastSummary();
       lin += sum.time_linearize;
+      pat += sum.time_pattern;
       ana += sum.time_analyze;
       fac += sum.time_factorize;
       sol += sum.time_solve;
@@ -320,6 +322,7 @@ void poshForest(benchmark::State& st, bool replan) {
   const double n = std::max(1, solves);
   st.counters["lm_iterations"] = iterations / n;
   st.counters["lin_us"] = 1e6 * lin / n;
+  st.counters["pat_us"] = 1e6 * pat / n;
   st.counters["ana_us"] = 1e6 * ana / n;
   st.counters["fac_us"] = 1e6 * fac / n;
   st.counters["sol_us"] = 1e6 * sol / n;

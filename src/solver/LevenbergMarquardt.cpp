@@ -49,9 +49,9 @@ std::string LevenbergMarquardtSummary::report() const {
   std::ostringstream os;
   os << "LM: " << toString(termination) << ", " << iterations << " iterations (" << accepted_steps
      << " accepted), cost " << initial_cost << " -> " << final_cost << ", " << time_total * 1e3
-     << " ms (linearize " << time_linearize * 1e3 << ", analyze " << time_analyze * 1e3
-     << ", factorize " << time_factorize * 1e3 << ", solve " << time_solve * 1e3 << ", evaluate "
-     << time_evaluate * 1e3 << ")";
+     << " ms (pattern " << time_pattern * 1e3 << ", linearize " << time_linearize * 1e3
+     << ", analyze " << time_analyze * 1e3 << ", factorize " << time_factorize * 1e3 << ", solve "
+     << time_solve * 1e3 << ", evaluate " << time_evaluate * 1e3 << ")";
   return os.str();
 }
 
@@ -74,6 +74,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   const std::size_t builds_before = problem.patternBuilds();
   NormalEquations& ne = problem.normalEquations();
   s.pattern_rebuilt = problem.patternBuilds() != builds_before;
+  if (s.pattern_rebuilt) s.time_pattern = secondsSince(t_start);
   const int n = ne.dimension();
   if (n == 0) {
     s.initial_cost = s.final_cost = problem.cost();

@@ -32,13 +32,12 @@ void NormalEquations::rebuild() {
   block_dim_ = n;
   dimension_ = num_vars * n;
 
-  // Block rows present in each block column (upper triangle: row slot <= column slot). Every
-  // diagonal block is present so the matrix never lacks a column.
-  std::vector<std::vector<int>> column_rows(static_cast<std::size_t>(num_vars));
-  for (int s = 0; s < num_vars; ++s) column_rows[static_cast<std::size_t>(s)].push_back(s);
-
+  // Off-diagonal blocks (row slot < column slot) as sorted, distinct (column << 32 | row) codes;
+  // every diagonal block is present anyway so the matrix never lacks a column. Flat and reused
+  // across rebuilds: per-column vectors made this a tenth of a replan (pruning rebuilds it).
   layouts_.clear();
   layouts_.reserve(problem_.factors_.size());
+  block_codes_.clear();
   std::size_t error_size = 0, jacobian_size = 0, num_pairs = 0;  // of the largest factor
   for (const auto& entry : problem_.factors_) {
     FactorLayout L;
@@ -58,26 +57,49 @@ void NormalEquations::rebuild() {
     num_pairs += static_cast<std::size_t>(L.num_pairs);
     for (int a = 0; a < L.num_keys; ++a)
       for (int b = a + 1; b < L.num_keys; ++b) {
-        const int sa = L.slots[static_cast<std::size_t>(a)];
-        const int sb = L.slots[static_cast<std::size_t>(b)];
-        column_rows[static_cast<std::size_t>(std::max(sa, sb))].push_back(std::min(sa, sb));
+        const auto sa = static_cast<std::uint64_t>(L.slots[static_cast<std::size_t>(a)]);
+        const auto sb = static_cast<std::uint64_t>(L.slots[static_cast<std::size_t>(b)]);
+        if (sa != sb) block_codes_.push_back(std::max(sa, sb) << 32 | std::min(sa, sb));
       }
     layouts_.push_back(L);
   }
-  for (auto& rows : column_rows) {
-    std::sort(rows.begin(), rows.end());
-    rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  // Bucket by column (counting sort), then sort and deduplicate each column's few rows: linear
+  // in the number of factors, where a global sort was a third of the rebuild.
+  off_start_.assign(static_cast<std::size_t>(num_vars) + 1, 0);
+  for (const std::uint64_t code : block_codes_)
+    ++off_start_[static_cast<std::size_t>(code >> 32) + 1];
+  for (int b = 0; b < num_vars; ++b)
+    off_start_[static_cast<std::size_t>(b) + 1] += off_start_[static_cast<std::size_t>(b)];
+  off_rows_.resize(block_codes_.size());
+  fill_.assign(off_start_.begin(), off_start_.end() - 1);
+  for (const std::uint64_t code : block_codes_)
+    off_rows_[static_cast<std::size_t>(fill_[static_cast<std::size_t>(code >> 32)]++)] =
+        static_cast<int>(code & 0xffffffffu);
+  int kept = 0;
+  for (int b = 0; b < num_vars; ++b) {
+    int* first = off_rows_.data() + off_start_[static_cast<std::size_t>(b)];
+    int* last = off_rows_.data() + off_start_[static_cast<std::size_t>(b) + 1];
+    std::sort(first, last);
+    last = std::unique(first, last);
+    off_start_[static_cast<std::size_t>(b)] = kept;  // b's old start is not needed any more
+    int* dest = off_rows_.data() + kept;
+    if (dest != first) std::copy(first, last, dest);  // leftwards: never overlaps badly
+    kept += static_cast<int>(last - first);
   }
+  off_start_[static_cast<std::size_t>(num_vars)] = kept;
+  off_rows_.resize(static_cast<std::size_t>(kept));
+  auto offRows = [&](int b) {
+    const int* first = off_rows_.data() + off_start_[static_cast<std::size_t>(b)];
+    const int* last = off_rows_.data() + off_start_[static_cast<std::size_t>(b) + 1];
+    return std::make_pair(first, last);
+  };
 
   // Compressed column storage of the upper triangle. Column c of block column b holds, for each
   // off-diagonal block row a < b, the n entries a*n..a*n+n-1, then the diagonal block's c+1
   // entries b*n..b*n+c (the diagonal block is last because rows are sorted).
-  std::size_t nnz = 0;
-  for (int b = 0; b < num_vars; ++b) {
-    const std::size_t off = column_rows[static_cast<std::size_t>(b)].size() - 1;
-    nnz += static_cast<std::size_t>(n) * (off * static_cast<std::size_t>(n)) +
-           static_cast<std::size_t>(n * (n + 1) / 2);
-  }
+  const std::size_t nnz =
+      static_cast<std::size_t>(n) * static_cast<std::size_t>(n) * off_rows_.size() +
+      static_cast<std::size_t>(num_vars) * static_cast<std::size_t>(n * (n + 1) / 2);
   Eigen::SparseMatrix<double>& matrix = current_.matrix;
   matrix = Eigen::SparseMatrix<double>(dimension_, dimension_);
   matrix.resizeNonZeros(static_cast<Eigen::Index>(nnz));
@@ -86,12 +108,12 @@ void NormalEquations::rebuild() {
   diagonal_index_.assign(static_cast<std::size_t>(dimension_), 0);
   int pos = 0;
   for (int b = 0; b < num_vars; ++b) {
-    const auto& rows = column_rows[static_cast<std::size_t>(b)];
+    const auto [first, last] = offRows(b);
     for (int c = 0; c < n; ++c) {
       const int col = b * n + c;
       outer[col] = pos;
-      for (std::size_t i = 0; i + 1 < rows.size(); ++i)
-        for (int r = 0; r < n; ++r) inner[pos++] = rows[i] * n + r;
+      for (const int* row = first; row != last; ++row)
+        for (int r = 0; r < n; ++r) inner[pos++] = *row * n + r;
       for (int r = 0; r <= c; ++r) inner[pos++] = b * n + r;
       diagonal_index_[static_cast<std::size_t>(col)] = pos - 1;
     }
@@ -112,9 +134,10 @@ void NormalEquations::rebuild() {
         P.lo = sa <= sb ? a : b;
         P.hi = sa <= sb ? b : a;
         const int lo_slot = std::min(sa, sb), hi_slot = std::max(sa, sb);
-        const auto& rows = column_rows[static_cast<std::size_t>(hi_slot)];
-        const int rank =
-            static_cast<int>(std::lower_bound(rows.begin(), rows.end(), lo_slot) - rows.begin());
+        // Rank of the block row in its column; the diagonal block comes after the off-diagonal
+        // ones, and lower_bound of the column's own slot lands exactly there.
+        const auto [first, last] = offRows(hi_slot);
+        const int rank = static_cast<int>(std::lower_bound(first, last, lo_slot) - first);
         P.column_starts = p * static_cast<std::size_t>(n);
         for (int c = 0; c < n; ++c)
           column_starts_[P.column_starts + static_cast<std::size_t>(c)] =

@@ -90,6 +90,7 @@ struct LevenbergMarquardtSummary {
   /// Evaluating the factors with Jacobians and assembling H, g at the initial point (the
   /// linearisation of an accepted step is done with its trial, in time_evaluate).
   double time_linearize = 0.0;
+  double time_pattern = 0.0;    ///< rebuilding the normal-equation pattern (structure changed)
   double time_analyze = 0.0;    ///< symbolic analysis (only when the pattern changed)
   double time_factorize = 0.0;  ///< numeric factorisation
   double time_solve = 0.0;      ///< triangular solves

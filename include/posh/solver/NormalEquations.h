@@ -130,6 +130,12 @@ class NormalEquations {
   bool fixed_size_kernels_ = true;
 
   std::vector<FactorLayout> layouts_;
+  // rebuild() scratch, kept so that a rebuild after pruning does not allocate: the distinct
+  // off-diagonal blocks and, per block column, their block rows (CSR).
+  std::vector<std::uint64_t> block_codes_;
+  std::vector<int> off_start_;
+  std::vector<int> off_rows_;
+  std::vector<int> fill_;
   std::vector<PairLayout> pairs_;
   std::vector<int> column_starts_;   // valuePtr offset of a block's entries in one column
   std::vector<int> diagonal_index_;  // valuePtr offset of each diagonal entry
