@@ -67,6 +67,8 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
   query_->safety_distance = s.safety_distance;
   query_->sigma = s.obstacle_sigma;
   query_->time_aware = s.time_aware;
+  interpolators2_.reserve(dimension == 2 ? static_cast<std::size_t>(s.check_inter) : 0);
+  interpolators3_.reserve(dimension == 3 ? static_cast<std::size_t>(s.check_inter) : 0);
   for (int k = 1; k <= s.check_inter; ++k) {
     const double tau = k * s.dt / (s.check_inter + 1);
     if (dimension == 2)
@@ -207,6 +209,8 @@ void TrajectoryGraph::addEdgeFactors(int edge) {
     ef.gp = problem_->addFactor(std::make_shared<factors::GpPriorFactor<3>>(
         e.from, e.to, dt, settings_.qc * gp::SpaceMatrix<3>::Identity(), scale));
   }
+  edge_obstacle_[edge].reserve(static_cast<std::size_t>(settings_.check_inter));
+  ef.interpolated.reserve(static_cast<std::size_t>(settings_.check_inter));
   for (int k = 1; k <= settings_.check_inter; ++k) {
     // Lambda and Psi depend only on tau and dt (a scale of Qc cancels), so every edge shares
     // the check_inter interpolators made in the constructor.

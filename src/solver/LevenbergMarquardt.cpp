@@ -158,15 +158,18 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
       damping_.setConstant(lambda);
     ne.setDamping(damping_);
 
+    // Each phase's end time is the next one's start (a clock read costs ~30 ns on this VM).
     t0 = Clock::now();
     const bool factorized = linear_solver_->factorize(ne.matrix());
-    s.time_factorize += secondsSince(t0);
+    auto t1 = Clock::now();
+    s.time_factorize += std::chrono::duration<double>(t1 - t0).count();
     bool solved = false;
     if (factorized) {
       rhs_ = -ne.gradient();
-      t0 = Clock::now();
       solved = linear_solver_->solve(rhs_, step_);
-      s.time_solve += secondsSince(t0);
+      t0 = t1;
+      t1 = Clock::now();
+      s.time_solve += std::chrono::duration<double>(t1 - t0).count();
     }
     if (!solved) {
       // Not positive definite (or numerically broken): more damping makes it PD eventually.
@@ -181,7 +184,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
     }
 
     trial_ = x + step_;
-    t0 = Clock::now();
+    t0 = t1;
     // The trial is linearised, not only evaluated: if it is accepted, that is the next
     // linearisation (each factor evaluated once per step instead of twice). A trial above
     // cost * (1 + tol) is rejected and not "converged" whatever its exact value, so its
