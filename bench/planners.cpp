@@ -20,8 +20,10 @@
 // Every benchmark times each solve itself, in CPU time of the benchmark thread (the planners are
 // single-threaded; on a shared machine wall time also counts time spent descheduled), and reports
 // the median and 95th percentile (nearest rank) as counters median_ms / p95_ms (Google
-// Benchmark's Time column is the mean of the same manual times), plus the LM iteration count of
-// the last solve.
+// Benchmark's Time column is the mean of the same manual times), plus the LM iteration count and
+// where the LM's wall time went (pat_us pattern rebuild, ana_us symbolic analysis, lin_us first
+// linearisation, fac_us factorisations, sol_us solves, eval_us trial points, lm_us all of it):
+// of the last solve, or for the forest benchmarks the means per solve.
 
 #include <benchmark/benchmark.h>
 
