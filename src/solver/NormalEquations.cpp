@@ -157,6 +157,14 @@ void NormalEquations::rebuild() {
   ++pattern_builds_;
 }
 
+namespace {
+// A Jacobian block of R rows and N columns (row-major, as factors write it).
+template <int R, int N>
+Eigen::Map<const Eigen::Matrix<double, R, N, Eigen::RowMajor>> fixedRows(const double* j) {
+  return Eigen::Map<const Eigen::Matrix<double, R, N, Eigen::RowMajor>>(j);
+}
+}  // namespace
+
 template <int N>
 void NormalEquations::addPairs(const FactorLayout& L, int rows, double* const* js, double* dest) {
   using JacobianBlock = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor>>;
@@ -176,7 +184,16 @@ void NormalEquations::addPairs(const FactorLayout& L, int rows, double* const* j
         for (int r = 0; r < rmax; ++r) col[r] += block_scratch_(r, c);
       }
     } else {
-      const Eigen::Matrix<double, N, N> B = Jlo.transpose().lazyProduct(Jhi);
+      // Obstacle hinges mostly have one or two rows: a fixed row count turns the product's
+      // runtime-length inner loop into straight-line code (same terms, same order, same result).
+      Eigen::Matrix<double, N, N> B;
+      if (rows == 1) {
+        B.noalias() = fixedRows<1, N>(js[P.lo]).transpose().lazyProduct(fixedRows<1, N>(js[P.hi]));
+      } else if (rows == 2) {
+        B.noalias() = fixedRows<2, N>(js[P.lo]).transpose().lazyProduct(fixedRows<2, N>(js[P.hi]));
+      } else {
+        B.noalias() = Jlo.transpose().lazyProduct(Jhi);
+      }
       for (int c = 0; c < N; ++c) {
         double* col = dest + starts[c];
         const int rmax = diagonal ? c + 1 : N;
@@ -226,9 +243,15 @@ double NormalEquations::linearizeImpl(const Eigen::VectorXd& x, double stop_abov
     cost += 0.5 * ev.squaredNorm();
     if (cost > stop_above) return cost;  // every term is >= 0: the rest can only add
     for (int k = 0; k < L.num_keys; ++k) {
+      auto g = gradient.segment(L.slots[static_cast<std::size_t>(k)] * n, n);
+      if constexpr (N != Eigen::Dynamic) {
+        if (rows == 1) {
+          g.noalias() += fixedRows<1, N>(js[k]).transpose() * ev[0];
+          continue;
+        }
+      }
       const JacobianBlock J(js[k], rows, n);
-      gradient.segment(L.slots[static_cast<std::size_t>(k)] * n, n).noalias() +=
-          J.transpose().lazyProduct(ev);
+      g.noalias() += J.transpose().lazyProduct(ev);
     }
     if (!L.constant) addPairs<N>(L, rows, js, values);
   }
