@@ -314,35 +314,34 @@ bool BlockCholeskySolver::factorizeImpl() {
 
 bool BlockCholeskySolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   if (!factorized_ || b.size() != work_.size()) return false;
-  for (int k = 0; k < blocks_; ++k)
-    work_.segment(static_cast<Eigen::Index>(k) * n_, n_) =
-        b.segment(static_cast<Eigen::Index>(order_[static_cast<std::size_t>(k)]) * n_, n_);
+  x.resize(b.size());
   switch (n_) {
     case 2:
-      solveImpl<2>(work_);
+      solveImpl<2>(b, x);
       break;
     case 4:
-      solveImpl<4>(work_);
+      solveImpl<4>(b, x);
       break;
     case 6:
-      solveImpl<6>(work_);
+      solveImpl<6>(b, x);
       break;
     default:
-      solveImpl<Eigen::Dynamic>(work_);
+      solveImpl<Eigen::Dynamic>(b, x);
   }
-  x.resize(b.size());
-  for (int k = 0; k < blocks_; ++k)
-    x.segment(static_cast<Eigen::Index>(order_[static_cast<std::size_t>(k)]) * n_, n_) =
-        work_.segment(static_cast<Eigen::Index>(k) * n_, n_);
   return x.allFinite();
 }
 
 template <int N>
-void BlockCholeskySolver::solveImpl(Eigen::VectorXd& y) const {
+void BlockCholeskySolver::solveImpl(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   const int n = N == Eigen::Dynamic ? n_ : N;
   const std::size_t nn = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
   const double* v = values_.data();
+  Eigen::VectorXd& y = work_;
   auto segment = [&](int block) { return y.data() + static_cast<std::ptrdiff_t>(block) * n; };
+  // Into elimination order (fixed-size block copies).
+  for (int k = 0; k < blocks_; ++k)
+    VectorMap<N>(segment(k), n) = Eigen::Map<const Eigen::Matrix<double, N, 1>>(
+        b.data() + static_cast<std::ptrdiff_t>(order_[static_cast<std::size_t>(k)]) * n, n);
   for (int j = 0; j < blocks_; ++j) {  // L z = y
     const int begin = column_start_[static_cast<std::size_t>(j)];
     const int end = column_start_[static_cast<std::size_t>(j) + 1];
@@ -368,6 +367,9 @@ void BlockCholeskySolver::solveImpl(Eigen::VectorXd& y) const {
     }
     backSubstitute<N>(v + static_cast<std::size_t>(begin) * nn, segment(j), n);
   }
+  for (int k = 0; k < blocks_; ++k)  // back to the caller's order
+    VectorMap<N>(x.data() + static_cast<std::ptrdiff_t>(order_[static_cast<std::size_t>(k)]) * n,
+                 n) = VectorMap<N>(segment(k), n);
 }
 
 }  // namespace posh::solver

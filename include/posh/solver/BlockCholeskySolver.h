@@ -32,7 +32,8 @@ class BlockCholeskySolver final : public LinearSolver {
   template <int N>
   bool factorizeImpl();
   template <int N>
-  void solveImpl(Eigen::VectorXd& x) const;
+  // x <- A^-1 b through work_ (b in the caller's order, permuted in and out here).
+  void solveImpl(const Eigen::VectorXd& b, Eigen::VectorXd& x);
 
   int n_ = 0;               // block dimension
   int blocks_ = 0;          // number of block columns
