@@ -22,6 +22,15 @@ GpPriorFactor<D>::GpPriorFactor(solver::Key key_i, solver::Key key_j, double dt,
 }
 
 template <int D>
+GpPriorFactor<D>::GpPriorFactor(solver::Key key_i, solver::Key key_j,
+                                const GpPriorFactor& same_noise)
+    : solver::Factor({key_i, key_j}, 2 * D),
+      dt_(same_noise.dt_),
+      phi_(same_noise.phi_),
+      sqrt_info_(same_noise.sqrt_info_),
+      whitened_phi_(same_noise.whitened_phi_) {}
+
+template <int D>
 int GpPriorFactor<D>::evaluate(const double* const* x, int block_dim, double* error,
                                double* const* jacobians) const {
   constexpr int N = 2 * D;

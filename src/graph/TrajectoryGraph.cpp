@@ -76,6 +76,17 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
     else
       interpolators3_.emplace_back(tau, s.dt);
   }
+  if (dimension == 2) {
+    const gp::SpaceMatrix<2> qc = s.qc * gp::SpaceMatrix<2>::Identity();
+    gp_chain_prototype_ = std::make_shared<factors::GpPriorFactor<2>>(0, 1, s.dt, qc, 1.0);
+    gp_cross_prototype_ =
+        std::make_shared<factors::GpPriorFactor<2>>(0, 1, s.dt, qc, s.interconnect_noise);
+  } else {
+    const gp::SpaceMatrix<3> qc = s.qc * gp::SpaceMatrix<3>::Identity();
+    gp_chain_prototype_ = std::make_shared<factors::GpPriorFactor<3>>(0, 1, s.dt, qc, 1.0);
+    gp_cross_prototype_ =
+        std::make_shared<factors::GpPriorFactor<3>>(0, 1, s.dt, qc, s.interconnect_noise);
+  }
   lm_ = std::make_unique<solver::LevenbergMarquardt>(s.lm);
 }
 
@@ -198,16 +209,16 @@ void TrajectoryGraph::addNodeFactors(int node) {
 
 void TrajectoryGraph::addEdgeFactors(int edge) {
   const GraphEdge& e = topology_->edge(edge);
-  const double scale = e.cross ? settings_.interconnect_noise : 1.0;
   const double dt = settings_.dt;
   const double offset = (topology_->node(e.from).layer - rootLayer()) * dt;
   EdgeFactors& ef = edge_factors_[edge];
+  const solver::Factor& prototype = e.cross ? *gp_cross_prototype_ : *gp_chain_prototype_;
   if (dim_ == 2) {
     ef.gp = problem_->addFactor(std::make_shared<factors::GpPriorFactor<2>>(
-        e.from, e.to, dt, settings_.qc * gp::SpaceMatrix<2>::Identity(), scale));
+        e.from, e.to, static_cast<const factors::GpPriorFactor<2>&>(prototype)));
   } else {
     ef.gp = problem_->addFactor(std::make_shared<factors::GpPriorFactor<3>>(
-        e.from, e.to, dt, settings_.qc * gp::SpaceMatrix<3>::Identity(), scale));
+        e.from, e.to, static_cast<const factors::GpPriorFactor<3>&>(prototype)));
   }
   edge_obstacle_[edge].reserve(static_cast<std::size_t>(settings_.check_inter));
   ef.interpolated.reserve(static_cast<std::size_t>(settings_.check_inter));

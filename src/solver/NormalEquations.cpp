@@ -249,6 +249,11 @@ double NormalEquations::linearizeImpl(const Eigen::VectorXd& x, double stop_abov
           g.noalias() += fixedRows<1, N>(js[k]).transpose() * ev[0];
           continue;
         }
+        if (rows == N) {  // e.g. GP priors: one row per state entry
+          g.noalias() += fixedRows<N, N>(js[k]).transpose().lazyProduct(
+              Eigen::Map<const Eigen::Matrix<double, N, 1>>(error_scratch_.data()));
+          continue;
+        }
       }
       const JacobianBlock J(js[k], rows, n);
       g.noalias() += J.transpose().lazyProduct(ev);

@@ -97,6 +97,32 @@ TYPED_TEST(GpFactorTest, GpPriorJacobiansAndWhitening) {
   EXPECT_THROW(GpPriorFactor<D>(1, 2, 0.5, Qc, -1.0), std::invalid_argument);
 }
 
+// A prior copied from another one with the same noise is that prior on other keys: the same
+// errors and Jacobians to the bit.
+TYPED_TEST(GpFactorTest, GpPriorFromAPrototypeEqualsAFreshOne) {
+  constexpr int D = TypeParam::D;
+  std::mt19937 rng(10 + D);
+  std::normal_distribution<double> g;
+  const gp::SpaceMatrix<D> Qc = 2.5 * gp::SpaceMatrix<D>::Identity();
+  const GpPriorFactor<D> prototype(0, 1, 0.4, Qc, 100.0);
+  const GpPriorFactor<D> copy(5, 9, prototype);
+  const GpPriorFactor<D> fresh(5, 9, 0.4, Qc, 100.0);
+  EXPECT_EQ(copy.keys(), fresh.keys());
+  EXPECT_EQ(copy.dt(), fresh.dt());
+  const gp::State<D> xi = gp::State<D>::NullaryExpr([&] { return g(rng); });
+  const gp::State<D> xj = gp::State<D>::NullaryExpr([&] { return g(rng); });
+  const double* xs[2] = {xi.data(), xj.data()};
+  gp::State<D> e_copy, e_fresh;
+  gp::StateMatrix<D> jc[2], jf[2];
+  double* js_copy[2] = {jc[0].data(), jc[1].data()};
+  double* js_fresh[2] = {jf[0].data(), jf[1].data()};
+  ASSERT_EQ(copy.evaluate(xs, 2 * D, e_copy.data(), js_copy), 2 * D);
+  ASSERT_EQ(fresh.evaluate(xs, 2 * D, e_fresh.data(), js_fresh), 2 * D);
+  EXPECT_EQ(e_copy, e_fresh);
+  EXPECT_EQ(jc[0], jf[0]);
+  EXPECT_EQ(jc[1], jf[1]);
+}
+
 TYPED_TEST(GpFactorTest, PriorJacobianAndError) {
   constexpr int D = TypeParam::D;
   Eigen::VectorXd m = Eigen::VectorXd::LinSpaced(2 * D, 1.0, 2.0);

@@ -26,6 +26,10 @@ class GpPriorFactor final : public solver::Factor {
                 const gp::SpaceMatrix<D>& Qc = gp::SpaceMatrix<D>::Identity(),
                 double qc_scale = 1.0);
 
+  /// The same prior (dt and noise) as `same_noise` between two other states: copies its
+  /// precomputed matrices, which depend only on dt and Qc (a graph's edges share a few).
+  GpPriorFactor(solver::Key key_i, solver::Key key_j, const GpPriorFactor& same_noise);
+
   int evaluate(const double* const* x, int block_dim, double* error,
                double* const* jacobians) const override;
   /// Linear error: the Jacobians are constant.

@@ -92,8 +92,9 @@ template <int D>
 class GpInterpolator {
  public:
   /// @param tau time after x_i [s], 0 <= tau <= dt. @param dt time between x_i and x_j [s] > 0.
-  GpInterpolator(double tau, double dt)
-      : tau_(tau), dt_(dt), lambda_(Lambda<D>(tau, dt)), psi_(Psi<D>(tau, dt)) {}
+  GpInterpolator(double tau, double dt) : tau_(tau), dt_(dt), psi_(Psi<D>(tau, dt)) {
+    lambda_ = Phi<D>(tau) - psi_ * Phi<D>(dt);  // Lambda() without computing Psi again
+  }
 
   State<D> interpolate(const State<D>& x_i, const State<D>& x_j) const {
     return lambda_ * x_i + psi_ * x_j;

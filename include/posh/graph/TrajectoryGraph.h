@@ -137,6 +137,10 @@ class TrajectoryGraph {
   // dimension; only the graph's own is filled).
   std::vector<gp::GpInterpolator<2>> interpolators2_;
   std::vector<gp::GpInterpolator<3>> interpolators3_;
+  // The GP priors of chain edges and of cross edges (noise scaled by Q_I), keys 0 -> 1: every
+  // edge's prior copies one of them instead of recomputing Q(dt)^-1 and its square root.
+  std::shared_ptr<const solver::Factor> gp_chain_prototype_;
+  std::shared_ptr<const solver::Factor> gp_cross_prototype_;
   std::unique_ptr<ChainGraph> topology_;
   std::unique_ptr<solver::Problem> problem_;
   std::unique_ptr<solver::LevenbergMarquardt> lm_;
