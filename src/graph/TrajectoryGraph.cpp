@@ -159,6 +159,11 @@ void TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
   initialValues(start_state, goal, seeds, values);
   for (std::size_t i = 0; i < values.size(); ++i) problem_->addVariable(i, values[i]);
 
+  // Per node an obstacle and a bounds factor, per edge a GP prior and check_inter hinges, plus
+  // the start and goal priors.
+  problem_->reserveFactors(
+      2 * topology_->nodes().size() +
+      topology_->edges().size() * (1 + static_cast<std::size_t>(settings_.check_inter)) + 2);
   node_factors_.assign(topology_->nodes().size(), {});
   edge_factors_.assign(topology_->edges().size(), {});
   node_obstacle_.assign(topology_->nodes().size(), nullptr);

@@ -38,6 +38,11 @@ std::size_t Problem::removeVariables(const std::vector<Key>& keys) {
   return removed;
 }
 
+void Problem::reserveFactors(std::size_t count) {
+  factors_.reserve(count);
+  factor_index_.reserve(count);
+}
+
 FactorId Problem::addFactor(std::shared_ptr<const Factor> factor) {
   if (!factor) throw std::invalid_argument("Problem::addFactor: null factor");
   for (Key k : factor->keys())

@@ -60,6 +60,9 @@ class Problem {
   /// Add a factor. @throws std::invalid_argument if it is null or one of its keys is not a
   /// variable of this problem. @return its stable id.
   FactorId addFactor(std::shared_ptr<const Factor> factor);
+  /// Room for this many factors in total without regrowing the factor table (a graph builder
+  /// that knows its size avoids repeated rehashing).
+  void reserveFactors(std::size_t count);
   /// @return false if the id is unknown.
   bool removeFactor(FactorId id);
   bool hasFactor(FactorId id) const { return factor_index_.count(id) != 0; }
