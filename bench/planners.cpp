@@ -161,20 +161,46 @@ struct Setup {
   }
 };
 
+// Where LM solves spent their wall time [us], as means over the solves added: the rest of a
+// solve is graph building, path search and the OMPL adapter.
+class LmPhases {
+ public:
+  void add(const solver::LevenbergMarquardtSummary& s) {
+    pattern_ += s.time_pattern;
+    linearize_ += s.time_linearize;
+    analyze_ += s.time_analyze;
+    factorize_ += s.time_factorize;
+    solve_ += s.time_solve;
+    evaluate_ += s.time_evaluate;
+    total_ += s.time_total;
+    iterations_ += s.iterations;
+    ++solves_;
+  }
+  void report(benchmark::State& st) const {
+    const double n = std::max(1, solves_);
+    st.counters["lm_iterations"] = iterations_ / n;
+    st.counters["pat_us"] = 1e6 * pattern_ / n;
+    st.counters["lin_us"] = 1e6 * linearize_ / n;
+    st.counters["ana_us"] = 1e6 * analyze_ / n;
+    st.counters["fac_us"] = 1e6 * factorize_ / n;
+    st.counters["sol_us"] = 1e6 * solve_ / n;
+    st.counters["eval_us"] = 1e6 * evaluate_ / n;
+    st.counters["lm_us"] = 1e6 * total_ / n;
+  }
+
+ private:
+  double pattern_ = 0, linearize_ = 0, analyze_ = 0, factorize_ = 0, solve_ = 0, evaluate_ = 0,
+         total_ = 0, iterations_ = 0;
+  int solves_ = 0;
+};
+
+// The last solve's LM summary and status.
 void reportSummary(benchmark::State& st, const planners::GraphPlanner& p, bool exact) {
-  const auto& s = p.lastSummary();
-  st.counters["lm_iterations"] = s.iterations;
-  st.counters["lm_accepted"] = s.accepted_steps;
+  LmPhases phases;
+  phases.add(p.lastSummary());
+  phases.report(st);
+  st.counters["lm_accepted"] = p.lastSummary().accepted_steps;
   st.counters["exact"] = exact ? 1.0 : 0.0;
-  // Where the last solve's LM time went [us, wall]; the rest of a solve is graph building, path
-  // search and the OMPL adapter.
-  st.counters["lin_us"] = 1e6 * s.time_linearize;
-  st.counters["pat_us"] = 1e6 * s.time_pattern;
-  st.counters["ana_us"] = 1e6 * s.time_analyze;
-  st.counters["fac_us"] = 1e6 * s.time_factorize;
-  st.counters["sol_us"] = 1e6 * s.time_solve;
-  st.counters["eval_us"] = 1e6 * s.time_evaluate;
-  st.counters["lm_us"] = 1e6 * s.time_total;
 }
 
 // ---- (a) GPMP2 on multi_obstacle ---------------------------------------------------------------
@@ -290,7 +316,7 @@ void poshForest(benchmark::State& st, bool replan) {
   }
   Samples samples;
   int exact = 0, solves = 0;
-  double pat = 0, lin = 0, ana = 0, fac = 0, sol = 0, eval = 0, lm = 0, iterations = 0;
+  LmPhases phases;
   for (auto _ : st) {
     double total = 0;
     for (auto& s : setups) {
@@ -306,30 +332,13 @@ void poshForest(benchmark::State& st, bool replan) {
       total += t;
       exact += status == ob::PlannerStatus::EXACT_SOLUTION ? 1 : 0;
       ++solves;
-      const auto& sum = s->planner->lastSummary();
-      lin += sum.time_linearize;
-      pat += sum.time_pattern;
-      ana += sum.time_analyze;
-      fac += sum.time_factorize;
-      sol += sum.time_solve;
-      eval += sum.time_evaluate;
-      lm += sum.time_total;
-      iterations += sum.iterations;
+      phases.add(s->planner->lastSummary());
     }
     st.SetIterationTime(total / static_cast<double>(setups.size()));
   }
   samples.report(st);
   st.counters["exact_fraction"] = static_cast<double>(exact) / std::max(1, solves);
-  // Means per solve of the LM's phases [us, wall] and of its iteration count.
-  const double n = std::max(1, solves);
-  st.counters["lm_iterations"] = iterations / n;
-  st.counters["lin_us"] = 1e6 * lin / n;
-  st.counters["pat_us"] = 1e6 * pat / n;
-  st.counters["ana_us"] = 1e6 * ana / n;
-  st.counters["fac_us"] = 1e6 * fac / n;
-  st.counters["sol_us"] = 1e6 * sol / n;
-  st.counters["eval_us"] = 1e6 * eval / n;
-  st.counters["lm_us"] = 1e6 * lm / n;
+  phases.report(st);  // means per solve
   st.SetLabel(st.range(0) <= 13 ? forestName(static_cast<int>(st.range(0))) : "all forests");
 }
 
