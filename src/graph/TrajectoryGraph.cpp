@@ -275,14 +275,6 @@ bool TrajectoryGraph::inBounds(const Eigen::Vector3d& p) const {
   return true;
 }
 
-VectorXd TrajectoryGraph::interpolate(const Eigen::Ref<const VectorXd>& xi,
-                                      const Eigen::Ref<const VectorXd>& xj, double tau) const {
-  if (dim_ == 2) {
-    return gp::interpolate<2>(xi, xj, tau, settings_.dt);
-  }
-  return gp::interpolate<3>(xi, xj, tau, settings_.dt);
-}
-
 const GraphPath& TrajectoryGraph::updateBestPath() {
   if (!built()) throw std::logic_error("TrajectoryGraph::updateBestPath before build");
   // One distance query per hinge point gives both its cost and its collision check (a point is

@@ -32,9 +32,9 @@ void NormalEquations::rebuild() {
   block_dim_ = n;
   dimension_ = num_vars * n;
 
-  // Off-diagonal blocks (row slot < column slot) as sorted, distinct (column << 32 | row) codes;
-  // every diagonal block is present anyway so the matrix never lacks a column. Flat and reused
-  // across rebuilds: per-column vectors made this a tenth of a replan (pruning rebuilds it).
+  // Off-diagonal blocks (row slot < column slot) as (column << 32 | row) codes, repeats included;
+  // every diagonal block is present anyway so the matrix never lacks a column. Flat buffers
+  // reused across rebuilds, because pruning rebuilds the pattern at every replan.
   layouts_.clear();
   layouts_.reserve(problem_.factors_.size());
   block_codes_.clear();

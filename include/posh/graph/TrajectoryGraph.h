@@ -126,8 +126,6 @@ class TrajectoryGraph {
   void initialValues(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal,
                      const std::vector<std::vector<Eigen::VectorXd>>* seeds,
                      std::vector<Eigen::VectorXd>& values) const;
-  Eigen::VectorXd interpolate(const Eigen::Ref<const Eigen::VectorXd>& xi,
-                              const Eigen::Ref<const Eigen::VectorXd>& xj, double tau) const;
   void applyRemoval(const ChainGraph::Removed& removed);
 
   TrajectoryGraphSettings settings_;
