@@ -194,33 +194,47 @@ class InterpolatedObstacleFactor final : public ObstacleFactorBase {
 
   int evaluate(const double* const* x, int block_dim, double* error,
                double* const* jacobians) const override;
-  Eigen::Vector3d point(const double* const* x) const override;
+  Eigen::Vector3d point(const double* const* x) const override { return interpolatedPoint(x); }
   double pointTimeOffset() const override { return time_offset_ + interpolator_.tau(); }
 
   const gp::GpInterpolator<D>& interpolator() const { return interpolator_; }
 
  private:
+  // Forced inline: evaluate() is the optimiser's hottest call and the compiler's heuristics
+  // inlined this in some translation units and not in others (2 % of a GPMP2 solve).
+  EIGEN_ALWAYS_INLINE Eigen::Vector3d interpolatedPoint(const double* const* x) const {
+    const gp::State<D> xi = solver::ConstVectorMap<2 * D>(x[0]);
+    const gp::State<D> xj = solver::ConstVectorMap<2 * D>(x[1]);
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    p.template head<D>() = interpolator_.interpolate(xi, xj).template head<D>();
+    return p;
+  }
+
   gp::GpInterpolator<D> interpolator_;
 };
 
 // ---- implementation -------------------------------------------------------------------------
 
 template <int D>
-Eigen::Vector3d InterpolatedObstacleFactor<D>::point(const double* const* x) const {
-  const gp::State<D> xi = solver::ConstVectorMap<2 * D>(x[0]);
-  const gp::State<D> xj = solver::ConstVectorMap<2 * D>(x[1]);
-  Eigen::Vector3d p = Eigen::Vector3d::Zero();
-  p.head<D>() = interpolator_.interpolate(xi, xj).template head<D>();
-  return p;
-}
-
-template <int D>
 int InterpolatedObstacleFactor<D>::evaluate(const double* const* x, int block_dim, double* error,
                                             double* const* jacobians) const {
-  return detail::writeHinge<D>(*query_, point(x), query_->queryTime(pointTimeOffset()), maxRows(),
-                               block_dim, error, jacobians ? jacobians[0] : nullptr,
+  return detail::writeHinge<D>(*query_, interpolatedPoint(x), query_->queryTime(pointTimeOffset()),
+                               maxRows(), block_dim, error, jacobians ? jacobians[0] : nullptr,
                                jacobians ? jacobians[1] : nullptr, &interpolator_.lambda(),
                                &interpolator_.psi());
 }
+
+// Instantiated once, in src/factors/ObstacleFactors.cpp, so that the optimiser's hottest
+// functions are compiled in one known place rather than in whichever user's copy the linker keeps.
+extern template class ObstacleFactor<2>;
+extern template class ObstacleFactor<3>;
+extern template class InterpolatedObstacleFactor<2>;
+extern template class InterpolatedObstacleFactor<3>;
+extern template int detail::writeHinge<2>(const ObstacleQuery&, const Eigen::Vector3d&, double, int,
+                                          int, double*, double*, double*, const gp::StateMatrix<2>*,
+                                          const gp::StateMatrix<2>*);
+extern template int detail::writeHinge<3>(const ObstacleQuery&, const Eigen::Vector3d&, double, int,
+                                          int, double*, double*, double*, const gp::StateMatrix<3>*,
+                                          const gp::StateMatrix<3>*);
 
 }  // namespace posh::factors
