@@ -66,9 +66,14 @@ StateMatrix<D> Psi(double tau, double dt, const SpaceMatrix<D>& Qc = SpaceMatrix
 
 /// Interpolation gain on the earlier state x_i: Lambda = Phi(tau) - Psi(tau) Phi(dt).
 template <int D>
+StateMatrix<D> LambdaFromPsi(const StateMatrix<D>& psi, double tau, double dt) {
+  return Phi<D>(tau) - psi * Phi<D>(dt);
+}
+/// The same from tau and dt.
+template <int D>
 StateMatrix<D> Lambda(double tau, double dt,
                       const SpaceMatrix<D>& Qc = SpaceMatrix<D>::Identity()) {
-  return Phi<D>(tau) - Psi<D>(tau, dt, Qc) * Phi<D>(dt);
+  return LambdaFromPsi<D>(Psi<D>(tau, dt, Qc), tau, dt);
 }
 
 /// GP posterior mean at tau in [0, dt] between x_i (time 0) and x_j (time dt):
@@ -93,7 +98,7 @@ class GpInterpolator {
  public:
   /// @param tau time after x_i [s], 0 <= tau <= dt. @param dt time between x_i and x_j [s] > 0.
   GpInterpolator(double tau, double dt) : tau_(tau), dt_(dt), psi_(Psi<D>(tau, dt)) {
-    lambda_ = Phi<D>(tau) - psi_ * Phi<D>(dt);  // Lambda() without computing Psi again
+    lambda_ = LambdaFromPsi<D>(psi_, tau, dt);  // Lambda() without computing Psi again
   }
 
   State<D> interpolate(const State<D>& x_i, const State<D>& x_j) const {
