@@ -1,4 +1,5 @@
-// posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--threads N] [--budget S]
+// posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--first-run K] [--threads N]
+//            [--budget S]
 //            [--set key=value ...] [--config FILE] [--json FILE] [--markdown FILE]
 //            [--ompl-log FILE] [--plots DIR]
 #include <algorithm>
@@ -28,9 +29,10 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kBenchUsage =
-    "usage: posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--threads N]\n"
-    "                  [--budget SECONDS] [--set key=value ...] [--config FILE | --no-config]\n"
-    "                  [--json FILE] [--markdown FILE] [--ompl-log FILE] [--plots DIR]\n"
+    "usage: posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--first-run K]\n"
+    "                  [--threads N] [--budget SECONDS] [--set key=value ...]\n"
+    "                  [--config FILE | --no-config] [--json FILE] [--markdown FILE] [--ompl-log "
+    "FILE] [--plots DIR]\n"
     "                  [--quiet] [--verbose]\n"
     "  Monte-Carlo benchmark (DESIGN.md section 9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
@@ -38,6 +40,8 @@ const char* kBenchUsage =
     "  --scenes     scene files (default: scenes/narrow_passage.yaml and scenes/forest_*.yaml)\n"
     "  --planners   planner names or variants of the config (default POSH,GPMP2,GPMPGraph)\n"
     "  --runs       Monte-Carlo runs per scene and planner (default 10)\n"
+    "  --first-run  run index of the first run (default 0): runs K .. K+N-1, other worlds\n"
+    "               than the default ones (tune on one range of runs, report on another)\n"
     "  --threads    worker threads (default: hardware concurrency)\n"
     "  --budget     planning budget per step [s] (default 0.5)\n"
     "  --set        key=value for every selected planner that has the parameter, or\n"
@@ -145,6 +149,10 @@ int benchCommand(const Args& args) {
         const auto n = parseCount(a, v);
         if (n < 1 || n > 100000) throw UsageError("--runs must be in [1, 100000]");
         options.runs = static_cast<int>(n);
+      } else if (a == "--first-run") {
+        const auto n = parseCount(a, v);
+        if (n > 1000000000) throw UsageError("--first-run must be at most 1000000000");
+        options.first_run = static_cast<std::uint64_t>(n);
       } else if (a == "--threads") {
         const auto n = parseCount(a, v);
         if (n < 1 || n > 1024) throw UsageError("--threads must be in [1, 1024]");

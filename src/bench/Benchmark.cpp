@@ -174,6 +174,7 @@ BenchResult runBenchmark(const BenchOptions& options) {
   }
   result.planners = resolvePlanners(options);
   result.runs = options.runs;
+  result.first_run = options.first_run;
   result.budget = options.budget;
   result.started = localDateTime();
 
@@ -204,7 +205,7 @@ BenchResult runBenchmark(const BenchOptions& options) {
       online::EpisodeOptions eo;
       eo.planner = spec.planner;
       eo.parameters = spec.parameters;
-      eo.run = run;
+      eo.run = options.first_run + run;
       eo.budget = options.budget;
       eo.samples_per_step = options.samples_per_step;
       eo.record = false;
@@ -215,7 +216,7 @@ BenchResult runBenchmark(const BenchOptions& options) {
         out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         out.scene = result.scenes[scene];
         out.planner = spec.label;
-        out.run = run;
+        out.run = eo.run;
         out.metrics = std::move(r.metrics);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -229,7 +230,7 @@ BenchResult runBenchmark(const BenchOptions& options) {
         const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
         std::ostringstream line;
         line << "[" << done << "/" << total << "] " << out.scene << " " << out.planner << " run "
-             << run << ": " << outcome(out.metrics) << ", " << std::fixed << std::setprecision(1)
+             << eo.run << ": " << outcome(out.metrics) << ", " << std::fixed << std::setprecision(1)
              << elapsed << " s elapsed\n";
         *options.progress << line.str() << std::flush;
       }

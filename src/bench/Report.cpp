@@ -202,9 +202,13 @@ std::string toMarkdown(const BenchResult& result) {
   std::ostringstream md;
   md << "# POSH benchmark\n\n"
      << result.runs << " Monte-Carlo runs per scene and planner (run r of every planner on the "
-     << "same world), planning budget " << fixed(result.budget, 3) << " s per step, "
-     << result.threads << " thread" << (result.threads == 1 ? "" : "s") << ", "
-     << fixed(result.wall_seconds, 1) << " s wall time, started " << result.started << ".\n\n"
+     << "same world"
+     << (result.first_run != 0 ? "; run indices " + std::to_string(result.first_run) + " to " +
+                                     std::to_string(result.first_run + result.runs - 1)
+                               : std::string())
+     << "), planning budget " << fixed(result.budget, 3) << " s per step, " << result.threads
+     << " thread" << (result.threads == 1 ? "" : "s") << ", " << fixed(result.wall_seconds, 1)
+     << " s wall time, started " << result.started << ".\n\n"
      << "Collision intensity: mean over the runs that collided (0 if none), as in the paper. "
      << "Computation time at t>0: median (95th percentile) over all steps of all runs. Bold: "
      << "the best value (success rate and homotopy switches highest, the rest lowest), as the "

@@ -315,6 +315,28 @@ TEST(Benchmark, GraphPlannersAreDeterministicAcrossThreadCounts) {
   if (compared == 0) GTEST_SKIP() << "every episode ran into the planning budget (machine busy)";
 }
 
+TEST(Benchmark, FirstRunSelectsTheSameWorldsAsAnOffsetInALongerRun) {
+  // Runs {1} alone are run 1 of the default range {0, 1}: same seed, same world, same episode.
+  const auto& a = singleThreaded();
+  auto o = smallOptions(1);
+  o.planners = {"GPMP2"};
+  o.runs = 1;
+  o.first_run = 1;
+  const auto b = bench::runBenchmark(o);
+  EXPECT_EQ(b.first_run, 1u);
+  ASSERT_EQ(b.episodes.size(), 1u);
+  EXPECT_EQ(b.at(0, 0, 0).run, 1u);
+  const auto& x = a.at(0, 1, 1).metrics;  // GPMP2, run 1
+  const auto& y = b.at(0, 0, 0).metrics;
+  EXPECT_EQ(x.success, y.success);
+  EXPECT_DOUBLE_EQ(x.distance, y.distance);
+  EXPECT_DOUBLE_EQ(x.collision_intensity, y.collision_intensity);
+  EXPECT_EQ(x.homotopy_switches, y.homotopy_switches);
+  // ... and run 0 is a different world.
+  EXPECT_NE(a.at(0, 1, 0).metrics.distance, y.distance);
+  EXPECT_NE(bench::toMarkdown(b).find("run indices 1 to 1"), std::string::npos);
+}
+
 TEST(Benchmark, MarkdownHasThePaperRows) {
   const std::string md = bench::toMarkdown(singleThreaded());
   EXPECT_NE(md.find("## narrow_passage"), std::string::npos) << md;
@@ -533,6 +555,7 @@ TEST(BenchCli, InvalidInputExitsTwo) {
   EXPECT_EQ(runCli("--set bogus=1 --runs 1", &out), 2);
   EXPECT_NE(out.find("bogus"), std::string::npos) << out;
   EXPECT_EQ(runCli("--runs zero", &out), 2);
+  EXPECT_EQ(runCli("--first-run -3", &out), 2);
   EXPECT_EQ(runCli("--json /nonexistent/dir/b.json", &out), 2);
   EXPECT_NE(out.find("/nonexistent/dir"), std::string::npos) << out;
 

@@ -25,7 +25,10 @@ struct BenchOptions {
   std::vector<std::shared_ptr<const scene::Scene>> scenes;  ///< names must be distinct
   /// Registered planner names (planners::plannerNames()) or variants of the config.
   std::vector<std::string> planners = {"POSH", "GPMP2", "GPMPGraph"};
-  int runs = 10;              ///< Monte-Carlo runs per (scene, planner): run indices 0 .. runs - 1
+  int runs = 10;  ///< Monte-Carlo runs per (scene, planner): run indices first_run .. + runs - 1
+  /// First run index (seed of the obstacle motion and the noise). Another range of runs gives
+  /// other worlds: tune on one range, report on another.
+  std::uint64_t first_run = 0;
   unsigned threads = 0;       ///< worker threads; 0 = std::thread::hardware_concurrency()
   double budget = 0.5;        ///< planning budget per step [s]
   int samples_per_step = 10;  ///< collision-check samples of the executed motion per step
@@ -61,7 +64,8 @@ struct EpisodeOutcome {
 
 struct BenchResult {
   int runs = 0;
-  std::vector<std::string> scenes;              ///< scene names, in input order
+  std::uint64_t first_run = 0;      ///< run index of the first run (BenchOptions::first_run)
+  std::vector<std::string> scenes;  ///< scene names, in input order
   std::vector<const scene::Scene*> scene_data;  ///< valid while the options' scenes live
   std::vector<PlannerSpec> planners;
   /// Index (scene * planners + planner) * runs + run.
@@ -71,6 +75,7 @@ struct BenchResult {
   double wall_seconds = 0.0;
   std::string started;  ///< local date and time the benchmark started
 
+  /// `run` counts from 0 (the episode's run index is first_run + run).
   const EpisodeOutcome& at(std::size_t scene, std::size_t planner, std::size_t run) const {
     return episodes[(scene * planners.size() + planner) * static_cast<std::size_t>(runs) + run];
   }
