@@ -20,19 +20,26 @@ shared:
   safety_distance: 0.5    # epsilon [m]: clearance beyond the robot radius the obstacle cost wants
   obstacle_sigma: 0.1     # sigma_obs [m]: obstacle factor std dev (smoothness vs. avoidance)
 
+# N_I, R_I and Q_I were tuned per algorithm, as the paper does, on runs the reported tables do
+# not use: `posh bench --scenes scenes/forest_*.yaml --first-run 100 --runs 10`, then the best
+# candidates on `--first-run 200 --runs 20` (390 forest episodes per setting; README, Benchmark).
+# Held-out forest success, POSH: (N_I, R_I, Q_I) = (4, 0.5, 100) 28.2 %, (4, 0.75, 1000)
+# 37.2 %, (6, 0.75, 1000) 40.8 %, (8, 0.75, 1000) 42.3 % (at twice the compute of 6);
+# GPMPGraph: (4, 0.5, 100) 17.7 %, (4, 1.0, 1000) 23.8 %, (6, 1.0, 1000) 26.7 %, (8, 1.0, 1000)
+# 20.5 %. Both use 6 chains.
 POSH:
-  chains: 4               # N_I: chains of the factor graph (the paper's sweet spot is 4)
-  interconnect_ratio: 0.5 # R_I in [0, 1]: ratio of interconnections between chains
-  interconnect_noise: 100 # Q_I: GP prior noise scale of the interconnections (> 0)
+  chains: 6                # N_I: chains of the factor graph (the paper's sweet spot is 4)
+  interconnect_ratio: 0.75 # R_I in [0, 1]: ratio of interconnections between chains
+  interconnect_noise: 1000 # Q_I: GP prior noise scale of the interconnections (> 0)
 
 GPMPGraph:
-  chains: 4               # the full graph at t = 0, then only its best path (as GPMP2)
-  interconnect_ratio: 0.5
-  interconnect_noise: 100
+  chains: 6                # the full graph at t = 0, then only its best path (as GPMP2)
+  interconnect_ratio: 1.0
+  interconnect_noise: 1000
 
 GPMP2: {}                 # one chain, straight-line initialisation; only `shared` applies
 
-# Table III of the paper: POSH with 2 and 6 chains (POSH itself is N_I = 4).
-#   posh bench --planners POSH_N2,POSH,POSH_N6
+# Table III of the paper: POSH with 2, 4 and 6 chains (POSH itself is N_I = 6).
+#   posh bench --scenes scenes/forest_*.yaml --planners POSH_N2,POSH_N4,POSH
 POSH_N2: {planner: POSH, chains: 2}
-POSH_N6: {planner: POSH, chains: 6}
+POSH_N4: {planner: POSH, chains: 4}
