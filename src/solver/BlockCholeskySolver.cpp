@@ -8,9 +8,55 @@
 #include <string>
 #include <utility>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define POSH_BLOCK_CHOLESKY_AVX2 1
+#endif
+
 namespace posh::solver {
 
 namespace {
+
+#ifdef POSH_BLOCK_CHOLESKY_AVX2
+// 4 x 4 kernels with AVX2 + FMA for the 2D state blocks, chosen at run time (the library itself
+// is built for baseline x86-64). One 4-double column per register: 16 fused multiply-adds per
+// block product where the baseline build's SSE2 code needs 32 multiplies and 32 adds. Only these
+// leaf functions use the target attribute, with intrinsics and no Eigen code, so no inline Eigen
+// function is ever compiled for AVX2 behind the back of a baseline caller.
+
+// C -= A B^T, column-major 4 x 4; C must not overlap A or B (A and B may be the same block).
+__attribute__((target("avx2,fma"))) void subtractProductTransposed4(const double* a,
+                                                                    const double* b, double* c) {
+  const __m256d a0 = _mm256_loadu_pd(a), a1 = _mm256_loadu_pd(a + 4);
+  const __m256d a2 = _mm256_loadu_pd(a + 8), a3 = _mm256_loadu_pd(a + 12);
+  for (int k = 0; k < 4; ++k) {  // column k of A B^T = sum_m A(:, m) B(k, m)
+    __m256d acc = _mm256_loadu_pd(c + 4 * k);
+    acc = _mm256_fnmadd_pd(a0, _mm256_broadcast_sd(b + k), acc);
+    acc = _mm256_fnmadd_pd(a1, _mm256_broadcast_sd(b + 4 + k), acc);
+    acc = _mm256_fnmadd_pd(a2, _mm256_broadcast_sd(b + 8 + k), acc);
+    acc = _mm256_fnmadd_pd(a3, _mm256_broadcast_sd(b + 12 + k), acc);
+    _mm256_storeu_pd(c + 4 * k, acc);
+  }
+}
+
+// A <- A B, column-major 4 x 4, in place.
+__attribute__((target("avx2,fma"))) void multiplyInPlace4(double* a, const double* b) {
+  const __m256d a0 = _mm256_loadu_pd(a), a1 = _mm256_loadu_pd(a + 4);
+  const __m256d a2 = _mm256_loadu_pd(a + 8), a3 = _mm256_loadu_pd(a + 12);
+  for (int k = 0; k < 4; ++k) {  // column k of A B = sum_m A(:, m) B(m, k)
+    __m256d acc = _mm256_mul_pd(a0, _mm256_broadcast_sd(b + 4 * k));
+    acc = _mm256_fmadd_pd(a1, _mm256_broadcast_sd(b + 4 * k + 1), acc);
+    acc = _mm256_fmadd_pd(a2, _mm256_broadcast_sd(b + 4 * k + 2), acc);
+    acc = _mm256_fmadd_pd(a3, _mm256_broadcast_sd(b + 4 * k + 3), acc);
+    _mm256_storeu_pd(a + 4 * k, acc);
+  }
+}
+
+bool cpuHasAvx2Fma() {
+  static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return has;
+}
+#endif
 
 template <int N>
 using BlockMap = Eigen::Map<Eigen::Matrix<double, N, N>>;
@@ -279,37 +325,66 @@ bool BlockCholeskySolver::factorizeImpl() {
   const int n = N == Eigen::Dynamic ? n_ : N;
   const std::size_t nn = static_cast<std::size_t>(n) * static_cast<std::size_t>(n);
   double* v = values_.data();
+  auto block = [&](int q) { return v + static_cast<std::size_t>(q) * nn; };
+#ifdef POSH_BLOCK_CHOLESKY_AVX2
+  const bool avx2 = N == 4 && use_avx2_ && cpuHasAvx2Fma();
+#else
+  constexpr bool avx2 = false;
+#endif
   for (int j = 0; j < blocks_; ++j) {
     const int begin = column_start_[static_cast<std::size_t>(j)];
     const int end = column_start_[static_cast<std::size_t>(j) + 1];
-    double* ljj = v + static_cast<std::size_t>(begin) * nn;
+    double* ljj = block(begin);
     if (!denseCholesky<N>(ljj, n)) return false;
     if constexpr (N == Eigen::Dynamic) {
-      for (int q = begin + 1; q < end; ++q)
-        solveRightLowerTransposed<N>(ljj, v + static_cast<std::size_t>(q) * nn, n);
+      for (int q = begin + 1; q < end; ++q) solveRightLowerTransposed<N>(ljj, block(q), n);
     } else if (begin + 1 < end) {
       // L_ij <- A_ij L_jj^-T as a product with the explicit inverse: one small triangular
       // inversion per column, then a fixed-size (vectorised) product per block instead of a
       // scalar substitution per block.
       const Eigen::Matrix<double, N, N> inv_t = lowerInverse<N>(ljj).transpose();
-      for (int q = begin + 1; q < end; ++q) {
-        BlockMap<N> lij(v + static_cast<std::size_t>(q) * nn, n, n);
-        const Eigen::Matrix<double, N, N> product = lij.lazyProduct(inv_t);
-        lij = product;
+      if (avx2) {
+#ifdef POSH_BLOCK_CHOLESKY_AVX2
+        if constexpr (N == 4)
+          for (int q = begin + 1; q < end; ++q) multiplyInPlace4(block(q), inv_t.data());
+#endif
+      } else {
+        for (int q = begin + 1; q < end; ++q) {
+          BlockMap<N> lij(block(q), n, n);
+          const Eigen::Matrix<double, N, N> product = lij.lazyProduct(inv_t);
+          lij = product;
+        }
       }
     }
     // Right-looking update of the trailing blocks this column touches.
     const int* target = update_target_.data() + update_start_[static_cast<std::size_t>(j)];
     for (int a = begin + 1; a < end; ++a) {
-      const BlockMap<N> lij(v + static_cast<std::size_t>(a) * nn, n, n);
+      const double* lij = block(a);
+      if (avx2) {
+#ifdef POSH_BLOCK_CHOLESKY_AVX2
+        if constexpr (N == 4)
+          for (int b = begin + 1; b <= a; ++b, ++target)
+            subtractProductTransposed4(lij, block(b), block(*target));
+#endif
+        continue;
+      }
+      const Eigen::Map<const Eigen::Matrix<double, N, N>> mij(lij, n, n);
       for (int b = begin + 1; b <= a; ++b, ++target) {
-        const BlockMap<N> lkj(v + static_cast<std::size_t>(b) * nn, n, n);
-        BlockMap<N> lik(v + static_cast<std::size_t>(*target) * nn, n, n);
-        lik.noalias() -= lij.lazyProduct(lkj.transpose());
+        const BlockMap<N> lkj(block(b), n, n);
+        BlockMap<N> lik(block(*target), n, n);
+        lik.noalias() -= mij.lazyProduct(lkj.transpose());
       }
     }
   }
   return true;
+}
+
+bool BlockCholeskySolver::usesAvx2() const {
+#ifdef POSH_BLOCK_CHOLESKY_AVX2
+  return use_avx2_ && cpuHasAvx2Fma();
+#else
+  return false;
+#endif
 }
 
 bool BlockCholeskySolver::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) {

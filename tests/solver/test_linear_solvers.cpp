@@ -102,6 +102,26 @@ TEST(BlockCholesky, EveryBlockSizeMatchesDenseSolve) {
   }
 }
 
+TEST(BlockCholesky, Avx2AndPortableKernelsAgree) {
+  // The 4 x 4 kernels pick AVX2 + FMA at run time; both paths must solve the same system (to
+  // rounding: a fused multiply-add rounds once), with the forced-portable one as reference.
+  const Eigen::SparseMatrix<double> A = randomSpdUpper(50, 4, 17);
+  const Eigen::MatrixXd dense = Eigen::MatrixXd(A).selfadjointView<Eigen::Upper>();
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(A.rows(), -2.0, 1.0);
+  BlockCholeskySolver fast, portable;
+  portable.setUseAvx2(false);
+  EXPECT_FALSE(portable.usesAvx2());
+  Eigen::VectorXd x, y;
+  for (BlockCholeskySolver* s : {&fast, &portable}) s->analyzePattern(A, 4);
+  ASSERT_TRUE(fast.factorize(A));
+  ASSERT_TRUE(portable.factorize(A));
+  ASSERT_TRUE(fast.solve(b, x));
+  ASSERT_TRUE(portable.solve(b, y));
+  EXPECT_LT((x - y).cwiseAbs().maxCoeff(), 1e-12 * y.cwiseAbs().maxCoeff());
+  EXPECT_LT((x - dense.llt().solve(b)).cwiseAbs().maxCoeff(), 1e-10);
+  if (!fast.usesAvx2()) GTEST_SKIP() << "this CPU has no AVX2 + FMA: only the portable path ran";
+}
+
 TEST(BlockCholesky, ChainHasNoFillAndSharedRootLittle) {
   BlockCholeskySolver s;
   s.analyzePattern(randomSpdUpper(40, 4, 3, false), 4);
@@ -121,11 +141,14 @@ TEST(BlockCholesky, NonFiniteOffDiagonalEntriesFailTheFactorisation) {
     for (const auto& [r, c] : {std::pair<int, int>{1, 6}, {29, 31}, {0, 31}, {2, 3}}) {
       Eigen::SparseMatrix<double> B = A;
       B.coeffRef(r, c) = bad;  // upper triangle (r < c); (29, 31) is in the last block
-      BlockCholeskySolver s;
-      s.analyzePattern(B, 4);
-      EXPECT_FALSE(s.factorize(B)) << bad << " at " << r << "," << c;
-      Eigen::VectorXd x;
-      EXPECT_FALSE(s.solve(Eigen::VectorXd::Ones(B.rows()), x));
+      for (const bool avx2 : {true, false}) {
+        BlockCholeskySolver s;
+        s.setUseAvx2(avx2);
+        s.analyzePattern(B, 4);
+        EXPECT_FALSE(s.factorize(B)) << bad << " at " << r << "," << c << " avx2 " << avx2;
+        Eigen::VectorXd x;
+        EXPECT_FALSE(s.solve(Eigen::VectorXd::Ones(B.rows()), x));
+      }
     }
   }
 }

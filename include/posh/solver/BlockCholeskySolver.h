@@ -28,6 +28,14 @@ class BlockCholeskySolver final : public LinearSolver {
   /// Number of n x n blocks in L, diagonal included (fill statistics for benchmarks).
   std::size_t factorBlocks() const { return block_rows_.size(); }
 
+  /// Whether the 4 x 4 (2D) kernels may use AVX2 + FMA when the CPU has them (default true; the
+  /// library is built for baseline x86-64 and picks the kernels at run time). Off forces the
+  /// portable kernels, e.g. to compare the two in tests and benchmarks. Results differ between
+  /// the two in the last bits (fused multiply-add rounds once).
+  void setUseAvx2(bool enabled) { use_avx2_ = enabled; }
+  /// True if factorize() uses the AVX2 kernels for 4 x 4 blocks on this CPU.
+  bool usesAvx2() const;
+
  private:
   template <int N>
   bool factorizeImpl();
@@ -53,6 +61,7 @@ class BlockCholeskySolver final : public LinearSolver {
   std::vector<int> update_target_;
   mutable Eigen::VectorXd work_;
   bool factorized_ = false;
+  bool use_avx2_ = true;
 };
 
 }  // namespace posh::solver
