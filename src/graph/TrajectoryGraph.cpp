@@ -11,6 +11,13 @@
 
 namespace posh::graph {
 
+namespace {
+// Pruned variables are kept (factor-free) until they are this fraction of all variables; see
+// TrajectoryGraph::retired_. A committed step prunes a few nodes; GPMPGraph collapsing to one
+// chain prunes most of them and so removes them at once.
+constexpr double kRetiredFraction = 0.25;
+}  // namespace
+
 using Eigen::VectorXd;
 
 namespace {
@@ -175,6 +182,7 @@ void TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
       std::make_shared<factors::PriorFactor>(root, start_state, settings_.fix_sigma));
   edge_cost_.assign(topology_->edges().size(), 0.0);
   edge_feasible_.assign(topology_->edges().size(), 0);
+  retired_.clear();
   error_scratch_.assign(std::max(2 * dim_, settings_.max_obstacles), 0.0);
   best_ = {};
 }
@@ -319,8 +327,17 @@ const GraphPath& TrajectoryGraph::updateBestPath() {
 }
 
 void TrajectoryGraph::applyRemoval(const ChainGraph::Removed& removed) {
+  // Variables of pruned nodes: their factors go now; the variables themselves (free, with zero
+  // gradient, so the optimiser does not move them) only once there are enough of them to be
+  // worth a new pattern and analysis. Mathematically the same problem either way.
   std::vector<solver::Key> keys(removed.nodes.begin(), removed.nodes.end());
-  problem_->removeVariables(keys);  // also removes every factor touching them
+  problem_->removeFactorsTouching(keys);
+  retired_.insert(retired_.end(), keys.begin(), keys.end());
+  if (static_cast<double>(retired_.size()) >
+      kRetiredFraction * static_cast<double>(problem_->numVariables())) {
+    problem_->removeVariables(retired_);
+    retired_.clear();
+  }
   for (int n : removed.nodes) {
     node_factors_[n] = {};
     node_obstacle_[n] = nullptr;

@@ -72,9 +72,11 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   LevenbergMarquardtSummary s;
 
   const std::size_t builds_before = problem.patternBuilds();
+  const std::size_t reuses_before = problem.patternReuses();
   NormalEquations& ne = problem.normalEquations();
   s.pattern_rebuilt = problem.patternBuilds() != builds_before;
-  if (s.pattern_rebuilt) s.time_pattern = secondsSince(t_start);
+  if (s.pattern_rebuilt || problem.patternReuses() != reuses_before)
+    s.time_pattern = secondsSince(t_start);
   const int n = ne.dimension();
   if (n == 0) {
     s.initial_cost = s.final_cost = problem.cost();

@@ -29,6 +29,7 @@ void NormalEquations::rebuild() {
   const Values& values = problem_.values_;
   const int n = values.blockDim();
   const int num_vars = static_cast<int>(values.size());
+  const bool same_shape = pattern_id_ != 0 && block_dim_ == n && dimension_ == num_vars * n;
   block_dim_ = n;
   dimension_ = num_vars * n;
 
@@ -63,6 +64,65 @@ void NormalEquations::rebuild() {
       }
     layouts_.push_back(L);
   }
+  auto offRows = [&](int b) {
+    const int* first = off_rows_.data() + off_start_[static_cast<std::size_t>(b)];
+    const int* last = off_rows_.data() + off_start_[static_cast<std::size_t>(b) + 1];
+    return std::make_pair(first, last);
+  };
+  // Only factors went away, or came with blocks the pattern has (pruning: the root's prior moves,
+  // hinges go): keep the pattern, so the linear solver keeps its analysis. Blocks no factor
+  // touches any more stay as structural zeros; linearize() writes zeros there.
+  bool reuse = same_shape && variables_version_ == problem_.variablesVersion();
+  for (std::size_t i = 0; reuse && i < block_codes_.size(); ++i) {
+    const auto [first, last] = offRows(static_cast<int>(block_codes_[i] >> 32));
+    reuse = std::binary_search(first, last, static_cast<int>(block_codes_[i] & 0xffffffffu));
+  }
+  if (!reuse) buildPattern(num_vars);
+  variables_version_ = problem_.variablesVersion();
+  const int* outer = current_.matrix.outerIndexPtr();
+
+  // Where each factor's Jacobian-product blocks land in valuePtr.
+  pairs_.assign(num_pairs, PairLayout{});
+  column_starts_.assign(num_pairs * static_cast<std::size_t>(n), 0);
+  for (const FactorLayout& L : layouts_) {
+    std::size_t p = L.pair_begin;
+    for (int a = 0; a < L.num_keys; ++a)
+      for (int b = a; b < L.num_keys; ++b, ++p) {
+        PairLayout& P = pairs_[p];
+        const int sa = L.slots[static_cast<std::size_t>(a)];
+        const int sb = L.slots[static_cast<std::size_t>(b)];
+        P.lo = sa <= sb ? a : b;
+        P.hi = sa <= sb ? b : a;
+        const int lo_slot = std::min(sa, sb), hi_slot = std::max(sa, sb);
+        // Rank of the block row in its column; the diagonal block comes after the off-diagonal
+        // ones, and lower_bound of the column's own slot lands exactly there.
+        const auto [first, last] = offRows(hi_slot);
+        const int rank = static_cast<int>(std::lower_bound(first, last, lo_slot) - first);
+        P.column_starts = p * static_cast<std::size_t>(n);
+        for (int c = 0; c < n; ++c)
+          column_starts_[P.column_starts + static_cast<std::size_t>(c)] =
+              outer[hi_slot * n + c] + rank * n;
+      }
+  }
+
+  constant_valid_ = false;
+  error_scratch_.assign(error_size, 0.0);
+  jacobian_scratch_.assign(jacobian_size, 0.0);
+  block_scratch_.setZero(n, n);
+  trial_complete_ = false;
+  if (reuse) {
+    ++pattern_reuses_;
+    return;
+  }
+  current_.gradient.setZero(dimension_);
+  current_.hessian_diagonal.setZero(dimension_);
+  trial_ = current_;
+  pattern_id_ = next_pattern_id.fetch_add(1);
+  ++pattern_builds_;
+}
+
+void NormalEquations::buildPattern(int num_vars) {
+  const int n = block_dim_;
   // Bucket by column (counting sort), then sort and deduplicate each column's few rows: linear
   // in the number of factors, where a global sort was a third of the rebuild.
   off_start_.assign(static_cast<std::size_t>(num_vars) + 1, 0);
@@ -120,41 +180,6 @@ void NormalEquations::rebuild() {
   }
   outer[dimension_] = pos;
   std::fill(matrix.valuePtr(), matrix.valuePtr() + nnz, 0.0);
-
-  // Where each factor's Jacobian-product blocks land in valuePtr.
-  pairs_.assign(num_pairs, PairLayout{});
-  column_starts_.assign(num_pairs * static_cast<std::size_t>(n), 0);
-  for (const FactorLayout& L : layouts_) {
-    std::size_t p = L.pair_begin;
-    for (int a = 0; a < L.num_keys; ++a)
-      for (int b = a; b < L.num_keys; ++b, ++p) {
-        PairLayout& P = pairs_[p];
-        const int sa = L.slots[static_cast<std::size_t>(a)];
-        const int sb = L.slots[static_cast<std::size_t>(b)];
-        P.lo = sa <= sb ? a : b;
-        P.hi = sa <= sb ? b : a;
-        const int lo_slot = std::min(sa, sb), hi_slot = std::max(sa, sb);
-        // Rank of the block row in its column; the diagonal block comes after the off-diagonal
-        // ones, and lower_bound of the column's own slot lands exactly there.
-        const auto [first, last] = offRows(hi_slot);
-        const int rank = static_cast<int>(std::lower_bound(first, last, lo_slot) - first);
-        P.column_starts = p * static_cast<std::size_t>(n);
-        for (int c = 0; c < n; ++c)
-          column_starts_[P.column_starts + static_cast<std::size_t>(c)] =
-              outer[hi_slot * n + c] + rank * n;
-      }
-  }
-
-  constant_valid_ = false;
-  error_scratch_.assign(error_size, 0.0);
-  jacobian_scratch_.assign(jacobian_size, 0.0);
-  block_scratch_.setZero(n, n);
-  current_.gradient.setZero(dimension_);
-  current_.hessian_diagonal.setZero(dimension_);
-  trial_ = current_;
-  trial_complete_ = false;
-  pattern_id_ = next_pattern_id.fetch_add(1);
-  ++pattern_builds_;
 }
 
 namespace {

@@ -11,17 +11,14 @@ Problem::Problem(int block_dim) : values_(block_dim), normal_(*this) {}
 void Problem::addVariable(Key key, const Eigen::Ref<const Eigen::VectorXd>& initial) {
   values_.insert(key, initial);
   ++version_;
+  ++variables_version_;
 }
 
 std::size_t Problem::removeVariable(Key key) {
   return removeVariables({key});
 }
 
-std::size_t Problem::removeVariables(const std::vector<Key>& keys) {
-  std::unordered_set<Key> doomed;
-  for (Key k : keys)
-    if (values_.exists(k)) doomed.insert(k);
-  if (doomed.empty()) return 0;
+std::size_t Problem::eraseFactorsTouching(const std::unordered_set<Key>& doomed) {
   std::size_t removed = 0;
   for (std::size_t i = 0; i < factors_.size();) {
     bool touches = false;
@@ -33,8 +30,27 @@ std::size_t Problem::removeVariables(const std::vector<Key>& keys) {
       ++i;
     }
   }
+  return removed;
+}
+
+std::size_t Problem::removeVariables(const std::vector<Key>& keys) {
+  std::unordered_set<Key> doomed;
+  for (Key k : keys)
+    if (values_.exists(k)) doomed.insert(k);
+  if (doomed.empty()) return 0;
+  const std::size_t removed = eraseFactorsTouching(doomed);
   for (Key k : doomed) values_.erase(k);
   ++version_;
+  ++variables_version_;
+  return removed;
+}
+
+std::size_t Problem::removeFactorsTouching(const std::vector<Key>& keys) {
+  std::unordered_set<Key> doomed;
+  for (Key k : keys)
+    if (values_.exists(k)) doomed.insert(k);
+  const std::size_t removed = doomed.empty() ? 0 : eraseFactorsTouching(doomed);
+  if (removed > 0) ++version_;
   return removed;
 }
 

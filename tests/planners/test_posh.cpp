@@ -211,6 +211,7 @@ TEST(POSH, ReplansOnlineThroughTheProblemDefinition) {
   const auto& graph = *s.planner->trajectoryGraph();
   std::size_t nodes = graph.topology().aliveNodeCount();
   const std::size_t builds = graph.problem().patternBuilds();
+  const std::size_t reuses = graph.problem().patternReuses();
   int exact = 0;
   const int steps = 10;
   for (int step = 1; step <= steps; ++step) {
@@ -235,7 +236,11 @@ TEST(POSH, ReplansOnlineThroughTheProblemDefinition) {
     nodes = graph.topology().aliveNodeCount();
     EXPECT_NEAR(graph.state(graph.topology().root())[0], next[0], 1e-3);
   }
-  EXPECT_EQ(graph.problem().patternBuilds(), builds + steps);  // once per committed step
+  // One layout update per committed step; pruned variables stay (factor-free) until they are a
+  // quarter of the problem, so most steps keep the pattern and the solver's analysis.
+  const std::size_t new_builds = graph.problem().patternBuilds() - builds;
+  EXPECT_EQ(new_builds + graph.problem().patternReuses() - reuses, static_cast<std::size_t>(steps));
+  EXPECT_LT(new_builds, static_cast<std::size_t>(steps) / 2);
   EXPECT_GE(exact, steps - 2);
 }
 

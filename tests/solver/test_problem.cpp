@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+#include <cstdint>
 #include <memory>
 #include <random>
 
@@ -126,8 +127,24 @@ TEST(NormalEquations, PatternRebuiltOnlyOnStructuralChange) {
   EXPECT_EQ(ids.size(), 2u);
   EXPECT_TRUE(p.removeFactor(ids[0]));
   EXPECT_FALSE(p.removeFactor(ids[0]));
+  const std::uint64_t id = p.normalEquations().patternId();
+  expectAssemblyMatchesDense(p);
+  // Only a factor went: the pattern (and with it a solver's analysis) is kept, its block of the
+  // removed factor now a structural zero.
+  EXPECT_EQ(p.patternBuilds(), 2u);
+  EXPECT_EQ(p.patternReuses(), 1u);
+  EXPECT_EQ(p.normalEquations().patternId(), id);
+  // Factors touching a variable go, the variable stays: still the same pattern.
+  EXPECT_EQ(p.removeFactorsTouching({3}), 2u);
+  EXPECT_TRUE(p.hasVariable(3));
+  expectAssemblyMatchesDense(p);
+  EXPECT_EQ(p.patternBuilds(), 2u);
+  EXPECT_EQ(p.patternReuses(), 2u);
+  // A variable removed moves slots: a new pattern.
+  p.removeVariable(3);
   expectAssemblyMatchesDense(p);
   EXPECT_EQ(p.patternBuilds(), 3u);
+  EXPECT_NE(p.normalEquations().patternId(), id);
 }
 
 TEST(NormalEquations, ConstantJacobianPartIsReusedAndRefreshedOnStructuralChange) {
@@ -152,12 +169,21 @@ TEST(NormalEquations, ConstantJacobianPartIsReusedAndRefreshedOnStructuralChange
   EXPECT_EQ(p.patternBuilds(), 1u);
   EXPECT_TRUE(p.removeFactor(linear[2]));  // structure changes: the constant part must follow
   expectAssemblyMatchesDense(p);
+  EXPECT_EQ(p.patternBuilds(), 1u);  // ... in the kept pattern
+  EXPECT_EQ(p.patternReuses(), 1u);
   p.addFactor(std::make_shared<LinearFactor>(
       std::vector<Key>{0, 5},
       std::vector<Eigen::MatrixXd>{3.0 * Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity()},
       Eigen::Vector2d(1.0, 0.0)));
   expectAssemblyMatchesDense(p);
-  EXPECT_EQ(p.patternBuilds(), 3u);
+  EXPECT_EQ(p.patternBuilds(), 2u);  // a block (0, 5) the pattern lacks: rebuilt
+  p.addFactor(std::make_shared<LinearFactor>(
+      std::vector<Key>{2, 3},
+      std::vector<Eigen::MatrixXd>{Eigen::Matrix2d::Identity(), Eigen::Matrix2d::Identity()},
+      Eigen::Vector2d(0.5, 0.5)));
+  expectAssemblyMatchesDense(p);
+  EXPECT_EQ(p.patternBuilds(), 2u);  // block (2, 3) exists: kept
+  EXPECT_EQ(p.patternReuses(), 2u);
 }
 
 TEST(NormalEquations, EvaluateCostStopsOnceTheBoundIsExceeded) {

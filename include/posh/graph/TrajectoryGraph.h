@@ -156,6 +156,10 @@ class TrajectoryGraph {
   // into it (kept as members so repeated calls do not allocate).
   std::vector<double> node_hinge_cost_;
   std::vector<char> node_feasible_;
+  // Pruned nodes whose variables are still in the problem, without factors: removing only the
+  // factors keeps every slot, so the solver keeps its pattern and symbolic analysis. They are
+  // removed for real once they are a quarter of the variables (kRetiredFraction).
+  std::vector<solver::Key> retired_;
 };
 
 }  // namespace posh::graph

@@ -90,7 +90,9 @@ struct LevenbergMarquardtSummary {
   /// Evaluating the factors with Jacobians and assembling H, g at the initial point (the
   /// linearisation of an accepted step is done with its trial, in time_evaluate).
   double time_linearize = 0.0;
-  double time_pattern = 0.0;    ///< rebuilding the normal-equation pattern (structure changed)
+  /// Bringing the normal-equation layout up to date after a structure change (a new pattern,
+  /// or the factors' places in a kept one).
+  double time_pattern = 0.0;
   double time_analyze = 0.0;    ///< symbolic analysis (only when the pattern changed)
   double time_factorize = 0.0;  ///< numeric factorisation
   double time_solve = 0.0;      ///< triangular solves

@@ -84,6 +84,9 @@ class NormalEquations {
   std::uint64_t patternId() const { return pattern_id_; }
   /// How many times the pattern has been built.
   std::size_t patternBuilds() const { return pattern_builds_; }
+  /// How many structure changes kept the pattern (and patternId()): factors removed, or added
+  /// on blocks the pattern has, with every variable in its slot.
+  std::size_t patternReuses() const { return pattern_reuses_; }
 
   /// Use the fixed-size assembly kernels for block sizes 2, 4, 6 (default true). Off forces the
   /// dynamic-size kernel; exists so bench/solver.cpp can measure what fixed sizes buy.
@@ -113,6 +116,9 @@ class NormalEquations {
   };
 
   void rebuild();
+  // The matrix structure (off_start_, off_rows_, diagonal_index_, current_.matrix) from
+  // block_codes_, for num_vars variables of block_dim_.
+  void buildPattern(int num_vars);
   // Fills `out` at x; stops (leaving `out` partial) once the cost exceeds stop_above.
   template <int N>
   double linearizeImpl(const Eigen::VectorXd& x, double stop_above, Linearization& out);
@@ -125,6 +131,8 @@ class NormalEquations {
   std::uint64_t synced_version_ = 0;
   std::uint64_t pattern_id_ = 0;
   std::size_t pattern_builds_ = 0;
+  std::size_t pattern_reuses_ = 0;
+  std::uint64_t variables_version_ = 0;  // Problem::variablesVersion() at the last sync
   int block_dim_ = 0;
   int dimension_ = 0;
   bool fixed_size_kernels_ = true;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "posh/solver/Factor.h"
@@ -46,6 +47,12 @@ class Problem {
   std::size_t removeVariable(Key key);
   /// Batch form of removeVariable, O(#factors + #keys). @return number of factors removed.
   std::size_t removeVariables(const std::vector<Key>& keys);
+  /// Remove every factor touching one of `keys` but keep the variables (they become free and
+  /// unconstrained: zero gradient, so the optimiser leaves them where they are). Cheaper than
+  /// removeVariables() for the solver: the variables' slots do not move, so the normal-equation
+  /// pattern and the linear solver's analysis stay valid. O(#factors + #keys).
+  /// @return number of factors removed.
+  std::size_t removeFactorsTouching(const std::vector<Key>& keys);
   std::size_t numVariables() const { return values_.size(); }
 
   /// Current values (read). Slot order = column order of the linear system.
@@ -82,11 +89,16 @@ class Problem {
 
   /// Incremented by every structural change (variables or factors added/removed).
   std::uint64_t structureVersion() const { return version_; }
+  /// Incremented when variables are added or removed (not for factor-only changes): while it
+  /// stays, every variable keeps its slot.
+  std::uint64_t variablesVersion() const { return variables_version_; }
 
   /// The normal-equation cache, its pattern brought up to date with the structure.
   NormalEquations& normalEquations();
   /// How many times the normal-equation pattern has been (re)built for this problem.
   std::size_t patternBuilds() const { return normal_.patternBuilds(); }
+  /// How many structure changes kept the pattern (NormalEquations::patternReuses()).
+  std::size_t patternReuses() const { return normal_.patternReuses(); }
 
  private:
   friend class NormalEquations;
@@ -95,12 +107,15 @@ class Problem {
     std::shared_ptr<const Factor> factor;
   };
   void eraseFactorAt(std::size_t index);
+  // Removes the factors touching any key of `doomed`; returns how many.
+  std::size_t eraseFactorsTouching(const std::unordered_set<Key>& doomed);
 
   Values values_;
   std::vector<FactorEntry> factors_;
   std::unordered_map<FactorId, std::size_t> factor_index_;
   FactorId next_factor_id_ = 0;
   std::uint64_t version_ = 1;
+  std::uint64_t variables_version_ = 1;
   NormalEquations normal_;
 };
 
