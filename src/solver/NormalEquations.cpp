@@ -25,6 +25,12 @@ bool NormalEquations::sync() {
   return true;
 }
 
+std::pair<const int*, const int*> NormalEquations::offRows(int block_column) const {
+  const int* first = off_rows_.data() + off_start_[static_cast<std::size_t>(block_column)];
+  const int* last = off_rows_.data() + off_start_[static_cast<std::size_t>(block_column) + 1];
+  return {first, last};
+}
+
 void NormalEquations::rebuild() {
   const Values& values = problem_.values_;
   const int n = values.blockDim();
@@ -64,11 +70,6 @@ void NormalEquations::rebuild() {
       }
     layouts_.push_back(L);
   }
-  auto offRows = [&](int b) {
-    const int* first = off_rows_.data() + off_start_[static_cast<std::size_t>(b)];
-    const int* last = off_rows_.data() + off_start_[static_cast<std::size_t>(b) + 1];
-    return std::make_pair(first, last);
-  };
   // Only factors went away, or came with blocks the pattern has (pruning: the root's prior moves,
   // hinges go): keep the pattern, so the linear solver keeps its analysis. Blocks no factor
   // touches any more stay as structural zeros; linearize() writes zeros there.
@@ -148,12 +149,6 @@ void NormalEquations::buildPattern(int num_vars) {
   }
   off_start_[static_cast<std::size_t>(num_vars)] = kept;
   off_rows_.resize(static_cast<std::size_t>(kept));
-  auto offRows = [&](int b) {
-    const int* first = off_rows_.data() + off_start_[static_cast<std::size_t>(b)];
-    const int* last = off_rows_.data() + off_start_[static_cast<std::size_t>(b) + 1];
-    return std::make_pair(first, last);
-  };
-
   // Compressed column storage of the upper triangle. Column c of block column b holds, for each
   // off-diagonal block row a < b, the n entries a*n..a*n+n-1, then the diagonal block's c+1
   // entries b*n..b*n+c (the diagonal block is last because rows are sorted).

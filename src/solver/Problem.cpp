@@ -33,10 +33,15 @@ std::size_t Problem::eraseFactorsTouching(const std::unordered_set<Key>& doomed)
   return removed;
 }
 
-std::size_t Problem::removeVariables(const std::vector<Key>& keys) {
-  std::unordered_set<Key> doomed;
+std::unordered_set<Key> Problem::existingKeys(const std::vector<Key>& keys) const {
+  std::unordered_set<Key> set;
   for (Key k : keys)
-    if (values_.exists(k)) doomed.insert(k);
+    if (values_.exists(k)) set.insert(k);
+  return set;
+}
+
+std::size_t Problem::removeVariables(const std::vector<Key>& keys) {
+  const std::unordered_set<Key> doomed = existingKeys(keys);
   if (doomed.empty()) return 0;
   const std::size_t removed = eraseFactorsTouching(doomed);
   for (Key k : doomed) values_.erase(k);
@@ -46,9 +51,7 @@ std::size_t Problem::removeVariables(const std::vector<Key>& keys) {
 }
 
 std::size_t Problem::removeFactorsTouching(const std::vector<Key>& keys) {
-  std::unordered_set<Key> doomed;
-  for (Key k : keys)
-    if (values_.exists(k)) doomed.insert(k);
+  const std::unordered_set<Key> doomed = existingKeys(keys);
   const std::size_t removed = doomed.empty() ? 0 : eraseFactorsTouching(doomed);
   if (removed > 0) ++version_;
   return removed;

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "posh/solver/Factor.h"
@@ -119,6 +120,8 @@ class NormalEquations {
   // The matrix structure (off_start_, off_rows_, diagonal_index_, current_.matrix) from
   // block_codes_, for num_vars variables of block_dim_.
   void buildPattern(int num_vars);
+  // Block rows of the off-diagonal blocks in one block column of the pattern, ascending.
+  std::pair<const int*, const int*> offRows(int block_column) const;
   // Fills `out` at x; stops (leaving `out` partial) once the cost exceeds stop_above.
   template <int N>
   double linearizeImpl(const Eigen::VectorXd& x, double stop_above, Linearization& out);

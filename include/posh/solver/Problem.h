@@ -107,6 +107,8 @@ class Problem {
     std::shared_ptr<const Factor> factor;
   };
   void eraseFactorAt(std::size_t index);
+  // The keys that are variables of this problem.
+  std::unordered_set<Key> existingKeys(const std::vector<Key>& keys) const;
   // Removes the factors touching any key of `doomed`; returns how many.
   std::size_t eraseFactorsTouching(const std::unordered_set<Key>& doomed);
 
