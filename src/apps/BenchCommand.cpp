@@ -31,8 +31,8 @@ namespace fs = std::filesystem;
 const char* kBenchUsage =
     "usage: posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--first-run K]\n"
     "                  [--threads N] [--budget SECONDS] [--set key=value ...]\n"
-    "                  [--config FILE | --no-config] [--json FILE] [--markdown FILE] [--ompl-log "
-    "FILE] [--plots DIR]\n"
+    "                  [--config FILE | --no-config] [--json FILE] [--markdown FILE]\n"
+    "                  [--ompl-log FILE] [--plots DIR]\n"
     "                  [--quiet] [--verbose]\n"
     "  Monte-Carlo benchmark (DESIGN.md section 9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"

@@ -41,7 +41,7 @@ void NormalEquations::rebuild() {
 
   // Off-diagonal blocks (row slot < column slot) as (column << 32 | row) codes, repeats included;
   // every diagonal block is present anyway so the matrix never lacks a column. Flat buffers
-  // reused across rebuilds, because pruning rebuilds the pattern at every replan.
+  // reused across rebuilds, because the pattern check after pruning needs them at every replan.
   layouts_.clear();
   layouts_.reserve(problem_.factors_.size());
   block_codes_.clear();

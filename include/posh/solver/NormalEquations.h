@@ -21,8 +21,11 @@ class Problem;
 /// Assembles H = J^T J (upper triangle only, compressed column storage) and g = J^T e for a
 /// Problem. The sparsity pattern, each factor's slots in H's valuePtr(), and every error and
 /// Jacobian buffer are computed once per problem structure (sync()); linearize() then performs no
-/// heap allocation. The pattern always contains every variable's full diagonal block, so a
-/// variable no factor touches yields a zero (damped: positive) diagonal, never a missing column.
+/// heap allocation. A structure change that keeps every variable's slot and needs no new block
+/// (factors removed, e.g. by pruning) keeps the pattern and patternId(), so a linear solver keeps
+/// its symbolic analysis; only the factors' slots are recomputed. The pattern always contains every
+/// variable's full diagonal block, so a variable no factor touches yields a zero (damped: positive)
+/// diagonal, never a missing column.
 ///
 /// Owned by its Problem (Problem::normalEquations()). Not thread-safe.
 class NormalEquations {
