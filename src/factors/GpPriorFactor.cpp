@@ -8,27 +8,26 @@ namespace posh::factors {
 template <int D>
 GpPriorFactor<D>::GpPriorFactor(solver::Key key_i, solver::Key key_j, double dt,
                                 const gp::SpaceMatrix<D>& Qc, double qc_scale)
-    : solver::Factor({key_i, key_j}, 2 * D), dt_(dt) {
+    : solver::Factor({key_i, key_j}, 2 * D) {
   if (!(dt > 0.0)) throw std::invalid_argument("GpPriorFactor: dt must be > 0");
   if (!(qc_scale > 0.0)) throw std::invalid_argument("GpPriorFactor: qc_scale must be > 0");
-  phi_ = gp::Phi<D>(dt);
+  auto m = std::make_shared<Model>();
+  m->dt = dt;
+  m->phi = gp::Phi<D>(dt);
   // Q^-1 = L L^T  =>  U = L^T satisfies U^T U = Q^-1, and ||U e||^2 = e^T Q^-1 e.
   const StateMatrix qinv = gp::Qinv<D>(dt, qc_scale * Qc);
   const Eigen::LLT<StateMatrix> llt(qinv);
   if (llt.info() != Eigen::Success)
     throw std::invalid_argument("GpPriorFactor: Qc must be symmetric positive definite");
-  sqrt_info_ = llt.matrixL().transpose();
-  whitened_phi_ = sqrt_info_ * phi_;
+  m->sqrt_info = llt.matrixL().transpose();
+  m->whitened_phi = m->sqrt_info * m->phi;
+  model_ = std::move(m);
 }
 
 template <int D>
 GpPriorFactor<D>::GpPriorFactor(solver::Key key_i, solver::Key key_j,
                                 const GpPriorFactor& same_noise)
-    : solver::Factor({key_i, key_j}, 2 * D),
-      dt_(same_noise.dt_),
-      phi_(same_noise.phi_),
-      sqrt_info_(same_noise.sqrt_info_),
-      whitened_phi_(same_noise.whitened_phi_) {}
+    : solver::Factor({key_i, key_j}, 2 * D), model_(same_noise.model_) {}
 
 template <int D>
 int GpPriorFactor<D>::evaluate(const double* const* x, int block_dim, double* error,
@@ -39,12 +38,13 @@ int GpPriorFactor<D>::evaluate(const double* const* x, int block_dim, double* er
                                 std::to_string(block_dim) + ", expected " + std::to_string(N));
   const solver::ConstVectorMap<N> xi(x[0]);
   const solver::ConstVectorMap<N> xj(x[1]);
-  solver::VectorMap<N>(error).noalias() = whitened_phi_ * xi - sqrt_info_ * xj;
+  const Model& m = *model_;
+  solver::VectorMap<N>(error).noalias() = m.whitened_phi * xi - m.sqrt_info * xj;
   if (jacobians) {
     solver::JacobianMap<N, N> J_i(jacobians[0]);
     solver::JacobianMap<N, N> J_j(jacobians[1]);
-    J_i = whitened_phi_;
-    J_j = -sqrt_info_;
+    J_i = m.whitened_phi;
+    J_j = -m.sqrt_info;
   }
   return N;
 }

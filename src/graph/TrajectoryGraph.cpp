@@ -79,9 +79,9 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
   for (int k = 1; k <= s.check_inter; ++k) {
     const double tau = k * s.dt / (s.check_inter + 1);
     if (dimension == 2)
-      interpolators2_.emplace_back(tau, s.dt);
+      interpolators2_.push_back(std::make_shared<const gp::GpInterpolator<2>>(tau, s.dt));
     else
-      interpolators3_.emplace_back(tau, s.dt);
+      interpolators3_.push_back(std::make_shared<const gp::GpInterpolator<3>>(tau, s.dt));
   }
   if (dimension == 2) {
     const gp::SpaceMatrix<2> qc = s.qc * gp::SpaceMatrix<2>::Identity();

@@ -417,6 +417,42 @@ TYPED_TEST(ObstacleFactorTest, InterpolatedHingeMatchesAnalyticDistanceAndFinite
   }
 }
 
+// A graph's edges share one interpolator per tau: a factor built on a shared one is the factor
+// built from (tau, dt), to the bit, and a missing interpolator is an error, not a crash.
+TYPED_TEST(ObstacleFactorTest, InterpolatedHingeOnASharedInterpolatorEqualsAFreshOne) {
+  constexpr int D = TypeParam::D;
+  const TestScene ts = makeScene<D>();
+  const scene::SceneDistance distance(*ts.dyn);
+  const auto query = makeQuery(distance);
+  const int obstacles = static_cast<int>(ts.refs.size());
+  const double tau = 0.2, dt = 0.5;
+  const auto shared = std::make_shared<const gp::GpInterpolator<D>>(tau, dt);
+  const InterpolatedObstacleFactor<D> on_shared(4, 9, query, shared, 0.0, obstacles);
+  const InterpolatedObstacleFactor<D> other_edge(7, 8, query, shared, 0.0, obstacles);
+  const InterpolatedObstacleFactor<D> fresh(4, 9, query, tau, dt, 0.0, obstacles);
+  EXPECT_EQ(&on_shared.interpolator(), &other_edge.interpolator());
+  EXPECT_EQ(on_shared.pointTimeOffset(), fresh.pointTimeOffset());
+
+  std::mt19937_64 rng(41 + D);
+  std::uniform_real_distribution<double> u(0.0, 1.0), v(-3.0, 3.0);
+  int with_rows = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    Eigen::VectorXd xi(2 * D), xj(2 * D);
+    for (int a = 0; a < D; ++a) xi[a] = ts.lo[a] + u(rng) * (ts.hi[a] - ts.lo[a]);
+    for (int a = 0; a < D; ++a) xj[a] = ts.lo[a] + u(rng) * (ts.hi[a] - ts.lo[a]);
+    for (int a = D; a < 2 * D; ++a) xi[a] = v(rng), xj[a] = v(rng);
+    const Evaluation ea = evaluate(on_shared, {xi, xj}, true);
+    const Evaluation ef = evaluate(fresh, {xi, xj}, true);
+    ASSERT_EQ(ea.e, ef.e);
+    ASSERT_EQ(ea.J.size(), ef.J.size());
+    for (std::size_t k = 0; k < ea.J.size(); ++k) ASSERT_EQ(ea.J[k], ef.J[k]);
+    with_rows += ea.e.size() > 0 ? 1 : 0;
+  }
+  EXPECT_GE(with_rows, 20);  // the comparison saw hinge rows, not only empty answers
+  EXPECT_THROW(InterpolatedObstacleFactor<D>(1, 2, query, nullptr, 0.0, obstacles),
+               std::invalid_argument);
+}
+
 TYPED_TEST(ObstacleFactorTest, NoRowsWhenEveryObstacleIsBeyondTheCutoff) {
   constexpr int D = TypeParam::D;
   const TestScene ts = makeScene<D>();

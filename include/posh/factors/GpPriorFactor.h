@@ -3,6 +3,7 @@
 /// Constant-velocity GP prior between two consecutive support states (DESIGN.md §3).
 
 #include <Eigen/Cholesky>
+#include <memory>
 
 #include "posh/gp/GpMath.h"
 #include "posh/solver/Factor.h"
@@ -13,6 +14,9 @@ namespace posh::factors {
 /// the upper Cholesky factor U of Q(dt, qc_scale * Qc)^-1 (U^T U = Q^-1), so its cost is
 /// 0.5 e^T Q^-1 e. Jacobians: U Phi(dt) and -U. Interconnection edges between chains use the same
 /// factor with qc_scale = Q_I. Variable blocks have size 2D. Immutable; thread-safe.
+/// Factors with the same dt and noise share one copy of the matrices (see the second
+/// constructor): the optimiser streams over every factor at every iteration, so less memory per
+/// factor is less time waiting on loads.
 template <int D>
 class GpPriorFactor final : public solver::Factor {
  public:
@@ -26,7 +30,7 @@ class GpPriorFactor final : public solver::Factor {
                 const gp::SpaceMatrix<D>& Qc = gp::SpaceMatrix<D>::Identity(),
                 double qc_scale = 1.0);
 
-  /// The same prior (dt and noise) as `same_noise` between two other states: copies its
+  /// The same prior (dt and noise) as `same_noise` between two other states: shares its
   /// precomputed matrices, which depend only on dt and Qc (a graph's edges share a few).
   GpPriorFactor(solver::Key key_i, solver::Key key_j, const GpPriorFactor& same_noise);
 
@@ -35,17 +39,22 @@ class GpPriorFactor final : public solver::Factor {
   /// Linear error: the Jacobians are constant.
   bool constantJacobian() const override { return true; }
 
-  double dt() const { return dt_; }
+  double dt() const { return model_->dt; }
   /// Unwhitened error Phi(dt) x_i - x_j.
-  State unwhitenedError(const State& x_i, const State& x_j) const { return phi_ * x_i - x_j; }
+  State unwhitenedError(const State& x_i, const State& x_j) const {
+    return model_->phi * x_i - x_j;
+  }
   /// U with U^T U = Q(dt)^-1.
-  const StateMatrix& sqrtInformation() const { return sqrt_info_; }
+  const StateMatrix& sqrtInformation() const { return model_->sqrt_info; }
 
  private:
-  double dt_;
-  StateMatrix phi_;
-  StateMatrix sqrt_info_;
-  StateMatrix whitened_phi_;  // U Phi(dt): the Jacobian w.r.t. x_i, constant
+  struct Model {
+    double dt;
+    StateMatrix phi;
+    StateMatrix sqrt_info;
+    StateMatrix whitened_phi;  // U Phi(dt): the Jacobian w.r.t. x_i, constant
+  };
+  std::shared_ptr<const Model> model_;  // never null
 };
 
 extern template class GpPriorFactor<2>;

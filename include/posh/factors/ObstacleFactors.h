@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "posh/gp/GpMath.h"
@@ -181,23 +182,28 @@ class InterpolatedObstacleFactor final : public ObstacleFactorBase {
   InterpolatedObstacleFactor(solver::Key key_i, solver::Key key_j,
                              std::shared_ptr<const ObstacleQuery> query, double tau, double dt,
                              double time_offset, int max_obstacles)
-      : ObstacleFactorBase({key_i, key_j}, std::move(query), time_offset, max_obstacles),
-        interpolator_(tau, dt) {}
-  /// The same with a precomputed interpolator (a graph's edges share a few of them: building
-  /// Lambda and Psi for every factor was most of the graph construction time).
+      : InterpolatedObstacleFactor(key_i, key_j, std::move(query),
+                                   std::make_shared<const gp::GpInterpolator<D>>(tau, dt),
+                                   time_offset, max_obstacles) {}
+  /// The same with a shared, precomputed interpolator: a graph's edges share a few of them.
+  /// Building Lambda and Psi for every factor was most of the graph construction time, and a
+  /// copy in every factor made the optimiser's pass over the factors stream 5x the memory
+  /// (measured: this evaluate was the top of the replan profile, waiting on those loads).
   InterpolatedObstacleFactor(solver::Key key_i, solver::Key key_j,
                              std::shared_ptr<const ObstacleQuery> query,
-                             const gp::GpInterpolator<D>& interpolator, double time_offset,
-                             int max_obstacles)
+                             std::shared_ptr<const gp::GpInterpolator<D>> interpolator,
+                             double time_offset, int max_obstacles)
       : ObstacleFactorBase({key_i, key_j}, std::move(query), time_offset, max_obstacles),
-        interpolator_(interpolator) {}
+        interpolator_(std::move(interpolator)) {
+    if (!interpolator_) throw std::invalid_argument("InterpolatedObstacleFactor: no interpolator");
+  }
 
   int evaluate(const double* const* x, int block_dim, double* error,
                double* const* jacobians) const override;
   Eigen::Vector3d point(const double* const* x) const override { return interpolatedPoint(x); }
-  double pointTimeOffset() const override { return time_offset_ + interpolator_.tau(); }
+  double pointTimeOffset() const override { return time_offset_ + interpolator_->tau(); }
 
-  const gp::GpInterpolator<D>& interpolator() const { return interpolator_; }
+  const gp::GpInterpolator<D>& interpolator() const { return *interpolator_; }
 
  private:
   // Forced inline: evaluate() is the optimiser's hottest call and the compiler's heuristics
@@ -206,11 +212,11 @@ class InterpolatedObstacleFactor final : public ObstacleFactorBase {
     const gp::State<D> xi = solver::ConstVectorMap<2 * D>(x[0]);
     const gp::State<D> xj = solver::ConstVectorMap<2 * D>(x[1]);
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    p.template head<D>() = interpolator_.interpolate(xi, xj).template head<D>();
+    p.template head<D>() = interpolator_->interpolate(xi, xj).template head<D>();
     return p;
   }
 
-  gp::GpInterpolator<D> interpolator_;
+  std::shared_ptr<const gp::GpInterpolator<D>> interpolator_;  // never null
 };
 
 // ---- implementation -------------------------------------------------------------------------
@@ -220,8 +226,8 @@ int InterpolatedObstacleFactor<D>::evaluate(const double* const* x, int block_di
                                             double* const* jacobians) const {
   return detail::writeHinge<D>(*query_, interpolatedPoint(x), query_->queryTime(pointTimeOffset()),
                                maxRows(), block_dim, error, jacobians ? jacobians[0] : nullptr,
-                               jacobians ? jacobians[1] : nullptr, &interpolator_.lambda(),
-                               &interpolator_.psi());
+                               jacobians ? jacobians[1] : nullptr, &interpolator_->lambda(),
+                               &interpolator_->psi());
 }
 
 // Instantiated once, in src/factors/ObstacleFactors.cpp, so that the optimiser's hottest

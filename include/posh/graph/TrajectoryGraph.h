@@ -133,8 +133,8 @@ class TrajectoryGraph {
   std::shared_ptr<factors::ObstacleQuery> query_;
   // The check_inter interpolation points of an edge, shared by every edge (one set per
   // dimension; only the graph's own is filled).
-  std::vector<gp::GpInterpolator<2>> interpolators2_;
-  std::vector<gp::GpInterpolator<3>> interpolators3_;
+  std::vector<std::shared_ptr<const gp::GpInterpolator<2>>> interpolators2_;
+  std::vector<std::shared_ptr<const gp::GpInterpolator<3>>> interpolators3_;
   // The GP priors of chain edges and of cross edges (noise scaled by Q_I), keys 0 -> 1: every
   // edge's prior copies one of them instead of recomputing Q(dt)^-1 and its square root.
   std::shared_ptr<const solver::Factor> gp_chain_prototype_;
