@@ -68,6 +68,8 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
   require(s.fix_sigma > 0 && s.goal_sigma > 0, "prior sigmas must be > 0");
   require(s.ellipse_ratio >= 0 && std::isfinite(s.ellipse_ratio), "ellipse_ratio must be >= 0");
   require(s.max_obstacles >= 1, "max_obstacles must be >= 1");
+  require(s.replan_relative_tolerance >= 0 && std::isfinite(s.replan_relative_tolerance),
+          "replan_relative_tolerance must be >= 0");
   query_ = std::make_shared<factors::ObstacleQuery>();
   query_->source = source;
   query_->robot_radius = s.robot_radius;
@@ -161,6 +163,7 @@ void TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
   topology_ = std::make_unique<ChainGraph>(settings_.chains, settings_.support_states,
                                            settings_.interconnect_ratio);
   problem_ = std::make_unique<solver::Problem>(2 * dim_);
+  optimized_ = false;
   query_->time = time;
   std::vector<VectorXd> values;
   initialValues(start_state, goal, seeds, values);
@@ -257,7 +260,10 @@ solver::LevenbergMarquardtSummary TrajectoryGraph::optimize(
   if (!built()) throw std::logic_error("TrajectoryGraph::optimize before build");
   solver::LevenbergMarquardtOptions options = lm_->options();
   options.should_stop = should_stop;
+  options.relative_tolerance =
+      optimized_ ? settings_.replan_relative_tolerance : settings_.lm.relative_tolerance;
   lm_->setOptions(options);
+  optimized_ = true;
   return lm_->optimize(*problem_);
 }
 

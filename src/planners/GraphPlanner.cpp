@@ -99,6 +99,9 @@ void GraphPlanner::declareParameters() {
                     &GraphPlanner::getLmMaxIterations, "1:1000");
   declareParam<double>("lm_relative_tolerance", this, &GraphPlanner::setLmRelativeTolerance,
                        &GraphPlanner::getLmRelativeTolerance);
+  declareParam<double>("lm_replan_relative_tolerance", this,
+                       &GraphPlanner::setLmReplanRelativeTolerance,
+                       &GraphPlanner::getLmReplanRelativeTolerance);
   declareParam<double>("lm_lambda_initial", this, &GraphPlanner::setLmLambdaInitial,
                        &GraphPlanner::getLmLambdaInitial);
   declareParam<std::string>("linear_solver", this, &GraphPlanner::setLinearSolver,
@@ -167,6 +170,10 @@ void GraphPlanner::setLmMaxIterations(int n) {
 void GraphPlanner::setLmRelativeTolerance(double tol) {
   check(tol >= 0 && std::isfinite(tol), "lm_relative_tolerance must be >= 0");
   settings_.lm.relative_tolerance = tol;
+}
+void GraphPlanner::setLmReplanRelativeTolerance(double tol) {
+  check(tol >= 0 && std::isfinite(tol), "lm_replan_relative_tolerance must be >= 0");
+  settings_.replan_relative_tolerance = tol;
 }
 void GraphPlanner::setLmLambdaInitial(double l) {
   check(l > 0 && std::isfinite(l), "lm_lambda_initial must be > 0");

@@ -45,6 +45,24 @@ PlannerFixture makeFixture(const std::string& scene, const std::string& planner_
   return s;
 }
 
+// Executes one step of the last plan as an online app does: the scene advances by dt and the
+// planned state at t = dt becomes the new start. Returns that state.
+ob::ScopedState<> executeOneStep(PlannerFixture& s) {
+  const double dt = s.dyn->scene().horizon.dt;
+  const auto& states = s.planner->lastPathStates();
+  const auto& times = s.planner->lastPathTimes();
+  std::size_t k = 0;
+  while (k + 1 < times.size() && times[k] < dt - 1e-9) ++k;
+  ob::ScopedState<> next(s.si);
+  next[0] = states[k][0];
+  next[1] = states[k][1];
+  s.dyn->advance(dt);
+  s.pdef->clearStartStates();
+  s.pdef->addStartState(next);
+  s.pdef->clearSolutionPaths();
+  return next;
+}
+
 std::shared_ptr<og::PathGeometric> solution(const ob::ProblemDefinitionPtr& pdef) {
   return std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
 }
@@ -207,7 +225,6 @@ TEST(POSH, WorksWithAnIsValidOnlyChecker) {
 TEST(POSH, ReplansOnlineThroughTheProblemDefinition) {
   PlannerFixture s = makeFixture("narrow_passage", "POSH");
   ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
-  const double dt = s.dyn->scene().horizon.dt;
   const auto& graph = *s.planner->trajectoryGraph();
   std::size_t nodes = graph.topology().aliveNodeCount();
   const std::size_t builds = graph.problem().patternBuilds();
@@ -215,18 +232,7 @@ TEST(POSH, ReplansOnlineThroughTheProblemDefinition) {
   int exact = 0;
   const int steps = 10;
   for (int step = 1; step <= steps; ++step) {
-    // Execute one step of the plan: the state at t = dt along the best path.
-    const auto& states = s.planner->lastPathStates();
-    const auto& times = s.planner->lastPathTimes();
-    std::size_t k = 0;
-    while (k + 1 < times.size() && times[k] < dt - 1e-9) ++k;
-    ob::ScopedState<> next(s.si);
-    next[0] = states[k][0];
-    next[1] = states[k][1];
-    s.dyn->advance(dt);
-    s.pdef->clearStartStates();
-    s.pdef->addStartState(next);
-    s.pdef->clearSolutionPaths();
+    const ob::ScopedState<> next = executeOneStep(s);
     const ob::PlannerStatus status = s.planner->solve(5.0);
     exact += status == ob::PlannerStatus::EXACT_SOLUTION ? 1 : 0;
     // The graph was pruned and re-rooted, not rebuilt: same object, one layer further.
@@ -242,6 +248,32 @@ TEST(POSH, ReplansOnlineThroughTheProblemDefinition) {
   EXPECT_EQ(new_builds + graph.problem().patternReuses() - reuses, static_cast<std::size_t>(steps));
   EXPECT_LT(new_builds, static_cast<std::size_t>(steps) / 2);
   EXPECT_GE(exact, steps - 2);
+}
+
+// The first solve stops at lm_relative_tolerance, the warm-started replans at
+// lm_replan_relative_tolerance: a loose replan tolerance changes nothing at t = 0 and ends the
+// replan at its first step that lowers the cost by less than half.
+TEST(POSH, ReplansStopAtTheReplanTolerance) {
+  PlannerFixture strict = makeFixture("multi_obstacle", "POSH");
+  PlannerFixture loose = makeFixture("multi_obstacle", "POSH");
+  ASSERT_TRUE(strict.planner->params().setParam("lm_replan_relative_tolerance", "1e-9"));
+  ASSERT_TRUE(loose.planner->params().setParam("lm_replan_relative_tolerance", "0.5"));
+  EXPECT_EQ(loose.planner->getLmReplanRelativeTolerance(), 0.5);
+  EXPECT_FALSE(loose.planner->params().setParam("lm_replan_relative_tolerance", "-1"));
+  ASSERT_EQ(strict.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  ASSERT_EQ(loose.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(strict.planner->lastSummary().iterations, loose.planner->lastSummary().iterations);
+  EXPECT_EQ(strict.planner->lastSummary().final_cost, loose.planner->lastSummary().final_cost);
+
+  executeOneStep(strict);
+  executeOneStep(loose);
+  strict.planner->solve(5.0);
+  loose.planner->solve(5.0);
+  const auto& s = strict.planner->lastSummary();
+  const auto& l = loose.planner->lastSummary();
+  EXPECT_LE(l.accepted_steps, 1);
+  EXPECT_GT(s.accepted_steps, l.accepted_steps);
+  EXPECT_LE(s.final_cost, l.final_cost);
 }
 
 TEST(GPMPGraph, KeepsOnlyItsBestPathAfterTheFirstSolve) {

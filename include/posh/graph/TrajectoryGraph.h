@@ -48,6 +48,13 @@ struct TrajectoryGraphSettings {
   Eigen::Vector3d lower = Eigen::Vector3d::Constant(-1e300);
   Eigen::Vector3d upper = Eigen::Vector3d::Constant(1e300);
   solver::LevenbergMarquardtOptions lm;  ///< should_stop is set per optimize() call
+  /// LM relative tolerance of every optimisation after the first since build(): the replans,
+  /// warm-started at the last optimum (lm.relative_tolerance is the first solve's). What a
+  /// replan leaves of its slow tail the next one starts from, so the online loop keeps
+  /// converging; measured on the forest benchmark (520 episodes), 1e-4 instead of 1e-5 left
+  /// every planner's success rate within 1.4 points and cut the replan's LM iterations from 19
+  /// to 11 (README, Performance).
+  double replan_relative_tolerance = 1e-4;
 };
 
 class TrajectoryGraph {
@@ -66,7 +73,8 @@ class TrajectoryGraph {
   bool built() const { return topology_ != nullptr; }
 
   /// Optimises the whole graph from its current values (warm start). should_stop is checked
-  /// between LM iterations.
+  /// between LM iterations. The first call after build() stops at lm.relative_tolerance, later
+  /// ones at replan_relative_tolerance.
   solver::LevenbergMarquardtSummary optimize(const std::function<bool()>& should_stop = {});
 
   /// Evaluates every edge's cost and feasibility at the current values and returns the optimal
@@ -160,6 +168,7 @@ class TrajectoryGraph {
   // factors keeps every slot, so the solver keeps its pattern and symbolic analysis. They are
   // removed for real once they are a quarter of the variables (kRetiredFraction).
   std::vector<solver::Key> retired_;
+  bool optimized_ = false;  // optimize() ran since build(): the next one is a warm replan
 };
 
 }  // namespace posh::graph

@@ -85,6 +85,8 @@ class GraphPlanner : public ompl::base::Planner {
   int getLmMaxIterations() const { return settings_.lm.max_iterations; }
   void setLmRelativeTolerance(double tol);
   double getLmRelativeTolerance() const { return settings_.lm.relative_tolerance; }
+  void setLmReplanRelativeTolerance(double tol);
+  double getLmReplanRelativeTolerance() const { return settings_.replan_relative_tolerance; }
   void setLmLambdaInitial(double l);
   double getLmLambdaInitial() const { return settings_.lm.lambda_initial; }
   void setLinearSolver(const std::string& name);
