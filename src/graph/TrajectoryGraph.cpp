@@ -230,12 +230,13 @@ void TrajectoryGraph::addEdgeFactors(int edge) {
   EdgeFactors& ef = edge_factors_[edge];
   const solver::Factor& prototype = e.cross ? *gp_cross_prototype_ : *gp_chain_prototype_;
   if (dim_ == 2) {
-    ef.gp = problem_->addFactor(std::make_shared<factors::GpPriorFactor<2>>(
-        e.from, e.to, static_cast<const factors::GpPriorFactor<2>&>(prototype)));
+    ef.gp_factor = std::make_shared<factors::GpPriorFactor<2>>(
+        e.from, e.to, static_cast<const factors::GpPriorFactor<2>&>(prototype));
   } else {
-    ef.gp = problem_->addFactor(std::make_shared<factors::GpPriorFactor<3>>(
-        e.from, e.to, static_cast<const factors::GpPriorFactor<3>&>(prototype)));
+    ef.gp_factor = std::make_shared<factors::GpPriorFactor<3>>(
+        e.from, e.to, static_cast<const factors::GpPriorFactor<3>&>(prototype));
   }
+  ef.gp = problem_->addFactor(ef.gp_factor);
   edge_obstacle_[edge].reserve(static_cast<std::size_t>(settings_.check_inter));
   ef.interpolated.reserve(static_cast<std::size_t>(settings_.check_inter));
   for (int k = 1; k <= settings_.check_inter; ++k) {
@@ -273,10 +274,14 @@ double TrajectoryGraph::factorCost(solver::FactorId id) const {
   const double* x[solver::Factor::kMaxKeys];
   const auto& keys = factor->keys();
   for (std::size_t k = 0; k < keys.size(); ++k) x[k] = problem_->value(keys[k]).data();
-  if (static_cast<int>(error_scratch_.size()) < factor->maxRows()) {
-    error_scratch_.resize(factor->maxRows());
+  return factorCost(*factor, x);
+}
+
+double TrajectoryGraph::factorCost(const solver::Factor& factor, const double* const* x) const {
+  if (static_cast<int>(error_scratch_.size()) < factor.maxRows()) {
+    error_scratch_.resize(factor.maxRows());
   }
-  const int rows = factor->evaluate(x, 2 * dim_, error_scratch_.data(), nullptr);
+  const int rows = factor.evaluate(x, 2 * dim_, error_scratch_.data(), nullptr);
   double sum = 0.0;
   for (int r = 0; r < rows; ++r) sum += error_scratch_[r] * error_scratch_[r];
   return 0.5 * sum;
@@ -299,14 +304,17 @@ const GraphPath& TrajectoryGraph::updateBestPath() {
   const solver::Values& values = problem_->values();
   const int block = 2 * dim_;
   const double* base = values.data().data();
-  auto valuesOf = [&](int node) { return base + values.slot(node) * block; };
   const double radius = settings_.robot_radius;
   const std::size_t nodes = topology_->nodes().size();
   node_hinge_cost_.assign(nodes, 0.0);
   node_feasible_.assign(nodes, 0);
+  node_values_.assign(nodes, nullptr);
+  for (std::size_t n = 0; n < nodes; ++n) {
+    if (topology_->node(n).alive) node_values_[n] = base + values.slot(n) * block;
+  }
   for (std::size_t n = 0; n < nodes; ++n) {
     if (!topology_->node(n).alive || !node_obstacle_[n]) continue;
-    const double* x[1] = {valuesOf(static_cast<int>(n))};
+    const double* x[1] = {node_values_[n]};
     const factors::HingeCost h = node_obstacle_[n]->evaluateCost(x);
     node_hinge_cost_[n] = h.cost;
     node_feasible_[n] = h.min_distance >= radius && inBounds(h.point) ? 1 : 0;
@@ -315,8 +323,9 @@ const GraphPath& TrajectoryGraph::updateBestPath() {
     const GraphEdge& edge = topology_->edge(e);
     if (!edge.alive) continue;
     const EdgeFactors& ef = edge_factors_[e];
-    const double* x[2] = {valuesOf(edge.from), valuesOf(edge.to)};
-    double cost = factorCost(ef.gp);
+    const double* x[2] = {node_values_[static_cast<std::size_t>(edge.from)],
+                          node_values_[static_cast<std::size_t>(edge.to)]};
+    double cost = ef.gp_factor ? factorCost(*ef.gp_factor, x) : 0.0;
     bool ok = node_feasible_[edge.to] != 0;
     for (const auto& f : edge_obstacle_[e]) {
       const factors::HingeCost h = f->evaluateCost(x);

@@ -118,6 +118,7 @@ class TrajectoryGraph {
  private:
   struct EdgeFactors {
     solver::FactorId gp = solver::kInvalidFactorId;
+    std::shared_ptr<const solver::Factor> gp_factor;  // the same factor, for updateBestPath()
     std::vector<solver::FactorId> interpolated;
   };
   struct NodeFactors {
@@ -130,6 +131,8 @@ class TrajectoryGraph {
   void addEdgeFactors(int edge);
   void refreshTimeOffsets();
   double factorCost(solver::FactorId id) const;
+  // 0.5 ||e||^2 of `factor` at the given variable values (as in its evaluate()).
+  double factorCost(const solver::Factor& factor, const double* const* x) const;
   bool inBounds(const Eigen::Vector3d& p) const;
   void initialValues(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal,
                      const std::vector<std::vector<Eigen::VectorXd>>* seeds,
@@ -164,6 +167,7 @@ class TrajectoryGraph {
   // into it (kept as members so repeated calls do not allocate).
   std::vector<double> node_hinge_cost_;
   std::vector<char> node_feasible_;
+  std::vector<const double*> node_values_;  // each alive node's values (one slot lookup each)
   // Pruned nodes whose variables are still in the problem, without factors: removing only the
   // factors keeps every slot, so the solver keeps its pattern and symbolic analysis. They are
   // removed for real once they are a quarter of the variables (kRetiredFraction).
