@@ -187,8 +187,8 @@ class InterpolatedObstacleFactor final : public ObstacleFactorBase {
                                    time_offset, max_obstacles) {}
   /// The same with a shared, precomputed interpolator: a graph's edges share a few of them.
   /// Building Lambda and Psi for every factor was most of the graph construction time, and a
-  /// copy in every factor made the optimiser's pass over the factors stream 5x the memory
-  /// (measured: this evaluate was the top of the replan profile, waiting on those loads).
+  /// 272-byte copy of them in every factor (2D) made this evaluate the top of the replan
+  /// profile, waiting on those loads as the optimiser streams over the factors.
   InterpolatedObstacleFactor(solver::Key key_i, solver::Key key_j,
                              std::shared_ptr<const ObstacleQuery> query,
                              std::shared_ptr<const gp::GpInterpolator<D>> interpolator,
