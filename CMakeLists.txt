@@ -1,8 +1,9 @@
 cmake_minimum_required(VERSION 3.16)
 project(posh VERSION 0.1.0 LANGUAGES CXX)
 
-# POSH: Planning Online by Switching Homotopies. One library (posh::posh), one CLI tool (posh),
-# tests (GoogleTest via CTest) and benchmarks (Google Benchmark).
+# POSH: Planning Online by Switching Homotopies. One library target per layer (posh::posh is all
+# of them), one CLI tool (posh), tests (GoogleTest via CTest) and benchmarks (Google Benchmark,
+# perf/).
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -42,25 +43,68 @@ endif()
 
 set(POSH_WARNINGS -Wall -Wextra)
 
-# ---- library --------------------------------------------------------------------------------
-file(GLOB_RECURSE POSH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
-list(FILTER POSH_SOURCES EXCLUDE REGEX "/src/apps/")
-add_library(posh_lib ${POSH_SOURCES})
+# ---- libraries: one target per layer -------------------------------------------------------
+# Each layer is src/<layer>/*.cpp with its public headers in include/posh/<layer>/. In the build
+# tree a layer sees only its own headers and those of the layers it links (each gets a private
+# include root holding a link to include/posh/<layer>), so an include of a layer above fails to
+# compile. Installed, all headers are under one include/ directory. The layers, bottom up:
+#   util gp solver distance   math and the solver; no OMPL, no scenes
+#   factors graph homotopy    the trajectory graph over a distance::DistanceSource; no OMPL
+#   scene                     obstacles, motion, exact distances (FCL); no OMPL
+#   ompl_bridge               the OMPL face of a scene and distance sources over OMPL checkers
+#   planners online bench viz the OMPL planners, the online loop, the Monte-Carlo harness, SVG
+# posh::posh is all of them, for applications.
+set(POSH_LAYER_INCLUDE_ROOT ${PROJECT_BINARY_DIR}/layer-include)
+set(POSH_LAYER_TARGETS "")
+function(posh_layer layer)
+  cmake_parse_arguments(L "" "" "PUBLIC;PRIVATE" ${ARGN})
+  set(root ${POSH_LAYER_INCLUDE_ROOT}/${layer})
+  file(MAKE_DIRECTORY ${root}/posh)
+  if(NOT EXISTS ${root}/posh/${layer})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include/posh/${layer} ${root}/posh/${layer} SYMBOLIC)
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${layer}/*.cpp)
+  set(target posh_${layer})
+  if(sources)
+    add_library(${target} ${sources})
+    target_compile_options(${target} PRIVATE ${POSH_WARNINGS})
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>
+                                         PRIVATE ${PROJECT_SOURCE_DIR}/src/${layer})
+    target_link_libraries(${target} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+    set_target_properties(${target} PROPERTIES OUTPUT_NAME posh_${layer}
+      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+    target_compile_definitions(${target} PUBLIC $<$<CONFIG:Release>:EIGEN_NO_DEBUG>)
+  else()
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${root}>)
+    target_link_libraries(${target} INTERFACE ${L_PUBLIC})
+  endif()
+  target_include_directories(${target} INTERFACE $<INSTALL_INTERFACE:include>)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${layer})
+  add_library(posh::${layer} ALIAS ${target})
+  set(POSH_LAYER_TARGETS ${POSH_LAYER_TARGETS} ${target} PARENT_SCOPE)
+endfunction()
+
+posh_layer(util PUBLIC Eigen3::Eigen)
+posh_layer(gp PUBLIC Eigen3::Eigen)
+posh_layer(solver PUBLIC Eigen3::Eigen PRIVATE posh::cholmod)
+posh_layer(distance PUBLIC Eigen3::Eigen)
+posh_layer(factors PUBLIC posh_solver posh_gp posh_distance)
+posh_layer(graph PUBLIC posh_factors posh_solver posh_gp posh_distance)
+posh_layer(homotopy PUBLIC Eigen3::Eigen)
+posh_layer(scene PUBLIC posh_distance posh_util PRIVATE fcl ${POSH_YAML_TARGET})
+posh_layer(ompl_bridge PUBLIC posh_scene posh_distance posh::ompl
+  Boost::system Boost::filesystem Boost::serialization Threads::Threads)
+posh_layer(planners PUBLIC posh_ompl_bridge posh_graph PRIVATE posh_scene)
+posh_layer(online PUBLIC posh_planners posh_ompl_bridge posh_homotopy posh_util)
+posh_layer(bench PUBLIC posh_online posh_planners PRIVATE ${POSH_YAML_TARGET})
+posh_layer(viz PUBLIC posh_bench posh_online posh_scene)
+
+# posh::posh: every layer, for applications (and the tests, which span layers).
+add_library(posh_lib INTERFACE)
+target_link_libraries(posh_lib INTERFACE ${POSH_LAYER_TARGETS})
+set_target_properties(posh_lib PROPERTIES EXPORT_NAME posh)
 add_library(posh::posh ALIAS posh_lib)
-set_target_properties(posh_lib PROPERTIES
-  OUTPUT_NAME posh EXPORT_NAME posh  # installed as posh::posh, like the alias
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-target_compile_options(posh_lib PRIVATE ${POSH_WARNINGS})
-target_include_directories(posh_lib
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-# OMPL's and Eigen's headers are in POSH's public headers; all of these are usage requirements
-# of posh::posh (in the build tree and in the installed package). yaml-cpp stays private (a
-# static libposh exports it as link-only).
-target_link_libraries(posh_lib
-  PUBLIC Eigen3::Eigen fcl posh::ompl posh::cholmod
-         Boost::system Boost::filesystem Boost::serialization Threads::Threads
-  PRIVATE ${POSH_YAML_TARGET})
-target_compile_definitions(posh_lib PUBLIC $<$<CONFIG:Release>:EIGEN_NO_DEBUG>)
 
 # ---- command-line tool ----------------------------------------------------------------------
 file(GLOB POSH_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/apps/*.cpp)
@@ -130,16 +174,16 @@ if(POSH_BUILD_TESTS)
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 300 LABELS install)
 endif()
 
-# ---- benchmarks: one executable per file under bench/ ---------------------------------------
+# ---- performance benchmarks: one executable perf_<name> per file under perf/ -----------------
 if(POSH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
-  file(GLOB POSH_BENCH_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/bench/*.cpp)
-  foreach(src ${POSH_BENCH_SOURCES})
+  file(GLOB POSH_PERF_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/perf/*.cpp)
+  foreach(src ${POSH_PERF_SOURCES})
     get_filename_component(name ${src} NAME_WE)
-    add_executable(bench_${name} ${src})
-    target_compile_options(bench_${name} PRIVATE ${POSH_WARNINGS})
-    target_compile_definitions(bench_${name} PRIVATE POSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-    target_link_libraries(bench_${name} PRIVATE posh_lib benchmark::benchmark)
+    add_executable(perf_${name} ${src})
+    target_compile_options(perf_${name} PRIVATE ${POSH_WARNINGS})
+    target_compile_definitions(perf_${name} PRIVATE POSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    target_link_libraries(perf_${name} PRIVATE posh_lib benchmark::benchmark)
   endforeach()
 endif()
 
@@ -153,7 +197,7 @@ endif()
 include(CMakePackageConfigHelpers)
 set(POSH_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/posh)
 set(POSH_INSTALL_SCENESDIR ${CMAKE_INSTALL_DATADIR}/posh/scenes)
-get_target_property(_posh_type posh_lib TYPE)
+get_target_property(_posh_type posh_solver TYPE)
 if(_posh_type STREQUAL "SHARED_LIBRARY")
   set(POSH_SHARED TRUE)
 else()
@@ -162,7 +206,7 @@ endif()
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/posh
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
-install(TARGETS posh_lib posh EXPORT poshTargets
+install(TARGETS ${POSH_LAYER_TARGETS} posh_lib posh EXPORT poshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -24,7 +24,7 @@
 #include <ompl/util/Console.h>
 
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneLoader.h"
 
 // The committed scenes; CMakeLists.txt defines this for the demos. A copy built elsewhere falls
@@ -66,11 +66,11 @@ int main(int argc, char** argv) {
 
   // The same set-up as demos/simple_setup.cpp: a SimpleSetup over the scene's SpaceInformation.
   auto dynamic_scene = std::make_shared<posh::scene::DynamicScene>(scene);
-  ob::SpaceInformationPtr si = posh::scene::makeSpaceInformation(dynamic_scene);
+  ob::SpaceInformationPtr si = posh::ompl_bridge::makeSpaceInformation(dynamic_scene);
   og::SimpleSetup setup(si);
   ob::ScopedState<> start(si), goal(si);
-  posh::scene::fromPosition(scene->start, scene->dimension(), start.get());
-  posh::scene::fromPosition(scene->goal, scene->dimension(), goal.get());
+  posh::ompl_bridge::fromPosition(scene->start, scene->dimension(), start.get());
+  posh::ompl_bridge::fromPosition(scene->goal, scene->dimension(), goal.get());
   setup.setStartAndGoalStates(start, goal, 0.05);
 
   ot::Benchmark benchmark(setup, "posh_" + scene->name);

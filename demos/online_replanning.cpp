@@ -31,7 +31,7 @@
 
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneLoader.h"
 
 // The committed scenes; CMakeLists.txt defines this for the demos. A copy built elsewhere falls
@@ -59,7 +59,7 @@ posh::scene::Vec3 plannedPositionAfter(const posh::planners::GraphPlanner& plann
 // Smallest clearance [m] along the part of the plan executed during the next dt: the dense
 // (GP-interpolated) path states in [0, dt], each against the obstacles at its own time.
 double executedClearance(const posh::planners::GraphPlanner& planner,
-                         const posh::scene::SceneValidityChecker& checker, double now, double dt) {
+                         const posh::ompl_bridge::SceneValidityChecker& checker, double now, double dt) {
   const auto& states = planner.lastPathStates();
   const auto& times = planner.lastPathTimes();
   double worst = 1e300;
@@ -92,14 +92,14 @@ int main(int argc, char** argv) {
   // The scene in motion, shared by the validity checker: advancing it moves the obstacles that
   // every later solve() plans against.
   auto dynamic_scene = std::make_shared<posh::scene::DynamicScene>(scene);
-  ob::SpaceInformationPtr si = posh::scene::makeSpaceInformation(dynamic_scene);
+  ob::SpaceInformationPtr si = posh::ompl_bridge::makeSpaceInformation(dynamic_scene);
   const auto& checker =
-      dynamic_cast<const posh::scene::SceneValidityChecker&>(*si->getStateValidityChecker());
+      dynamic_cast<const posh::ompl_bridge::SceneValidityChecker&>(*si->getStateValidityChecker());
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> start(si), goal(si);
-  posh::scene::fromPosition(scene->start, d, start.get());
-  posh::scene::fromPosition(scene->goal, d, goal.get());
+  posh::ompl_bridge::fromPosition(scene->start, d, start.get());
+  posh::ompl_bridge::fromPosition(scene->goal, d, goal.get());
   pdef->setStartAndGoalStates(start, goal, 0.05);
 
   ob::PlannerPtr planner = posh::planners::allocatePlanner("POSH", si);
@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
     if (step > 0) {
       // Tell the planner where the robot is now: the new start of the same ProblemDefinition.
       ob::ScopedState<> measured(si);
-      posh::scene::fromPosition(position, d, measured.get());
+      posh::ompl_bridge::fromPosition(position, d, measured.get());
       pdef->clearStartStates();
       pdef->addStartState(measured);
       pdef->clearSolutionPaths();

@@ -17,7 +17,7 @@
 #include <ompl/util/Console.h>
 
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneLoader.h"
 
 // The committed scenes; CMakeLists.txt defines this for the demos. A copy built elsewhere falls
@@ -47,12 +47,12 @@ int main(int argc, char** argv) {
   // 2. OMPL's view of the scene. The DynamicScene is shared with the validity checker, so
   //    advancing it (see online_replanning.cpp) moves the obstacles the planner sees.
   auto dynamic_scene = std::make_shared<posh::scene::DynamicScene>(scene);
-  ob::SpaceInformationPtr si = posh::scene::makeSpaceInformation(dynamic_scene);
+  ob::SpaceInformationPtr si = posh::ompl_bridge::makeSpaceInformation(dynamic_scene);
 
   og::SimpleSetup setup(si);
   ob::ScopedState<> start(si), goal(si);
-  posh::scene::fromPosition(scene->start, scene->dimension(), start.get());
-  posh::scene::fromPosition(scene->goal, scene->dimension(), goal.get());
+  posh::ompl_bridge::fromPosition(scene->start, scene->dimension(), start.get());
+  posh::ompl_bridge::fromPosition(scene->goal, scene->dimension(), goal.get());
   setup.setStartAndGoalStates(start, goal, 0.05);  // goal tolerance 5 cm
 
   // 3. The planner, chosen by name (any of posh::planners::plannerNames() works here, including

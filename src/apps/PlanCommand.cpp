@@ -16,7 +16,7 @@
 #include "Commands.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneLoader.h"
 #include "posh/viz/SceneDrawing.h"
 
@@ -80,13 +80,13 @@ PlanOptions parse(const Args& args) {
 }
 
 // Smallest clearance [m] along the path at the scene's current time, sampled every 1 cm.
-double pathClearance(const og::PathGeometric& path, const scene::SceneValidityChecker& checker) {
+double pathClearance(const og::PathGeometric& path, const ompl_bridge::SceneValidityChecker& checker) {
   const int d = checker.dynamicScene().scene().dimension();
   double worst = std::numeric_limits<double>::infinity();
   const double t = checker.dynamicScene().time();
   for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
-    const scene::Vec3 a = scene::toPosition(path.getState(i), d);
-    const scene::Vec3 b = scene::toPosition(path.getState(i + 1), d);
+    const scene::Vec3 a = ompl_bridge::toPosition(path.getState(i), d);
+    const scene::Vec3 b = ompl_bridge::toPosition(path.getState(i + 1), d);
     const int samples = std::max(1, static_cast<int>((b - a).norm() / 0.01));
     for (int k = 0; k <= samples; ++k) {
       const scene::Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
@@ -122,7 +122,7 @@ void drawPlan(const std::string& file, const scene::DynamicScene& dyn,
   if (path) {
     std::vector<Eigen::Vector2d> pts;
     for (std::size_t i = 0; i < path->getStateCount(); ++i) {
-      pts.push_back(scene::toPosition(path->getState(i), d).head<2>());
+      pts.push_back(ompl_bridge::toPosition(path->getState(i), d).head<2>());
     }
     canvas.polyline(pts, "stroke=\"#d62728\" stroke-width=\"2.5\"");
   }
@@ -153,7 +153,7 @@ int planCommand(const Args& args) {
   ompl::msg::setLogLevel(o.verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_WARN);
   ompl::RNG::setSeed(o.seed);
   auto dyn = std::make_shared<scene::DynamicScene>(sc);
-  const ob::SpaceInformationPtr si = scene::makeSpaceInformation(dyn);
+  const ob::SpaceInformationPtr si = ompl_bridge::makeSpaceInformation(dyn);
   ob::PlannerPtr planner;
   try {
     planner = planners::allocatePlanner(o.planner, si);
@@ -164,8 +164,8 @@ int planCommand(const Args& args) {
   }
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> start(si), goal(si);
-  scene::fromPosition(sc->start, sc->dimension(), start.get());
-  scene::fromPosition(sc->goal, sc->dimension(), goal.get());
+  ompl_bridge::fromPosition(sc->start, sc->dimension(), start.get());
+  ompl_bridge::fromPosition(sc->goal, sc->dimension(), goal.get());
   pdef->setStartAndGoalStates(start, goal, 0.05);
   planner->setProblemDefinition(pdef);
   planner->setup();
@@ -177,7 +177,7 @@ int planCommand(const Args& args) {
 
   const auto* gp = dynamic_cast<const planners::GraphPlanner*>(planner.get());
   const auto& checker =
-      dynamic_cast<const scene::SceneValidityChecker&>(*si->getStateValidityChecker());
+      dynamic_cast<const ompl_bridge::SceneValidityChecker&>(*si->getStateValidityChecker());
   std::shared_ptr<og::PathGeometric> path;
   if (pdef->hasSolution()) {
     path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
@@ -221,7 +221,7 @@ int planCommand(const Args& args) {
     j.key("path").beginArray();
     if (path) {
       for (std::size_t i = 0; i < path->getStateCount(); ++i) {
-        const scene::Vec3 p = scene::toPosition(path->getState(i), sc->dimension());
+        const scene::Vec3 p = ompl_bridge::toPosition(path->getState(i), sc->dimension());
         j.beginArray();
         for (int k = 0; k < sc->dimension(); ++k) j.value(p[k]);
         j.endArray();

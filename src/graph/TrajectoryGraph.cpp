@@ -46,7 +46,7 @@ std::vector<VectorXd> resample(const std::vector<VectorXd>& poly, int count) {
 }  // namespace
 
 TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension,
-                                 const scene::DistanceSource* source)
+                                 const distance::DistanceSource* source)
     : settings_(std::move(settings)), dim_(dimension) {
   const auto& s = settings_;
   require(dimension == 2 || dimension == 3, "dimension must be 2 or 3");

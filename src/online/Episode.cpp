@@ -14,7 +14,7 @@
 
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/util/Random.h"
 
 namespace posh::online {
@@ -77,14 +77,14 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   const double tolerance = options.goal_tolerance > 0 ? options.goal_tolerance : radius;
 
   auto dyn = std::make_shared<scene::DynamicScene>(sc, options.run);
-  const ob::SpaceInformationPtr si = scene::makeSpaceInformation(dyn);
+  const ob::SpaceInformationPtr si = ompl_bridge::makeSpaceInformation(dyn);
   ob::PlannerPtr planner = planners::allocatePlanner(options.planner, si);
   planners::applyParameters(*planner, options.parameters);
   auto* graph_planner = dynamic_cast<planners::GraphPlanner*>(planner.get());
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> start_state(si), goal_state(si);
-  scene::fromPosition(sc->start, d, start_state.get());
-  scene::fromPosition(sc->goal, d, goal_state.get());
+  ompl_bridge::fromPosition(sc->start, d, start_state.get());
+  ompl_bridge::fromPosition(sc->goal, d, goal_state.get());
   pdef->setStartAndGoalStates(start_state, goal_state, 0.05);
   planner->setProblemDefinition(pdef);
   planner->setup();
@@ -114,7 +114,7 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   for (int step = 0; step < steps; ++step) {
     const double t = dyn->time();
     // ---- plan from the measured state -------------------------------------------------
-    scene::fromPosition(measured, d, start.get());
+    ompl_bridge::fromPosition(measured, d, start.get());
     pdef->clearStartStates();
     pdef->addStartState(start);
     pdef->clearSolutionPaths();
@@ -168,7 +168,7 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
       const auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
       if (path) {
         for (std::size_t i = 0; i < path->getStateCount(); ++i) {
-          plan.push_back(scene::toPosition(path->getState(i), d));
+          plan.push_back(ompl_bridge::toPosition(path->getState(i), d));
         }
         // Follow the path at maximum speed for one step, from where the robot really is.
         target = position + (alongPolyline(plan, sc->robot.max_speed * dt) - measured);

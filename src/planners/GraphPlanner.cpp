@@ -15,8 +15,8 @@
 #include <ompl/util/Exception.h>
 
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/scene/CheckerDistance.h"
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/CheckerDistance.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneDistance.h"
 
 namespace posh::planners {
@@ -48,7 +48,7 @@ void check(bool ok, const std::string& message) {
 struct GraphPlanner::Context {
   int dimension = 2;
   const scene::DynamicScene* scene = nullptr;  // null for checkers that are not ours
-  std::unique_ptr<scene::DistanceSource> distance;
+  std::unique_ptr<distance::DistanceSource> distance;
   const char* source_kind = "scene";
   int obstacles = 1;
   double horizon_duration = 0.0;
@@ -240,7 +240,7 @@ void GraphPlanner::setup() {
   }
   auto ctx = std::make_unique<Context>();
   ctx->dimension = static_cast<int>(rv->getDimension());
-  if (const auto* checker = dynamic_cast<const scene::SceneValidityChecker*>(base_checker.get())) {
+  if (const auto* checker = dynamic_cast<const ompl_bridge::SceneValidityChecker*>(base_checker.get())) {
     // Our scene: exact FCL distances and gradients, obstacles at the scene's time.
     scene::SceneDistanceOptions options;
     if (settings_.time_aware) options.poses = scene::SceneDistanceOptions::Poses::Predicted;
@@ -256,7 +256,7 @@ void GraphPlanner::setup() {
     ctx->robot_radius = 0.0;
     ctx->obstacles = 1;
     if (base_checker->getSpecs().clearanceComputationType != ob::StateValidityCheckerSpecs::NONE) {
-      ctx->distance = std::make_unique<scene::ClearanceDistance>(si_);
+      ctx->distance = std::make_unique<ompl_bridge::ClearanceDistance>(si_);
       ctx->source_kind = "clearance";
     } else {
       double cell = sdf_resolution_;
@@ -268,7 +268,7 @@ void GraphPlanner::setup() {
         }
         cell = extent / (rv->getDimension() == 2 ? 256.0 : 64.0);
       }
-      ctx->distance = std::make_unique<scene::GridDistanceField>(si_, cell);
+      ctx->distance = std::make_unique<ompl_bridge::GridDistanceField>(si_, cell);
       ctx->source_kind = "grid";
     }
     OMPL_INFORM("%s: planning on %s distances from the app's validity checker", getName().c_str(),
@@ -314,7 +314,7 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
     // there so it can get out, rather than refusing.
     OMPL_DEBUG("%s: replanning from an invalid start", getName().c_str());
   }
-  start = scene::toPosition(s, d).head(d);
+  start = ompl_bridge::toPosition(s, d).head(d);
   const ob::GoalPtr& g = pdef_->getGoal();
   if (!g) {
     status = ob::PlannerStatus::INVALID_GOAL;
@@ -339,7 +339,7 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
   }
   const bool in_bounds = si_->satisfiesBounds(goal_state);
   const bool valid = in_bounds && si_->isValid(goal_state);
-  goal = scene::toPosition(goal_state, d).head(d);
+  goal = ompl_bridge::toPosition(goal_state, d).head(d);
   si_->freeState(goal_state);
   if (!valid) {
     // Mid-episode a moving obstacle may pass over the goal: keep heading there.
@@ -410,7 +410,7 @@ std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
   auto toState = [&](const VectorXd& p, ob::State* st) {
     Eigen::Vector3d q = Eigen::Vector3d::Zero();
     q.head(d) = p;
-    scene::fromPosition(q, d, st);
+    ompl_bridge::fromPosition(q, d, st);
   };
   if (seed_planner_ == "sampler") {
     // One valid via-point per chain: start -> via -> goal.
@@ -418,7 +418,7 @@ std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
     ob::State* via = si_->allocState();
     for (int c = 0; c < chains && !ptc; ++c) {
       if (!sampler->sample(via)) continue;
-      seeds.push_back({start, scene::toPosition(via, d).head(d), goal});
+      seeds.push_back({start, ompl_bridge::toPosition(via, d).head(d), goal});
     }
     si_->freeState(via);
   } else {
@@ -441,7 +441,7 @@ std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
       if (!path) continue;
       std::vector<VectorXd> poly;
       for (std::size_t i = 0; i < path->getStateCount(); ++i) {
-        poly.push_back(scene::toPosition(path->getState(i), d).head(d));
+        poly.push_back(ompl_bridge::toPosition(path->getState(i), d).head(d));
       }
       seeds.push_back(std::move(poly));
     }
@@ -498,7 +498,7 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   for (const auto& x : last_states_) {
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     p.head(d) = x.head(d);
-    scene::fromPosition(p, d, st);
+    ompl_bridge::fromPosition(p, d, st);
     path->append(st);
   }
   si_->freeState(st);
@@ -527,7 +527,7 @@ void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
     ob::State* s = si_->allocState();
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     p.head(d) = graph_->state(static_cast<int>(n)).head(d);
-    scene::fromPosition(p, d, s);
+    ompl_bridge::fromPosition(p, d, s);
     states[n] = s;
     // Tag = chain index + 1 (0 for the shared root and goal).
     ob::PlannerDataVertex v(s, node.chain + 1);

@@ -78,7 +78,7 @@ constexpr double kMinDistanceInitialRadius = 2.0;
 
 // minDistance uses the tree only above this many obstacles: a linear scan with bounding-ball
 // pruning against the best so far was measured as fast as the growing-radius tree search at 200
-// obstacles and faster below (bench/distance.cpp, minDistance/*).
+// obstacles and faster below (perf/distance.cpp, minDistance/*).
 constexpr std::size_t kMinDistanceTreeAbove = 200;
 
 // A CollisionObject whose world AABB we can set exactly (aabb is a protected member in FCL 0.7).

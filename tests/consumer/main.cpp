@@ -9,7 +9,7 @@
 #include <ompl/util/Console.h>
 
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneLoader.h"
 
 int main() {
@@ -37,11 +37,11 @@ int main() {
 
   auto dynamic_scene = std::make_shared<posh::scene::DynamicScene>(
       std::make_shared<const posh::scene::Scene>(scene));
-  ob::SpaceInformationPtr si = posh::scene::makeSpaceInformation(dynamic_scene);
+  ob::SpaceInformationPtr si = posh::ompl_bridge::makeSpaceInformation(dynamic_scene);
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> start(si), goal(si);
-  posh::scene::fromPosition(scene.start, 2, start.get());
-  posh::scene::fromPosition(scene.goal, 2, goal.get());
+  posh::ompl_bridge::fromPosition(scene.start, 2, start.get());
+  posh::ompl_bridge::fromPosition(scene.goal, 2, goal.get());
   pdef->setStartAndGoalStates(start, goal, 0.05);
 
   ob::PlannerPtr planner = posh::planners::allocatePlanner("POSH", si);

@@ -311,7 +311,7 @@ struct Dim3 {
 using Dims = ::testing::Types<Dim2, Dim3>;
 TYPED_TEST_SUITE(ObstacleFactorTest, Dims);
 
-std::shared_ptr<ObstacleQuery> makeQuery(const scene::DistanceSource& source) {
+std::shared_ptr<ObstacleQuery> makeQuery(const distance::DistanceSource& source) {
   auto q = std::make_shared<ObstacleQuery>();
   q->source = &source;
   q->robot_radius = 0.5;
@@ -492,19 +492,19 @@ TYPED_TEST(ObstacleFactorTest, NoRowsWhenEveryObstacleIsBeyondTheCutoff) {
 
 // A DistanceSource that records the time it was queried at and reports one obstacle at a
 // distance that depends on that time, so time shifts are visible in the error too.
-class RecordingSource final : public scene::DistanceSource {
+class RecordingSource final : public distance::DistanceSource {
  public:
   explicit RecordingSource(int dim) : dim_(dim) {}
   void distances(const Eigen::Vector3d& /*p*/, double cutoff, double t,
-                 std::vector<scene::ObstacleDistance>& out) const override {
+                 std::vector<distance::ObstacleDistance>& out) const override {
     out.clear();
     last_time = t;
-    scene::ObstacleDistance od;
+    distance::ObstacleDistance od;
     od.distance = 0.01 * t;
     if (od.distance < cutoff) out.push_back(od);
   }
   double minDistance(const Eigen::Vector3d& /*p*/, double t,
-                     scene::ObstacleDistance* nearest) const override {
+                     distance::ObstacleDistance* nearest) const override {
     last_time = t;
     if (nearest) *nearest = {};
     return 0.01 * t;

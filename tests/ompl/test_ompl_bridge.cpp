@@ -12,7 +12,7 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneLoader.h"
 
 namespace ob = ompl::base;
@@ -60,8 +60,8 @@ void expectPathValid(const og::PathGeometric& path, const DynamicScene& dyn) {
   const int d = s.dimension();
   ASSERT_GE(path.getStateCount(), 2u);
   for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
-    const Vec3 a = posh::scene::toPosition(path.getState(i), d);
-    const Vec3 b = posh::scene::toPosition(path.getState(i + 1), d);
+    const Vec3 a = posh::ompl_bridge::toPosition(path.getState(i), d);
+    const Vec3 b = posh::ompl_bridge::toPosition(path.getState(i + 1), d);
     ASSERT_TRUE(s.workspace.contains(a));
     const double duration = (b - a).norm() / s.robot.max_speed;
     const int samples = std::max(2, static_cast<int>(duration / 1e-3));
@@ -80,8 +80,8 @@ og::PathGeometric solveWith(const std::shared_ptr<DynamicScene>& dyn, const ob::
   og::SimpleSetup ss(si);
   const Scene& s = dyn->scene();
   ob::ScopedState<> start(si), goal(si);
-  posh::scene::fromPosition(s.start, s.dimension(), start.get());
-  posh::scene::fromPosition(s.goal, s.dimension(), goal.get());
+  posh::ompl_bridge::fromPosition(s.start, s.dimension(), start.get());
+  posh::ompl_bridge::fromPosition(s.goal, s.dimension(), goal.get());
   ss.setStartAndGoalStates(start, goal, 0.05);
   ss.setPlanner(planner);
   const ob::PlannerStatus status = ss.solve(seconds);
@@ -104,19 +104,19 @@ class OmplBridge : public ::testing::Test {
 
 TEST_F(OmplBridge, StateSpaceBoundsComeFromTheWorkspace) {
   auto dyn = loadDynamic("multi_obstacle");
-  auto space = posh::scene::makeStateSpace(dyn->scene());
+  auto space = posh::ompl_bridge::makeStateSpace(dyn->scene());
   EXPECT_EQ(space->getDimension(), 2u);
   EXPECT_DOUBLE_EQ(space->getBounds().low[0], -20);
   EXPECT_DOUBLE_EQ(space->getBounds().high[1], 20);
   auto dyn3 = loadDynamic("pillars_3d");
-  EXPECT_EQ(posh::scene::makeStateSpace(dyn3->scene())->getDimension(), 3u);
+  EXPECT_EQ(posh::ompl_bridge::makeStateSpace(dyn3->scene())->getDimension(), 3u);
 }
 
 TEST_F(OmplBridge, ClearanceIsExactAndValidityFollowsIt) {
   auto dyn = std::make_shared<DynamicScene>(std::make_shared<const Scene>(discScene()));
-  auto si = posh::scene::makeSpaceInformation(dyn);
+  auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
   const auto* checker =
-      dynamic_cast<const posh::scene::SceneValidityChecker*>(si->getStateValidityChecker().get());
+      dynamic_cast<const posh::ompl_bridge::SceneValidityChecker*>(si->getStateValidityChecker().get());
   ASSERT_NE(checker, nullptr);
   EXPECT_EQ(checker->getSpecs().clearanceComputationType, ob::StateValidityCheckerSpecs::EXACT);
   ob::ScopedState<> st(si);
@@ -149,7 +149,7 @@ TEST_F(OmplBridge, MotionValidatorSeesObstaclesThatMoveDuringTheSegment) {
   o.motion.lower = Vec3(1, 5, 0);
   o.motion.upper = Vec3(9, 5, 0);
   auto dyn = std::make_shared<DynamicScene>(std::make_shared<const Scene>(s));
-  auto si = posh::scene::makeSpaceInformation(dyn);
+  auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
   ob::ScopedState<> a(si), b(si);
   a[0] = 5;
   a[1] = 1;
@@ -173,7 +173,7 @@ TEST_F(OmplBridge, MotionValidatorSeesObstaclesThatMoveDuringTheSegment) {
 
 TEST_F(OmplBridge, RRTConnectAndRRTXstaticSolveAStaticScene) {
   auto dyn = loadDynamic("multi_obstacle");
-  auto si = posh::scene::makeSpaceInformation(dyn);
+  auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
   for (const ob::PlannerPtr& planner : {ob::PlannerPtr(std::make_shared<og::RRTConnect>(si)),
                                         ob::PlannerPtr(std::make_shared<og::RRTXstatic>(si))}) {
     const og::PathGeometric path = solveWith(dyn, planner, 1.0);
@@ -183,7 +183,7 @@ TEST_F(OmplBridge, RRTConnectAndRRTXstaticSolveAStaticScene) {
 
 TEST_F(OmplBridge, RRTConnectAndRRTXstaticSolveADynamicScene) {
   auto dyn = loadDynamic("narrow_passage");
-  auto si = posh::scene::makeSpaceInformation(dyn);
+  auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
   for (double t : {0.0, 3.0}) {
     if (t > dyn->time()) dyn->advance(t - dyn->time());
     for (const ob::PlannerPtr& planner : {ob::PlannerPtr(std::make_shared<og::RRTConnect>(si)),

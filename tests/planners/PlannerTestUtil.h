@@ -10,7 +10,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/geometric/PathGeometric.h>
 
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneLoader.h"
 
 namespace posh::testing {
@@ -25,8 +25,8 @@ inline ompl::base::ProblemDefinitionPtr makeProblem(const ompl::base::SpaceInfor
                                                     const scene::Scene& s) {
   auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
   ompl::base::ScopedState<> start(si), goal(si);
-  scene::fromPosition(s.start, s.dimension(), start.get());
-  scene::fromPosition(s.goal, s.dimension(), goal.get());
+  ompl_bridge::fromPosition(s.start, s.dimension(), start.get());
+  ompl_bridge::fromPosition(s.goal, s.dimension(), goal.get());
   pdef->setStartAndGoalStates(start, goal, 0.05);
   return pdef;
 }
@@ -39,8 +39,8 @@ inline double minClearance(const ompl::geometric::PathGeometric& path,
   const int d = dyn.scene().dimension();
   double worst = 1e300;
   for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
-    const scene::Vec3 a = scene::toPosition(path.getState(i), d);
-    const scene::Vec3 b = scene::toPosition(path.getState(i + 1), d);
+    const scene::Vec3 a = ompl_bridge::toPosition(path.getState(i), d);
+    const scene::Vec3 b = ompl_bridge::toPosition(path.getState(i + 1), d);
     const int samples = std::max(1, static_cast<int>((b - a).norm() / 0.01));
     for (int k = 0; k <= samples; ++k) {
       const scene::Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);

@@ -30,7 +30,7 @@ PlanRun runGpmp2(const std::shared_ptr<const Scene>& s,
                  const std::map<std::string, std::string>& params = {}) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   auto dyn = std::make_shared<DynamicScene>(s);
-  auto si = posh::scene::makeSpaceInformation(dyn);
+  auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
   auto planner = std::make_shared<GPMP2>(si);
   posh::planners::applyParameters(*planner, params);
   auto pdef = makeProblem(si, *s);
@@ -130,7 +130,7 @@ TEST(GPMP2, ReportsInvalidStartAndGoal) {
 
 TEST(GPMP2, RejectsUnknownAndOutOfRangeParameters) {
   auto dyn = std::make_shared<DynamicScene>(loadCommittedScene("multi_obstacle"));
-  auto si = posh::scene::makeSpaceInformation(dyn);
+  auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
   GPMP2 planner(si);
   EXPECT_THROW(posh::planners::applyParameters(planner, {{"no_such_thing", "1"}}),
                std::invalid_argument);

@@ -36,7 +36,7 @@ PlannerFixture makeFixture(const std::string& scene, const std::string& planner_
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   PlannerFixture s;
   s.dyn = std::make_shared<DynamicScene>(loadCommittedScene(scene));
-  s.si = posh::scene::makeSpaceInformation(s.dyn);
+  s.si = posh::ompl_bridge::makeSpaceInformation(s.dyn);
   s.pdef = makeProblem(s.si, s.dyn->scene());
   s.planner =
       std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner(planner_name, s.si));
@@ -286,7 +286,7 @@ TEST(GPMPGraph, KeepsOnlyItsBestPathAfterTheFirstSolve) {
 
 TEST(PlannerRegistry, AllocatesEveryPlannerByName) {
   auto dyn = std::make_shared<DynamicScene>(loadCommittedScene("multi_obstacle"));
-  auto si = posh::scene::makeSpaceInformation(dyn);
+  auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
   const auto names = posh::planners::plannerNames();
   for (const std::string expected : {"POSH", "GPMP2", "GPMPGraph", "RRTXstatic", "RRTstar",
                                      "RRTConnect", "BITstar", "InformedRRTstar", "PRMstar"}) {

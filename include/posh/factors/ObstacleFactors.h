@@ -6,7 +6,7 @@
 /// at a support state (ObstacleFactor) or at a GP-interpolated point between two support states
 /// (InterpolatedObstacleFactor, chain rule through the constant Lambda/Psi position rows).
 ///
-/// Distances come from a scene::DistanceSource through a shared ObstacleQuery, which the owner
+/// Distances come from a distance::DistanceSource through a shared ObstacleQuery, which the owner
 /// (the planner) retargets between solves: a new time after the scene advanced, another source.
 /// Evaluation is allocation-free after the first call per thread (a thread-local scratch buffer)
 /// but inherits the thread-safety of the DistanceSource (SceneDistance: one per thread).
@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "posh/gp/GpMath.h"
-#include "posh/scene/DistanceSource.h"
+#include "posh/distance/DistanceSource.h"
 #include "posh/solver/Factor.h"
 
 namespace posh::factors {
@@ -26,7 +26,7 @@ namespace posh::factors {
 /// What every obstacle factor of one graph shares. Owned by the planner; factors keep a
 /// shared_ptr to it and read it at every evaluation.
 struct ObstacleQuery {
-  const scene::DistanceSource* source = nullptr;  ///< must outlive the factors' use
+  const distance::DistanceSource* source = nullptr;  ///< must outlive the factors' use
   double robot_radius = 0.5;                      ///< r [m]
   double safety_distance = 0.2;                   ///< eps [m]
   double sigma = 0.1;                             ///< sigma_obs [m]; weight 1 / sigma^2
@@ -41,14 +41,14 @@ struct ObstacleQuery {
 
 namespace detail {
 /// Per-thread buffer for distance queries, so evaluate() does not allocate in steady state.
-inline std::vector<scene::ObstacleDistance>& distanceScratch() {
-  thread_local std::vector<scene::ObstacleDistance> scratch;
+inline std::vector<distance::ObstacleDistance>& distanceScratch() {
+  thread_local std::vector<distance::ObstacleDistance> scratch;
   return scratch;
 }
 
 /// Keeps the `max_rows` deepest hits when a source reports more (never the case when max_rows
 /// is the obstacle count).
-inline int clampHits(std::vector<scene::ObstacleDistance>& hits, int max_rows) {
+inline int clampHits(std::vector<distance::ObstacleDistance>& hits, int max_rows) {
   if (static_cast<int>(hits.size()) > max_rows) {
     std::nth_element(hits.begin(), hits.begin() + max_rows, hits.end(),
                      [](const auto& a, const auto& b) { return a.distance < b.distance; });

@@ -7,7 +7,7 @@
 /// sparse LM, extracts the best path, and performs the online step (re-root + prune + re-attach the
 /// start prior, warm start).
 ///
-/// Knows nothing of OMPL or scenes: distances come from a scene::DistanceSource. Not
+/// Knows nothing of OMPL or scenes: distances come from a distance::DistanceSource. Not
 /// thread-safe: one thread per graph (and per DistanceSource).
 
 #include <Eigen/Core>
@@ -17,7 +17,7 @@
 
 #include "posh/factors/ObstacleFactors.h"
 #include "posh/graph/ChainGraph.h"
-#include "posh/scene/DistanceSource.h"
+#include "posh/distance/DistanceSource.h"
 #include "posh/solver/LevenbergMarquardt.h"
 #include "posh/solver/Problem.h"
 
@@ -62,7 +62,7 @@ class TrajectoryGraph {
   /// @param dimension workspace dimension, 2 or 3. @param source outlives the graph.
   /// @throws std::invalid_argument for invalid settings.
   TrajectoryGraph(TrajectoryGraphSettings settings, int dimension,
-                  const scene::DistanceSource* source);
+                  const distance::DistanceSource* source);
   ~TrajectoryGraph();
 
   /// Builds the graph from scratch. start_state is [p; v] (2D entries), goal a position (D).

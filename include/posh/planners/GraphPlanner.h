@@ -12,7 +12,7 @@
 /// start) instead of rebuilding. commitStep() does the same explicitly with a full [p; v] state.
 /// clear() forgets the graph, so the next solve() builds afresh.
 ///
-/// Distances: with a posh::scene::SceneValidityChecker, exact FCL distances and gradients at
+/// Distances: with a posh::ompl_bridge::SceneValidityChecker, exact FCL distances and gradients at
 /// the scene's time; with another checker that provides clearance(), that clearance with
 /// finite-difference gradients; with an isValid-only checker, a signed distance field sampled
 /// from isValid on a grid over the bounds (built in setup()).

@@ -19,16 +19,19 @@
 
 #include <memory>
 
-#include "posh/scene/DistanceSource.h"
+#include "posh/distance/DistanceSource.h"
 #include "posh/scene/DynamicScene.h"
 
 namespace posh::scene {
+
+using distance::DistanceSource;
+using distance::ObstacleDistance;
 
 struct SceneDistanceOptions {
   /// Use a uniform cell grid over the obstacles' bounding balls (rebuilt lazily when the poses
   /// change, see broadphase_refresh_after) for distances() with a finite cut-off; it takes
   /// precedence over the AABB tree. A query then tests only its cell's obstacles (exact: results
-  /// are identical to the scan). bench_distance, static, one run: forest_01 (25 obstacles)
+  /// are identical to the scan). perf_distance, static, one run: forest_01 (25 obstacles)
   /// 28 ns per query against 73 (scan) and 156 (tree); 200 obstacles 31 against 484 and 275.
   bool use_grid = true;
   /// With use_grid, use the grid only for scenes with at least this many obstacles.
@@ -39,14 +42,14 @@ struct SceneDistanceOptions {
   /// obstacles; below it every obstacle is tested (exact either way: results are identical).
   /// A tree query costs ~1 us of traversal overhead while the brute-force scan costs ~13 ns per
   /// obstacle (bounding-ball rejection + exact routine), so the scan wins below ~100 obstacles
-  /// (bench/distance.cpp, distances/*/static: 25 obstacles 0.46 vs 1.17 us, 200 obstacles 2.8 vs
+  /// (perf/distance.cpp, distances/*/static: 25 obstacles 0.46 vs 1.17 us, 200 obstacles 2.8 vs
   /// 2.0 us). 0: always use the tree when use_broadphase is set.
   int broadphase_min_obstacles = 128;
   /// Obstacle poses: the true motion at the queried time (default, what a simulator knows), or
   /// the constant-velocity prediction from the scene's current time (what a planner may know).
   enum class Poses { True, Predicted } poses = Poses::True;
   /// Point-to-obstacle routine. Exact (default): closed-form geometry of our own for every shape,
-  /// separated or penetrating (measured fastest, see bench/distance.cpp). FclClosedForm: FCL's
+  /// separated or penetrating (measured fastest, see perf/distance.cpp). FclClosedForm: FCL's
   /// fcl::distance with a tiny probe sphere for the separated sphere-{sphere, box, cylinder,
   /// capsule} pairs (FCL's own closed forms), the exact routines for everything else. Both agree
   /// to rounding; the FCL path exists to cross-check and benchmark FCL.

@@ -10,7 +10,7 @@ namespace posh::solver {
 
 /// LL^T by CHOLMOD with an AMD ordering (CHOLMOD's default would also try METIS/NESDIS, which
 /// costs analysis time and is no better on chain graphs). Simplicial by default; supernodal
-/// only pays off on large dense supernodes, which GP chains do not have (see bench/solver.cpp).
+/// only pays off on large dense supernodes, which GP chains do not have (see perf/solver.cpp).
 /// CHOLMOD's own printing is silenced: a non-PD matrix is an expected event for LM.
 class CholmodSolver final : public LinearSolver {
  public:

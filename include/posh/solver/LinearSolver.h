@@ -41,7 +41,7 @@ class LinearSolver {
 /// supernodal LL^T), "eigen_ldlt" (Eigen SimplicialLDLT).
 std::vector<std::string> linearSolverNames();
 
-/// The back-end chosen by bench/solver.cpp for the GP systems: "block_cholesky".
+/// The back-end chosen by perf/solver.cpp for the GP systems: "block_cholesky".
 std::string defaultLinearSolverName();
 
 /// Create a back-end by name. @throws std::invalid_argument for an unknown name (the message

@@ -93,7 +93,7 @@ class NormalEquations {
   std::size_t patternReuses() const { return pattern_reuses_; }
 
   /// Use the fixed-size assembly kernels for block sizes 2, 4, 6 (default true). Off forces the
-  /// dynamic-size kernel; exists so bench/solver.cpp can measure what fixed sizes buy.
+  /// dynamic-size kernel; exists so perf/solver.cpp can measure what fixed sizes buy.
   void setFixedSizeKernels(bool enabled) { fixed_size_kernels_ = enabled; }
 
  private:

@@ -1,4 +1,4 @@
-#include "posh/scene/CheckerDistance.h"
+#include "posh/ompl_bridge/CheckerDistance.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,9 +7,11 @@
 
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 
-namespace posh::scene {
+namespace posh::ompl_bridge {
+
+using namespace posh::scene;  // the bridge is the OMPL face of the scene layer
 
 namespace ob = ompl::base;
 
@@ -259,4 +261,4 @@ double GridDistanceField::minDistance(const Eigen::Vector3d& p, double,
   return v;
 }
 
-}  // namespace posh::scene
+}  // namespace posh::ompl_bridge

@@ -10,7 +10,7 @@
 //             poses, where each factor layer has its own time).
 // Plus per-shape point-to-obstacle costs (one obstacle, no broadphase).
 //
-// Run: build-dist/bench_distance [--benchmark_filter=...]
+// Run: build/perf_distance [--benchmark_filter=...]
 
 #include <benchmark/benchmark.h>
 

@@ -1,13 +1,13 @@
 #pragma once
 // The one thing the planning factors need from the world: signed distances from a robot sphere
-// centre to the obstacles near it, with gradients. Implemented by SceneDistance (exact, FCL, over
-// a DynamicScene) and later by adapters over plain OMPL validity checkers.
+// centre to the obstacles near it, with gradients. Implemented in the scene layer by SceneDistance
+// (exact, FCL, over a DynamicScene) and later by adapters over plain OMPL validity checkers.
 
 #include <Eigen/Core>
 #include <cstddef>
 #include <vector>
 
-namespace posh::scene {
+namespace posh::distance {
 
 /// Signed distance of a point to one obstacle.
 struct ObstacleDistance {
@@ -39,4 +39,4 @@ class DistanceSource {
   virtual int dimension() const = 0;
 };
 
-}  // namespace posh::scene
+}  // namespace posh::distance

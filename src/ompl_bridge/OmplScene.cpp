@@ -1,10 +1,12 @@
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace posh::scene {
+namespace posh::ompl_bridge {
+
+using namespace posh::scene;  // the bridge is the OMPL face of the scene layer
 
 namespace ob = ompl::base;
 
@@ -152,4 +154,4 @@ bool SceneMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2,
   return false;
 }
 
-}  // namespace posh::scene
+}  // namespace posh::ompl_bridge

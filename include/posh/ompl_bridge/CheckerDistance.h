@@ -16,9 +16,12 @@
 
 #include <ompl/base/SpaceInformation.h>
 
-#include "posh/scene/DistanceSource.h"
+#include "posh/distance/DistanceSource.h"
 
-namespace posh::scene {
+namespace posh::ompl_bridge {
+
+using distance::DistanceSource;
+using distance::ObstacleDistance;
 
 class ClearanceDistance final : public DistanceSource {
  public:
@@ -67,4 +70,4 @@ class GridDistanceField final : public DistanceSource {
   std::vector<double> sdf_;  // signed distance at cell centres [m], x fastest
 };
 
-}  // namespace posh::scene
+}  // namespace posh::ompl_bridge

@@ -3,7 +3,7 @@
 // validity checker with exact clearance, and a motion validator for moving obstacles.
 //
 //   auto scene = std::make_shared<posh::scene::DynamicScene>(loaded);
-//   ompl::base::SpaceInformationPtr si = posh::scene::makeSpaceInformation(scene);
+//   ompl::base::SpaceInformationPtr si = posh::ompl_bridge::makeSpaceInformation(scene);
 //   ompl::geometric::SimpleSetup ss(si);  // then set start/goal from the scene, solve ...
 //
 // The checker evaluates the scene at its current time(); an app that advances the scene and
@@ -21,7 +21,12 @@
 #include "posh/scene/DynamicScene.h"
 #include "posh/scene/SceneDistance.h"
 
-namespace posh::scene {
+namespace posh::ompl_bridge {
+
+using scene::DynamicScene;
+using scene::Scene;
+using scene::SceneDistance;
+using scene::Vec3;
 
 /// A RealVectorStateSpace of the scene's dimension with bounds = the workspace.
 std::shared_ptr<ompl::base::RealVectorStateSpace> makeStateSpace(const Scene& scene);
@@ -93,4 +98,4 @@ class SceneMotionValidator : public ompl::base::MotionValidator {
   double obstacle_speed_;
 };
 
-}  // namespace posh::scene
+}  // namespace posh::ompl_bridge

@@ -1,6 +1,6 @@
 // Benchmarks of the sparse LM core on GP-chain systems (DESIGN.md §7, issue "GP factor graph
 // with a sparse Levenberg-Marquardt core"). Run in Release:
-//   build/bench_solver --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/perf_solver --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
 // - BM_Factorize: numeric factorisation only (pattern analysed once, outside the loop) of the
 //   damped normal matrix of a single GP chain, 2D (blocks of 4), 400 .. 16000 unknowns.

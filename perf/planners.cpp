@@ -1,5 +1,5 @@
 // Benchmarks of the graph planners end to end, through the OMPL interface (Release, one core):
-//   taskset -c 0 build-perf/bench_planners --benchmark_min_time=1
+//   taskset -c 0 build/perf_planners --benchmark_min_time=1
 //
 // - BM_Gpmp2MultiObstacle: a full GPMP2 solve on scenes/multi_obstacle.yaml (support_states 20,
 //   check_inter 5, straight-line initialisation), planner->clear() between solves. Target:
@@ -45,7 +45,7 @@
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/DynamicScene.h"
-#include "posh/scene/OmplScene.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneDistance.h"
 #include "posh/scene/SceneLoader.h"
 
@@ -112,7 +112,7 @@ struct Setup {
         const std::map<std::string, std::string>& params) {
     ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
     dyn = std::make_shared<scene::DynamicScene>(loadScene(scene_name));
-    si = scene::makeSpaceInformation(dyn);
+    si = ompl_bridge::makeSpaceInformation(dyn);
     pdef = std::make_shared<ob::ProblemDefinition>(si);
     resetStart();
     planner = std::dynamic_pointer_cast<planners::GraphPlanner>(
@@ -127,8 +127,8 @@ struct Setup {
     dyn->reset();
     const scene::Scene& s = dyn->scene();
     ob::ScopedState<> start(si), goal(si);
-    scene::fromPosition(s.start, s.dimension(), start.get());
-    scene::fromPosition(s.goal, s.dimension(), goal.get());
+    ompl_bridge::fromPosition(s.start, s.dimension(), start.get());
+    ompl_bridge::fromPosition(s.goal, s.dimension(), goal.get());
     pdef->clearSolutionPaths();
     pdef->setStartAndGoalStates(start, goal, 0.05);
   }
