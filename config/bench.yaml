@@ -1,4 +1,4 @@
-# Planner settings for `posh bench` (DESIGN.md section 9). Read by default when `posh bench` runs
+# Planner settings for `posh bench` (docs/design.md §9). Read by default when `posh bench` runs
 # from the repository root; `--config FILE` picks another file, `--no-config` none.
 #
 # Entries:

@@ -2,7 +2,7 @@
 //
 //   demo_online_replanning [SCENE.yaml]   (default: the committed scenes/narrow_passage.yaml)
 //
-// The control loop an app writes (DESIGN.md §4, Algorithm 1 of the paper):
+// The control loop an app writes (docs/design.md §4, Algorithm 1 of the paper):
 //   solve at t = 0
 //   repeat every control period dt:
 //     execute the first step of the plan      (here: jump to the planned state at t + dt)
@@ -29,9 +29,9 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/util/Console.h>
 
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneLoader.h"
 
 // The committed scenes; CMakeLists.txt defines this for the demos. A copy built elsewhere falls
@@ -59,7 +59,8 @@ posh::scene::Vec3 plannedPositionAfter(const posh::planners::GraphPlanner& plann
 // Smallest clearance [m] along the part of the plan executed during the next dt: the dense
 // (GP-interpolated) path states in [0, dt], each against the obstacles at its own time.
 double executedClearance(const posh::planners::GraphPlanner& planner,
-                         const posh::ompl_bridge::SceneValidityChecker& checker, double now, double dt) {
+                         const posh::ompl_bridge::SceneValidityChecker& checker, double now,
+                         double dt) {
   const auto& states = planner.lastPathStates();
   const auto& times = planner.lastPathTimes();
   double worst = 1e300;

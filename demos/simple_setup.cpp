@@ -16,8 +16,8 @@
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/util/Console.h>
 
-#include "posh/planners/PlannerRegistry.h"
 #include "posh/ompl_bridge/OmplScene.h"
+#include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneLoader.h"
 
 // The committed scenes; CMakeLists.txt defines this for the demos. A copy built elsewhere falls

@@ -42,10 +42,10 @@
 #include <ompl/util/Console.h>
 
 #include "posh/graph/TrajectoryGraph.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/DynamicScene.h"
-#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneDistance.h"
 #include "posh/scene/SceneLoader.h"
 

@@ -1,4 +1,4 @@
-// Benchmarks of the sparse LM core on GP-chain systems (DESIGN.md §7, issue "GP factor graph
+// Benchmarks of the sparse LM core on GP-chain systems (docs/design.md §7, issue "GP factor graph
 // with a sparse Levenberg-Marquardt core"). Run in Release:
 //   build/perf_solver --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //

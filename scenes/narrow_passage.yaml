@@ -1,4 +1,4 @@
-# The paper's dynamic narrow passage (section IV-A), at the scale of DESIGN.md §9.
+# The paper's dynamic narrow passage (section IV-A), at the benchmark scale of docs/design.md §9.
 # A front wall at y = 13 has two entrances (x in [7, 10] and [14, 17]) into a chamber whose back
 # wall at y = 16 has one exit (x in [10.5, 13.5]). A 3 m guard patrols just in front of the front
 # wall (1 m below it: too tight for the robot) at 1.5 m/s between the two entrances, sealing each

@@ -34,7 +34,7 @@ const char* kBenchUsage =
     "                  [--config FILE | --no-config] [--json FILE] [--markdown FILE]\n"
     "                  [--ompl-log FILE] [--plots DIR]\n"
     "                  [--quiet] [--verbose]\n"
-    "  Monte-Carlo benchmark (DESIGN.md section 9): every scene x planner x run r online\n"
+    "  Monte-Carlo benchmark (docs/design.md §9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
     "  over threads. Prints the paper's tables (Markdown) at the end.\n"
     "  --scenes     scene files (default: scenes/narrow_passage.yaml and scenes/forest_*.yaml)\n"

@@ -14,9 +14,9 @@
 
 #include "CliUtil.h"
 #include "Commands.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/scene/SceneLoader.h"
 #include "posh/viz/SceneDrawing.h"
 
@@ -80,7 +80,8 @@ PlanOptions parse(const Args& args) {
 }
 
 // Smallest clearance [m] along the path at the scene's current time, sampled every 1 cm.
-double pathClearance(const og::PathGeometric& path, const ompl_bridge::SceneValidityChecker& checker) {
+double pathClearance(const og::PathGeometric& path,
+                     const ompl_bridge::SceneValidityChecker& checker) {
   const int d = checker.dynamicScene().scene().dimension();
   double worst = std::numeric_limits<double>::infinity();
   const double t = checker.dynamicScene().time();

@@ -297,7 +297,7 @@ bool TrajectoryGraph::inBounds(const Eigen::Vector3d& p) const {
 const GraphPath& TrajectoryGraph::updateBestPath() {
   if (!built()) throw std::logic_error("TrajectoryGraph::updateBestPath before build");
   // One distance query per hinge point gives both its cost and its collision check (a point is
-  // in collision when some obstacle is closer than the robot radius, DESIGN.md §3, and the
+  // in collision when some obstacle is closer than the robot radius, docs/design.md §3, and the
   // factor's cut-off r + eps is never below r). Node terms are computed once per node, not once
   // per incoming edge. Costs are summed in the same order as the factors' own costs, so edge
   // costs are what the optimiser minimised, to the bit.

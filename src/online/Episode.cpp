@@ -12,9 +12,9 @@
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/PathSimplifier.h>
 
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
-#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/util/Random.h"
 
 namespace posh::online {

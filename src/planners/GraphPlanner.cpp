@@ -14,9 +14,9 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Exception.h>
 
-#include "posh/planners/PlannerRegistry.h"
 #include "posh/ompl_bridge/CheckerDistance.h"
 #include "posh/ompl_bridge/OmplScene.h"
+#include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneDistance.h"
 
 namespace posh::planners {
@@ -240,7 +240,8 @@ void GraphPlanner::setup() {
   }
   auto ctx = std::make_unique<Context>();
   ctx->dimension = static_cast<int>(rv->getDimension());
-  if (const auto* checker = dynamic_cast<const ompl_bridge::SceneValidityChecker*>(base_checker.get())) {
+  if (const auto* checker =
+          dynamic_cast<const ompl_bridge::SceneValidityChecker*>(base_checker.get())) {
     // Our scene: exact FCL distances and gradients, obstacles at the scene's time.
     scene::SceneDistanceOptions options;
     if (settings_.time_aware) options.poses = scene::SceneDistanceOptions::Poses::Predicted;

@@ -1,6 +1,6 @@
 // SceneDistance: exact signed distances and gradients from a robot sphere centre to the
 // obstacles of a DynamicScene, with FCL 0.7's broadphase and its defects worked around
-// (DESIGN.md §7).
+// (docs/design.md §7).
 //
 // Why the pieces are as they are:
 //  - FCL's signed distance (libccd GJK/EPA) is inexact (0.14 m errors at the default tolerance)

@@ -1,7 +1,7 @@
 #pragma once
 // Exact signed distances from a point to primitive shapes, each in the shape's own frame.
 // Private helpers of SceneDistance (see SceneDistance.cpp for why they exist: FCL 0.7's
-// signed-distance path is inexact or aborts for penetrating pairs, DESIGN.md §7).
+// signed-distance path is inexact or aborts for penetrating pairs, docs/design.md §7).
 //
 // Conventions, common to every routine:
 //  - the return value is the signed distance [m] from the point to the surface, negative inside;

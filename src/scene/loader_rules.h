@@ -1,5 +1,5 @@
 #pragma once
-// Semantic rules of a scene (DESIGN.md §8), shared by the YAML loader and validateScene() so
+// Semantic rules of a scene (docs/design.md §8), shared by the YAML loader and validateScene() so
 // that a scene built in code and a scene read from a file are held to exactly the same checks.
 // Private to the scene layer.
 

@@ -1,4 +1,4 @@
-// The Monte-Carlo benchmark harness and its outputs (DESIGN.md section 9).
+// The Monte-Carlo benchmark harness and its outputs (docs/design.md §9).
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>

@@ -8,8 +8,8 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/util/Console.h>
 
-#include "posh/planners/PlannerRegistry.h"
 #include "posh/ompl_bridge/OmplScene.h"
+#include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneLoader.h"
 
 int main() {

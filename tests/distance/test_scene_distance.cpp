@@ -1,6 +1,6 @@
 // SceneDistance against independent analytic distances (test_distance_common.h), its gradients
 // against central finite differences, broadphase against brute force on moving scenes, and the
-// FCL-defect cases of DESIGN.md §7 (deep penetration, several penetrating obstacles).
+// FCL-defect cases of docs/design.md §7 (deep penetration, several penetrating obstacles).
 
 #include <gtest/gtest.h>
 

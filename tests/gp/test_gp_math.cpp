@@ -26,7 +26,7 @@ using Dims = ::testing::Types<Dim2, Dim3>;
 TYPED_TEST_SUITE(GpMathTest, Dims);
 
 TEST(GpMath, DesignTestVector) {
-  // DESIGN.md §3: dt 0.1, tau 0.03, p_i 0, v_i 10, p_j 1, v_j 10 -> p(tau) = 0.3.
+  // docs/design.md §3: dt 0.1, tau 0.03, p_i 0, v_i 10, p_j 1, v_j 10 -> p(tau) = 0.3.
   State<2> xi, xj;
   xi << 0, 0, 10, 10;
   xj << 1, 1, 10, 10;

@@ -1,4 +1,4 @@
-// H-signature word building and reduction (DESIGN.md §6).
+// H-signature word building and reduction (docs/design.md §6).
 #include <gtest/gtest.h>
 
 #include <cmath>

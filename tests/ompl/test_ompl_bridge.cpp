@@ -115,8 +115,8 @@ TEST_F(OmplBridge, StateSpaceBoundsComeFromTheWorkspace) {
 TEST_F(OmplBridge, ClearanceIsExactAndValidityFollowsIt) {
   auto dyn = std::make_shared<DynamicScene>(std::make_shared<const Scene>(discScene()));
   auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
-  const auto* checker =
-      dynamic_cast<const posh::ompl_bridge::SceneValidityChecker*>(si->getStateValidityChecker().get());
+  const auto* checker = dynamic_cast<const posh::ompl_bridge::SceneValidityChecker*>(
+      si->getStateValidityChecker().get());
   ASSERT_NE(checker, nullptr);
   EXPECT_EQ(checker->getSpecs().clearanceComputationType, ob::StateValidityCheckerSpecs::EXACT);
   ob::ScopedState<> st(si);

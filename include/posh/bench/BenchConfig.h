@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The benchmark's planner settings file (config/bench.yaml, DESIGN.md §9): parameter values per
-/// planner, values shared by every graph planner, and named variants of a planner (for tables
+/// The benchmark's planner settings file (config/bench.yaml, docs/design.md §9): parameter values
+/// per planner, values shared by every graph planner, and named variants of a planner (for tables
 /// such as the paper's Table III, N_I = 2 / 4 / 6). The file is read here; the parameter names
 /// are checked against the planners when a benchmark starts (posh::bench::resolvePlanners), and
 /// every error names the file and line.

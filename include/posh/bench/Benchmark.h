@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The Monte-Carlo benchmark harness (DESIGN.md §9): every (scene, planner, run r) online
+/// The Monte-Carlo benchmark harness (docs/design.md §9): every (scene, planner, run r) online
 /// episode (posh::online::runEpisode with run index r, so run r of every planner sees the same
 /// world), spread over threads with a work queue, and the paper's aggregate metrics.
 /// Episodes are stored by (scene, planner, run) index, so results do not depend on the thread

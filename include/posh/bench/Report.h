@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Outputs of the benchmark (DESIGN.md §9):
+/// Outputs of the benchmark (docs/design.md §9):
 ///  - JSON: {"runs_per_scene", "results": [per (planner, scene)], "totals": [per planner,
 ///    "scene": "all"]}; every entry has the paper's fields plus an "extra" object.
 ///  - Markdown: one table per scene set in the layout of the paper's Tables I-III (rows =

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Constant-velocity GP prior between two consecutive support states (DESIGN.md §3).
+/// Constant-velocity GP prior between two consecutive support states (docs/design.md §3).
 
 #include <Eigen/Cholesky>
 #include <memory>

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Obstacle hinge factors of GPMP2 (DESIGN.md §3): for a robot sphere of radius r and safety
+/// Obstacle hinge factors of GPMP2 (docs/design.md §3): for a robot sphere of radius r and safety
 /// distance eps, one row per obstacle within the cut-off r + eps,
 ///   e = (r + eps - d(p)) / sigma_obs,   de/dp = -grad d(p)^T / sigma_obs,
 /// at a support state (ObstacleFactor) or at a GP-interpolated point between two support states
@@ -17,8 +17,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "posh/gp/GpMath.h"
 #include "posh/distance/DistanceSource.h"
+#include "posh/gp/GpMath.h"
 #include "posh/solver/Factor.h"
 
 namespace posh::factors {
@@ -27,10 +27,10 @@ namespace posh::factors {
 /// shared_ptr to it and read it at every evaluation.
 struct ObstacleQuery {
   const distance::DistanceSource* source = nullptr;  ///< must outlive the factors' use
-  double robot_radius = 0.5;                      ///< r [m]
-  double safety_distance = 0.2;                   ///< eps [m]
-  double sigma = 0.1;                             ///< sigma_obs [m]; weight 1 / sigma^2
-  double time = 0.0;                              ///< scene time of the graph's root [s]
+  double robot_radius = 0.5;                         ///< r [m]
+  double safety_distance = 0.2;                      ///< eps [m]
+  double sigma = 0.1;                                ///< sigma_obs [m]; weight 1 / sigma^2
+  double time = 0.0;                                 ///< scene time of the graph's root [s]
   /// false (paper): every factor sees the obstacles at `time`. true: a factor at time offset s
   /// after the root queries `time + s` (with a predicting DistanceSource: the predicted poses).
   bool time_aware = false;
@@ -93,8 +93,8 @@ int writeHinge(const ObstacleQuery& q, const Eigen::Vector3d& p, double t, int m
 struct HingeCost {
   double cost = 0.0;  ///< 0.5 ||e||^2, bit-identical to summing evaluate()'s rows
   /// Smallest signed distance among the obstacles within the cut-off [m]; +inf if none. The
-  /// point is in collision (DESIGN.md §3: d < r) iff this is below the robot radius, because the
-  /// cut-off r + eps is never below r.
+  /// point is in collision (docs/design.md §3: d < r) iff this is below the robot radius, because
+  /// the cut-off r + eps is never below r.
   double min_distance = 0.0;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< where it was evaluated (z = 0 in 2D)
 };

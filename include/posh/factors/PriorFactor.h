@@ -10,7 +10,7 @@ namespace posh::factors {
 
 /// Error e_i = (x_i - measured_i) / sigma_i per component, Jacobian diag(1 / sigma). Used for
 /// the start prior (x_0 = measured state) and the goal prior (p = goal, v = 0), both with
-/// sigma 1e-4 in DESIGN.md §3. Works for any block size. Immutable; thread-safe.
+/// sigma 1e-4 in docs/design.md §3. Works for any block size. Immutable; thread-safe.
 class PriorFactor final : public solver::Factor {
  public:
   /// @param sigmas standard deviation per component (same size as measured, all > 0), in the

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Constant-velocity Gaussian-process prior (white noise on acceleration), DESIGN.md §3.
+/// Constant-velocity Gaussian-process prior (white noise on acceleration), docs/design.md §3.
 ///
 /// A support state is x = [p; v] in R^{2D} for workspace dimension D (2 or 3). Everything here is
 /// fixed-size Eigen, header-only, allocation-free, and pure (thread-safe). Times are in seconds,

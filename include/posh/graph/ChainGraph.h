@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The topology of a GPMP-GRAPH / POSH trajectory graph (DESIGN.md §4), without any values or
+/// The topology of a GPMP-GRAPH / POSH trajectory graph (docs/design.md §4), without any values or
 /// factors: a root (layer 0) and a goal (layer N) shared by N_I chains of support states at
 /// layers 1..N-1, edges pointing forward one layer, along chains and across adjacent chains.
 /// Supports the online operations: re-rooting + pruning what is unreachable, and collapsing to
@@ -93,7 +93,7 @@ struct GraphPath {
 };
 
 /// Optimal path from the root to the goal of a layered DAG by dynamic programming in layer order
-/// (every edge goes from layer j to j+1, so this is exact: DESIGN.md §4 allows it in place of
+/// (every edge goes from layer j to j+1, so this is exact: docs/design.md §4 allows it in place of
 /// A*). Paths made only of feasible edges are preferred; if none reaches the goal, the cheapest
 /// path over all alive edges is returned with feasible = false.
 /// @param edge_cost cost of each edge (by edge index; dead edges ignored), finite.

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The optimisable trajectory graph behind POSH, GPMP2 and GPMP-GRAPH (DESIGN.md §4): a
+/// The optimisable trajectory graph behind POSH, GPMP2 and GPMP-GRAPH (docs/design.md §4): a
 /// ChainGraph whose nodes are GP support states [p; v] and whose factors are the start/goal
 /// priors, an obstacle hinge and a workspace-bounds hinge on every node, and on every edge a GP
 /// prior (Qc scaled by Q_I on cross edges) plus interpolated obstacle hinges. It optimises with
@@ -15,9 +15,9 @@
 #include <memory>
 #include <vector>
 
+#include "posh/distance/DistanceSource.h"
 #include "posh/factors/ObstacleFactors.h"
 #include "posh/graph/ChainGraph.h"
-#include "posh/distance/DistanceSource.h"
 #include "posh/solver/LevenbergMarquardt.h"
 #include "posh/solver/Problem.h"
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// H-signatures of 2D paths as the POSH paper uses them (DESIGN.md §6): from each obstacle
+/// H-signatures of 2D paths as the POSH paper uses them (docs/design.md §6): from each obstacle
 /// centre a ray goes up (+y); walking the path, crossing obstacle k's ray left-to-right appends
 /// t_k, right-to-left appends t̄_k; adjacent t_k t̄_k / t̄_k t_k pairs cancel. Equal reduced
 /// words <=> same homotopy class (fixed endpoints). A word form, so it does not collapse

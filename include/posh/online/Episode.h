@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// One online episode (DESIGN.md §5): a robot executes one control step at a time among moving
+/// One online episode (docs/design.md §5): a robot executes one control step at a time among moving
 /// obstacles under execution and localisation noise, replanning every step with a planner
 /// chosen by name.
 ///  - POSH, GPMP2, GPMPGraph replan by committing the step (prune + warm start) through the OMPL

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// POSH, GPMP2 and GPMPGraph as OMPL geometric planners: thin adapters over
-/// graph::TrajectoryGraph (DESIGN.md §4). One code path, three behaviours:
+/// graph::TrajectoryGraph (docs/design.md §4). One code path, three behaviours:
 ///  - POSH: the graph of N_I chains is kept; each online step prunes and re-optimises it.
 ///  - GPMP2: one chain (straight-line initialisation), re-optimised every step.
 ///  - GPMPGraph: the full graph at the first solve, then only its best path, as GPMP2.

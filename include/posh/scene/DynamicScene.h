@@ -1,6 +1,7 @@
 #pragma once
 // A scene in motion: a current time, the true motion of every obstacle at any time, and a
-// constant-velocity prediction from the obstacles' state at the current time (DESIGN.md §5, §8).
+// constant-velocity prediction from the obstacles' state at the current time (docs/design.md §5,
+// §8).
 //
 // Determinism: the same Scene (including its seed) and the same run index give the same motion,
 // bit for bit, whatever else happens in the process. Each obstacle draws from its own generator

@@ -1,6 +1,6 @@
 #pragma once
-// Random "dynamic forest" scenes (DESIGN.md §9): circles and boxes in bounded random-acceleration
-// motion between a start and a goal near the middles of opposite sides.
+// Random "dynamic forest" scenes (docs/design.md §9): circles and boxes in bounded
+// random-acceleration motion between a start and a goal near the middles of opposite sides.
 
 #include <cstdint>
 

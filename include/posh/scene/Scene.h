@@ -1,5 +1,5 @@
 #pragma once
-// The static description of a planning scene, as read from a YAML file (DESIGN.md §8).
+// The static description of a planning scene, as read from a YAML file (docs/design.md §8).
 // Plain data: no behaviour beyond small derived quantities. Units: metres, seconds, radians.
 // Positions are always 3-vectors; in a 2D scene (dimension 2) the z component is 0.
 

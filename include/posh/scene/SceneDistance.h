@@ -1,6 +1,6 @@
 #pragma once
 // Exact signed distances from a robot sphere centre to the obstacles of a DynamicScene, through
-// FCL 0.7 with its defects worked around (DESIGN.md §7):
+// FCL 0.7 with its defects worked around (docs/design.md §7):
 //  - broadphase: a uniform cell grid over the obstacles' bounding balls at the cached poses
 //    (SceneDistanceOptions::use_grid, the default for finite cut-offs from 8 obstacles up), else
 //    an FCL dynamic AABB tree over the obstacles (AABBs recomputed after every transform change,

@@ -1,5 +1,6 @@
 #pragma once
-// Strict YAML scene loading (DESIGN.md §8). Every error names the file, the line and the field.
+// Strict YAML scene loading (docs/design.md §8). Every error names the file, the line and the
+// field.
 
 #include <stdexcept>
 #include <string>

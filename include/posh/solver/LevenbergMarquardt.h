@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Levenberg-Marquardt over a sparse Problem (DESIGN.md §3).
+/// Levenberg-Marquardt over a sparse Problem (docs/design.md §3).
 
 #include <Eigen/Core>
 
