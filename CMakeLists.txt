@@ -130,6 +130,15 @@ endforeach()
 
 # ---- tests: one executable per layer folder under tests/ ------------------------------------
 # A folder with its own CMakeLists.txt (tests/consumer) is a separate project, not a layer.
+# The tests of the lower layers link only what they test, so they build and run without OMPL
+# (and an include of a higher layer fails there too); the other folders link posh::posh.
+set(POSH_TEST_LINK_solver posh_solver)
+set(POSH_TEST_LINK_gp posh_gp)
+set(POSH_TEST_LINK_factors posh_factors posh_scene)
+set(POSH_TEST_LINK_graph posh_graph)
+set(POSH_TEST_LINK_homotopy posh_homotopy)
+set(POSH_TEST_LINK_distance posh_scene)
+set(POSH_TEST_LINK_scene posh_scene)
 if(POSH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -145,7 +154,12 @@ if(POSH_BUILD_TESTS)
         target_include_directories(test_${layer} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
         target_compile_definitions(test_${layer} PRIVATE
           POSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" POSH_CLI="$<TARGET_FILE:posh>")
-        target_link_libraries(test_${layer} PRIVATE posh_lib GTest::gtest GTest::gtest_main)
+        if(DEFINED POSH_TEST_LINK_${layer})
+          set(test_libs ${POSH_TEST_LINK_${layer}})
+        else()
+          set(test_libs posh_lib)
+        endif()
+        target_link_libraries(test_${layer} PRIVATE ${test_libs} GTest::gtest GTest::gtest_main)
         add_dependencies(test_${layer} posh)
         gtest_discover_tests(test_${layer} DISCOVERY_TIMEOUT 60)
       endif()
