@@ -122,7 +122,13 @@ ClearanceDistance::~ClearanceDistance() {
 }
 
 double ClearanceDistance::clearance(const Eigen::Vector3d& p) const {
-  fromPosition(p, dim_, scratch_);
+  // The optimiser's iterates (and the finite-difference probes around them) may leave the
+  // bounds; the app's checker is only asked about the nearest state inside them, and the
+  // workspace-bounds factor is what pulls the iterate back.
+  Eigen::Vector3d q = p;
+  const auto& bounds = si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
+  for (int k = 0; k < dim_; ++k) q[k] = std::clamp(q[k], bounds.low[k], bounds.high[k]);
+  fromPosition(q, dim_, scratch_);
   return si_->getStateValidityChecker()->clearance(scratch_);
 }
 
@@ -175,6 +181,16 @@ GridDistanceField::GridDistanceField(const ob::SpaceInformationPtr& si, double c
     cell *= 1.25;
   }
   cell_ = cell;
+  // The n cells span a little more than the extent (n = ceil(extent / cell)): centre the grid on
+  // the bounds so the overhang is split between both ends, and every cell centre is inside the
+  // bounds whenever the overhang is below one cell. Samples are clamped to the bounds as well
+  // (the 2-cell minimum, rounding), because an app's checker may index its own map by the
+  // state and is only required to answer for states inside the bounds.
+  Eigen::Vector3d upper = lower_;
+  for (int k = 0; k < dim_; ++k) {
+    upper[k] = bounds.high[k];
+    lower_[k] -= 0.5 * (n_[k] * cell_ - extent[k]);
+  }
   const std::size_t total = static_cast<std::size_t>(n_[0]) * n_[1] * n_[2];
   std::vector<char> valid(total);
   ob::State* s = si->allocState();
@@ -182,6 +198,7 @@ GridDistanceField::GridDistanceField(const ob::SpaceInformationPtr& si, double c
     for (int j = 0; j < n_[1]; ++j) {
       for (int i = 0; i < n_[0]; ++i) {
         Eigen::Vector3d p = lower_ + cell_ * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+        for (int a = 0; a < dim_; ++a) p[a] = std::clamp(p[a], bounds.low[a], upper[a]);
         if (dim_ == 2) p.z() = 0;
         fromPosition(p, dim_, s);
         valid[(static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i] =
