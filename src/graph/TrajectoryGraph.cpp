@@ -155,8 +155,9 @@ void TrajectoryGraph::initialValues(const VectorXd& start_state, const VectorXd&
   values[topology_->goal()] << goal, VectorXd::Zero(d);
 }
 
-void TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, double time,
-                            const std::vector<std::vector<VectorXd>>* seeds) {
+bool TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, double time,
+                            const std::vector<std::vector<VectorXd>>* seeds,
+                            const std::function<bool()>& should_stop) {
   require(start_state.size() == 2 * dim_ && start_state.allFinite(),
           "start state must have 2 * dimension finite entries");
   require(goal.size() == dim_ && goal.allFinite(), "goal must have dimension finite entries");
@@ -178,8 +179,21 @@ void TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
   edge_factors_.assign(topology_->edges().size(), {});
   node_obstacle_.assign(topology_->nodes().size(), nullptr);
   edge_obstacle_.assign(topology_->edges().size(), {});
-  for (std::size_t n = 0; n < topology_->nodes().size(); ++n) addNodeFactors(static_cast<int>(n));
-  for (std::size_t e = 0; e < topology_->edges().size(); ++e) addEdgeFactors(static_cast<int>(e));
+  // Polled every 64 nodes / edges: about 10-50 us of factor construction between polls.
+  auto cancelled = [&](std::size_t i) {
+    if (!should_stop || (i & 63u) != 0 || !should_stop()) return false;
+    topology_.reset();
+    problem_.reset();
+    return true;
+  };
+  for (std::size_t n = 0; n < topology_->nodes().size(); ++n) {
+    if (cancelled(n)) return false;
+    addNodeFactors(static_cast<int>(n));
+  }
+  for (std::size_t e = 0; e < topology_->edges().size(); ++e) {
+    if (cancelled(e)) return false;
+    addEdgeFactors(static_cast<int>(e));
+  }
   const int root = topology_->root();
   node_factors_[root].prior = problem_->addFactor(
       std::make_shared<factors::PriorFactor>(root, start_state, settings_.fix_sigma));
@@ -188,6 +202,7 @@ void TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
   retired_.clear();
   error_scratch_.assign(std::max(2 * dim_, settings_.max_obstacles), 0.0);
   best_ = {};
+  return true;
 }
 
 void TrajectoryGraph::addNodeFactors(int node) {

@@ -11,6 +11,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/base/goals/GoalSampleableRegion.h>
 #include <ompl/base/goals/GoalState.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Exception.h>
 
@@ -66,13 +67,14 @@ GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, GraphPlannerMode m
   declareParameters();
   addPlannerProgressProperty("iterations INTEGER",
                              [this] { return std::to_string(total_iterations_); });
-  addPlannerProgressProperty("best cost REAL", [this] {
-    return graph_ && !graph_->best().nodes.empty() ? std::to_string(graph_->best().cost)
-                                                   : std::string("inf");
-  });
+  // The cost of the reported path in the problem's objective (as OMPL's planners report it),
+  // not the graph's internal factor cost.
+  addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(last_cost_); });
 }
 
-GraphPlanner::~GraphPlanner() = default;
+GraphPlanner::~GraphPlanner() {
+  if (goal_state_) si_->freeState(goal_state_);
+}
 
 void GraphPlanner::declareParameters() {
   if (mode_ != GraphPlannerMode::GPMP2) {
@@ -284,6 +286,7 @@ void GraphPlanner::clear() {
   last_states_.clear();
   last_times_.clear();
   last_feasible_ = false;
+  last_cost_ = std::numeric_limits<double>::infinity();
   collapsed_ = false;
   total_iterations_ = 0;
   last_summary_ = {};
@@ -316,12 +319,14 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
     OMPL_DEBUG("%s: replanning from an invalid start", getName().c_str());
   }
   start = ompl_bridge::toPosition(s, d).head(d);
+  start_state_ = s;
   const ob::GoalPtr& g = pdef_->getGoal();
   if (!g) {
     status = ob::PlannerStatus::INVALID_GOAL;
     return false;
   }
-  ob::State* goal_state = si_->allocState();
+  if (!goal_state_) goal_state_ = si_->allocState();
+  ob::State* goal_state = goal_state_;
   bool have = false;
   if (auto* gs = dynamic_cast<ob::GoalState*>(g.get())) {
     si_->copyState(goal_state, gs->getState());
@@ -333,7 +338,6 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
     }
   }
   if (!have) {
-    si_->freeState(goal_state);
     OMPL_ERROR("%s: the goal must be a GoalState or a sampleable goal region", getName().c_str());
     status = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
     return false;
@@ -341,7 +345,6 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
   const bool in_bounds = si_->satisfiesBounds(goal_state);
   const bool valid = in_bounds && si_->isValid(goal_state);
   goal = ompl_bridge::toPosition(goal_state, d).head(d);
-  si_->freeState(goal_state);
   if (!valid) {
     // Mid-episode a moving obstacle may pass over the goal: keep heading there.
     if (online && in_bounds) return true;
@@ -361,6 +364,10 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
   const bool online =
       graph_ && graph_->built() && !graph_->atGoal() && graph_->best().nodes.size() >= 2;
   if (!readStartAndGoal(start, goal, status, online)) return status;
+  // Polled from here on before every step that can take long (seeding, factor construction,
+  // pattern, linearisation, analysis, each LM iteration, the refinement).
+  const std::function<bool()> stop = [&ptc] { return static_cast<bool>(ptc); };
+  if (ptc) return ob::PlannerStatus::TIMEOUT;
 
   if (online && (start - last_start_).norm() > 1e-12) {
     // The app moved the start: commit the step to the next node of the last best path, keeping
@@ -395,11 +402,15 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
     VectorXd start_state = VectorXd::Zero(2 * context_->dimension);
     start_state.head(context_->dimension) = start;
     const auto seeds = seedChains(start, goal, s.chains, ptc);
-    graph_->build(start_state, goal, sceneTime(), seeds.empty() ? nullptr : &seeds);
     collapsed_ = false;
+    if (ptc ||
+        !graph_->build(start_state, goal, sceneTime(), seeds.empty() ? nullptr : &seeds, stop)) {
+      graph_.reset();  // the next solve() builds afresh
+      return ob::PlannerStatus::TIMEOUT;
+    }
     last_start_ = start;
   }
-  return optimizeAndReport(ptc);
+  return optimizeAndReport(ptc, goal, online);
 }
 
 std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
@@ -477,7 +488,107 @@ void GraphPlanner::commitStep(const VectorXd& measured_state) {
   last_start_ = measured_state.head(context_->dimension);
 }
 
-ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCondition& ptc) {
+ob::OptimizationObjectivePtr GraphPlanner::objective() const {
+  if (pdef_ && pdef_->hasOptimizationObjective()) return pdef_->getOptimizationObjective();
+  return std::make_shared<ob::PathLengthOptimizationObjective>(si_);
+}
+
+std::shared_ptr<og::PathGeometric> GraphPlanner::toOmplPath(
+    const std::vector<VectorXd>& states) const {
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  const int d = context_->dimension;
+  ob::State* st = si_->allocState();
+  for (const auto& x : states) {
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    p.head(d) = x.head(d);
+    ompl_bridge::fromPosition(p, d, st);
+    si_->enforceBounds(st);
+    path->append(st);
+  }
+  si_->freeState(st);
+  // OMPL's planners start at the start state itself and end at the goal state itself; the
+  // graph's root and goal are pinned by priors only up to their sigma (about 1e-5 m).
+  if (path->getStateCount() == 0 && start_state_) path->append(start_state_);
+  if (start_state_) si_->copyState(path->getState(0), start_state_);
+  if (goal_state_ && path->getStateCount() >= 2) {
+    si_->copyState(path->getState(path->getStateCount() - 1), goal_state_);
+  }
+  return path;
+}
+
+bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric& prefix) const {
+  prefix.clear();
+  const std::size_t n = path.getStateCount();
+  if (n == 0) return true;
+  const ob::State* first = path.getState(0);
+  prefix.append(first);
+  if (!si_->satisfiesBounds(first) || !si_->isValid(first)) return false;
+  std::pair<ob::State*, double> last_valid(si_->allocState(), 0.0);
+  bool all = true;
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    const ob::State* a = path.getState(i);
+    const ob::State* b = path.getState(i + 1);
+    last_valid.second = 0.0;
+    if (si_->satisfiesBounds(b) && si_->checkMotion(a, b, last_valid)) {
+      prefix.append(b);
+      continue;
+    }
+    // The validator's last valid point of the failing segment, if it got anywhere; checked
+    // again because a validator may only report an interpolation fraction.
+    if (last_valid.second > 0.0 && si_->satisfiesBounds(last_valid.first) &&
+        si_->checkMotion(a, last_valid.first)) {
+      prefix.append(last_valid.first);
+    }
+    all = false;
+    break;
+  }
+  si_->freeState(last_valid.first);
+  return all;
+}
+
+std::shared_ptr<og::PathGeometric> GraphPlanner::refine(
+    const graph::GraphPath& best, const VectorXd& goal,
+    const ob::PlannerTerminationCondition& ptc) const {
+  const int d = context_->dimension;
+  const std::function<bool()> stop = [&ptc] { return static_cast<bool>(ptc); };
+  std::vector<std::vector<VectorXd>> seeds(1);
+  for (int node : best.nodes) seeds[0].push_back(graph_->state(node).head(d));
+  const VectorXd start_state = graph_->state(graph_->topology().root());
+  // The margin grows by a hundredth of the largest bound extent per round, or by two cells of
+  // a sampled field (its zero level is only known to about a cell).
+  const auto& bounds = si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
+  double extent = 0;
+  for (int k = 0; k < d; ++k) extent = std::max(extent, bounds.high[k] - bounds.low[k]);
+  double margin_step = 0.01 * extent;
+  if (const auto* grid =
+          dynamic_cast<const ompl_bridge::GridDistanceField*>(context_->distance.get())) {
+    margin_step = std::max(margin_step, 2.0 * grid->cellSize());
+  }
+  graph::TrajectoryGraphSettings s = graph_->settings();
+  s.chains = 1;
+  constexpr int kRounds = 3;
+  for (int round = 1; round <= kRounds && !ptc; ++round) {
+    s.check_inter = std::min(40, std::max(10, 2 * s.check_inter));
+    s.safety_distance += margin_step;
+    graph::TrajectoryGraph g(s, d, context_->distance.get());
+    if (!g.build(start_state, goal, sceneTime(), &seeds, stop)) return nullptr;
+    g.optimize(stop);
+    const graph::GraphPath& b = g.updateBestPath();
+    if (b.nodes.empty()) return nullptr;
+    auto path = toOmplPath(g.densePath(b, 2 * path_density_ + 1));
+    og::PathGeometric prefix(si_);
+    if (validPrefix(*path, prefix) && pdef_->getGoal()->isSatisfied(path->getStates().back())) {
+      OMPL_DEBUG("%s: plan repaired in %d refinement round(s)", getName().c_str(), round);
+      return path;
+    }
+    seeds[0].clear();
+    for (int node : b.nodes) seeds[0].push_back(g.state(node).head(d));
+  }
+  return nullptr;
+}
+
+ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCondition& ptc,
+                                                  const VectorXd& goal, bool online) {
   graph_->setTime(sceneTime());
   last_summary_ = graph_->optimize([&ptc] { return static_cast<bool>(ptc); });
   total_iterations_ += last_summary_.iterations;
@@ -493,27 +604,39 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   if (!best.feasible && timed_out && last_summary_.iterations == 0) {
     return ob::PlannerStatus::TIMEOUT;
   }
-  auto path = std::make_shared<og::PathGeometric>(si_);
-  const int d = context_->dimension;
-  ob::State* st = si_->allocState();
-  for (const auto& x : last_states_) {
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    p.head(d) = x.head(d);
-    ompl_bridge::fromPosition(p, d, st);
-    path->append(st);
+  // Exactness is decided by the space information's own checks, not by the graph's sampled
+  // distances: an app's checker, motion validator or resolution can disagree with them.
+  std::shared_ptr<og::PathGeometric> path = toOmplPath(last_states_);
+  auto prefix = std::make_shared<og::PathGeometric>(si_);
+  const ob::GoalPtr& goal_region = pdef_->getGoal();
+  bool exact = validPrefix(*path, *prefix) && goal_region->isSatisfied(path->getStates().back());
+  if (!exact && best.feasible && !online && !ptc) {
+    // The graph thinks the plan is collision-free but the app's check says no: penetrations
+    // between obstacle checks or a field's resolution. Repair while time is left. (Not mid
+    // episode: a replan's budget is the step's, and the executed plan is the graph's.)
+    if (auto repaired = refine(best, goal, ptc)) {
+      path = repaired;
+      exact = true;
+    }
   }
-  si_->freeState(st);
+  const ob::OptimizationObjectivePtr obj = objective();
+  ob::PlannerSolution solution(exact ? path : prefix);
+  solution.setPlannerName(getName());
+  if (!exact) {
+    // OMPL's meaning: a valid path that stops short, the difference its distance to the goal.
+    double difference = std::numeric_limits<double>::infinity();
+    goal_region->isSatisfied(prefix->getStates().back(), &difference);
+    solution.setApproximate(difference);
+  }
+  og::PathGeometric& reported = exact ? *path : *prefix;
+  last_cost_ = reported.cost(obj).value();
   const auto& callback = pdef_->getIntermediateSolutionCallback();
   if (callback) {
-    std::vector<const ob::State*> states(path->getStates().begin(), path->getStates().end());
-    callback(this, states, ob::Cost(best.cost));
+    std::vector<const ob::State*> states(reported.getStates().begin(), reported.getStates().end());
+    callback(this, states, ob::Cost(last_cost_));
   }
-  ob::PlannerSolution solution(path);
-  solution.setPlannerName(getName());
-  if (!best.feasible) solution.setApproximate(path->length());
   pdef_->addSolutionPath(solution);
-  return best.feasible ? ob::PlannerStatus::EXACT_SOLUTION
-                       : ob::PlannerStatus::APPROXIMATE_SOLUTION;
+  return exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
 }
 
 void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
@@ -521,6 +644,13 @@ void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
   if (!graph_ || !graph_->built()) return;
   const auto& topo = graph_->topology();
   const int d = context_ ? context_->dimension : 2;
+  // Tags: 0 for the root (start), chain index + 1 for chain nodes, chains + 1 for the goal.
+  auto tag = [&topo](int n) {
+    if (n == topo.root()) return 0;
+    if (n == topo.goal()) return topo.chains() + 1;
+    return topo.node(n).chain + 1;
+  };
+  const ob::OptimizationObjectivePtr obj = objective();
   std::vector<ob::State*> states(topo.nodes().size(), nullptr);
   for (std::size_t n = 0; n < topo.nodes().size(); ++n) {
     const auto& node = topo.node(n);
@@ -530,8 +660,7 @@ void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
     p.head(d) = graph_->state(static_cast<int>(n)).head(d);
     ompl_bridge::fromPosition(p, d, s);
     states[n] = s;
-    // Tag = chain index + 1 (0 for the shared root and goal).
-    ob::PlannerDataVertex v(s, node.chain + 1);
+    ob::PlannerDataVertex v(s, tag(static_cast<int>(n)));
     if (static_cast<int>(n) == topo.root())
       data.addStartVertex(v);
     else if (static_cast<int>(n) == topo.goal())
@@ -542,9 +671,10 @@ void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
   for (std::size_t e = 0; e < topo.edges().size(); ++e) {
     const auto& edge = topo.edge(e);
     if (!edge.alive) continue;
-    data.addEdge(ob::PlannerDataVertex(states[edge.from], topo.node(edge.from).chain + 1),
-                 ob::PlannerDataVertex(states[edge.to], topo.node(edge.to).chain + 1),
-                 ob::PlannerDataEdge(), ob::Cost(graph_->edgeCost(static_cast<int>(e))));
+    // Edge weights in the problem's objective (as the reported costs), not the factor cost.
+    data.addEdge(ob::PlannerDataVertex(states[edge.from], tag(edge.from)),
+                 ob::PlannerDataVertex(states[edge.to], tag(edge.to)), ob::PlannerDataEdge(),
+                 obj->motionCost(states[edge.from], states[edge.to]));
   }
   // PlannerData keeps state pointers; let it own copies so ours can go.
   data.decoupleFromPlanner();
@@ -552,7 +682,8 @@ void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
     if (s) si_->freeState(s);
   }
   data.properties["iterations INTEGER"] = std::to_string(total_iterations_);
-  data.properties["cost REAL"] =
+  data.properties["cost REAL"] = std::to_string(last_cost_);
+  data.properties["graph cost REAL"] =
       graph_->best().nodes.empty() ? "inf" : std::to_string(graph_->best().cost);
   data.properties["feasible BOOLEAN"] = last_feasible_ ? "1" : "0";
 }

@@ -71,6 +71,16 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   const LevenbergMarquardtOptions& o = options_;
   LevenbergMarquardtSummary s;
 
+  // The condition is polled before each expensive phase of the first iteration too (pattern,
+  // first linearisation, symbolic analysis): on a fresh graph these take milliseconds, more
+  // than a short time limit allows.
+  auto stopRequested = [&] {
+    if (!o.should_stop || !o.should_stop()) return false;
+    s.termination = TerminationReason::terminated;
+    s.time_total = secondsSince(t_start);
+    return true;
+  };
+  if (stopRequested()) return s;  // costs not evaluated: left at 0
   const std::size_t builds_before = problem.patternBuilds();
   const std::size_t reuses_before = problem.patternReuses();
   NormalEquations& ne = problem.normalEquations();
@@ -84,6 +94,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
     s.time_total = secondsSince(t_start);
     return s;
   }
+  if (stopRequested()) return s;  // costs not evaluated: left at 0
   Eigen::VectorXd& x = problem.valueData();
   if (damping_.size() != n) {
     damping_.resize(n);
@@ -102,6 +113,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
     return s;
   }
   if (o.record_history) s.cost_history.push_back(cost);
+  if (stopRequested()) return s;
 
   if (ne.patternId() != analyzed_pattern_) {
     t0 = Clock::now();

@@ -137,7 +137,7 @@ TEST(POSH, PlannerDataExportsTheWholeGraph) {
   EXPECT_EQ(data.numGoalVertices(), 1u);
   std::set<int> tags;
   for (unsigned v = 0; v < data.numVertices(); ++v) tags.insert(data.getVertex(v).getTag());
-  EXPECT_EQ(tags, (std::set<int>{0, 1, 2, 3, 4}));  // shared ends + four chains
+  EXPECT_EQ(tags, (std::set<int>{0, 1, 2, 3, 4, 5}));  // start 0, four chains, goal 5
   EXPECT_EQ(data.properties.count("iterations INTEGER"), 1u);
   EXPECT_EQ(data.properties.count("cost REAL"), 1u);
   EXPECT_EQ(data.properties["feasible BOOLEAN"], "1");
@@ -165,10 +165,11 @@ TEST(POSH, AnAlwaysTerminatedConditionStopsBeforeTheFirstIteration) {
   for (const std::string name : {"POSH", "GPMP2", "GPMPGraph"}) {
     PlannerFixture s = makeFixture("narrow_passage", name);
     const ob::PlannerStatus status = s.planner->solve(ob::plannerAlwaysTerminatingCondition());
+    // Checked before the graph is even built: no graph, no iteration, no answer.
     EXPECT_EQ(s.planner->lastSummary().iterations, 0) << name;
-    EXPECT_EQ(s.planner->lastSummary().termination, posh::solver::TerminationReason::terminated);
-    EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT || status == ob::PlannerStatus::EXACT_SOLUTION)
-        << name << ": " << status.asString();
+    EXPECT_EQ(s.planner->trajectoryGraph(), nullptr) << name;
+    EXPECT_EQ(status, ob::PlannerStatus::TIMEOUT) << name << ": " << status.asString();
+    EXPECT_FALSE(s.pdef->hasSolution()) << name;
     // A tiny budget returns too, with some answer.
     s.planner->clear();
     (void)s.planner->solve(0.001);

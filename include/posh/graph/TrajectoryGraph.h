@@ -68,8 +68,12 @@ class TrajectoryGraph {
   /// Builds the graph from scratch. start_state is [p; v] (2D entries), goal a position (D).
   /// `time` is the scene time the obstacles are read at [s]. `seeds`, if given, replace the
   /// ellipse initialisation: one polyline of positions per chain, resampled to the layers.
-  void build(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal, double time,
-             const std::vector<std::vector<Eigen::VectorXd>>* seeds = nullptr);
+  /// `should_stop`, if set, is polled while the factors are made (a large graph takes
+  /// milliseconds); when it returns true the build is abandoned and the graph is left unbuilt.
+  /// @return false if it was cancelled.
+  bool build(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal, double time,
+             const std::vector<std::vector<Eigen::VectorXd>>* seeds = nullptr,
+             const std::function<bool()>& should_stop = {});
   bool built() const { return topology_ != nullptr; }
 
   /// Optimises the whole graph from its current values (warm start). should_stop is checked

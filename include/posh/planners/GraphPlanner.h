@@ -16,11 +16,27 @@
 /// the scene's time; with another checker that provides clearance(), that clearance with
 /// finite-difference gradients; with an isValid-only checker, a signed distance field sampled
 /// from isValid on a grid over the bounds (built in setup()).
+///
+/// What solve() reports follows OMPL's conventions, whatever the checker:
+///  - EXACT_SOLUTION only for a path that the space information itself accepts: every state
+///    inside the bounds, PathGeometric::check() and si->checkMotion() segment by segment. When
+///    the optimised plan fails that check, one chain seeded with it is re-optimised with denser
+///    obstacle checks and a growing safety margin while the termination condition allows.
+///  - APPROXIMATE_SOLUTION: the longest valid prefix of the best plan (clamped to the bounds),
+///    so a valid path that stops short; the solution difference is the distance from its end to
+///    the goal. The full plan stays available through lastPathStates().
+///  - The first state is a copy of the start state, the last of an exact path a copy of the
+///    goal state; costs (intermediate-solution callback, progress property "best cost",
+///    PlannerData) are in the problem's optimisation objective (path length without one).
+///  - The termination condition is polled from the start of solve(), during graph construction
+///    and before the first linearisation and symbolic analysis of the solver.
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <string>
 
+#include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/Planner.h>
 #include <ompl/geometric/PathGeometric.h>
 
@@ -52,7 +68,10 @@ class GraphPlanner : public ompl::base::Planner {
   const graph::TrajectoryGraph* trajectoryGraph() const { return graph_.get(); }
   /// Summary of the last LM solve.
   const solver::LevenbergMarquardtSummary& lastSummary() const { return last_summary_; }
-  /// Dense states [p; v] of the last best path and their times after the root [s].
+  /// The full best plan of the last solve: dense states [p; v] of the graph's best path and
+  /// their times after the root [s]. Unlike the OMPL solution path, this is the whole plan to
+  /// the goal even when it is not valid (an approximate answer's path stops short), with
+  /// velocities: what an online loop executes.
   const std::vector<Eigen::VectorXd>& lastPathStates() const { return last_states_; }
   const std::vector<double>& lastPathTimes() const { return last_times_; }
   bool lastPathFeasible() const { return last_feasible_; }
@@ -115,7 +134,23 @@ class GraphPlanner : public ompl::base::Planner {
   /// `online`: a step of a running episode, where an invalid start is accepted.
   bool readStartAndGoal(Eigen::VectorXd& start, Eigen::VectorXd& goal,
                         ompl::base::PlannerStatus& status, bool online);
-  ompl::base::PlannerStatus optimizeAndReport(const ompl::base::PlannerTerminationCondition& ptc);
+  ompl::base::PlannerStatus optimizeAndReport(const ompl::base::PlannerTerminationCondition& ptc,
+                                              const Eigen::VectorXd& goal, bool online);
+  /// The dense plan as an OMPL path: states clamped to the bounds, the first a copy of the
+  /// start state, the last a copy of the goal state.
+  std::shared_ptr<ompl::geometric::PathGeometric> toOmplPath(
+      const std::vector<Eigen::VectorXd>& states) const;
+  /// Copies into `prefix` the longest prefix of `path` that the space information accepts
+  /// (states in bounds and valid, si->checkMotion per segment, the last valid point of a
+  /// failing segment included). Returns true when all of `path` is valid.
+  bool validPrefix(const ompl::geometric::PathGeometric& path,
+                   ompl::geometric::PathGeometric& prefix) const;
+  /// Re-optimises one chain seeded with `best` with denser checks and a larger margin until
+  /// its path is valid; nullptr when the condition fires first or the rounds run out.
+  std::shared_ptr<ompl::geometric::PathGeometric> refine(
+      const graph::GraphPath& best, const Eigen::VectorXd& goal,
+      const ompl::base::PlannerTerminationCondition& ptc) const;
+  ompl::base::OptimizationObjectivePtr objective() const;
   double sceneTime() const;
   /// Chain seeds from seed_planner_ (empty when none or when seeding found nothing).
   std::vector<std::vector<Eigen::VectorXd>> seedChains(
@@ -138,6 +173,10 @@ class GraphPlanner : public ompl::base::Planner {
   std::vector<Eigen::VectorXd> last_states_;
   std::vector<double> last_times_;
   bool last_feasible_ = false;
+  // The start (owned by the ProblemDefinition) and goal states of the current solve.
+  const ompl::base::State* start_state_ = nullptr;
+  ompl::base::State* goal_state_ = nullptr;
+  double last_cost_ = std::numeric_limits<double>::infinity();  // reported path, objective
   bool collapsed_ = false;  // GPMPGraph: reduced to one chain already
   int total_iterations_ = 0;
 };
