@@ -236,14 +236,37 @@ TEST(LevenbergMarquardt, ShouldStopIsHonouredBetweenIterations) {
   int calls = 0;
   LevenbergMarquardtOptions o;
   o.relative_tolerance = 0.0;
-  o.should_stop = [&calls] { return ++calls >= 3; };
+  // Polled three times before the first iteration (pattern, linearisation, analysis), then
+  // once per iteration: true at the sixth poll stops after two iterations.
+  o.should_stop = [&calls] { return ++calls >= 6; };
   LevenbergMarquardt lm(o);
   const auto s = lm.optimize(p);
   EXPECT_EQ(s.termination, TerminationReason::terminated);
   EXPECT_EQ(s.iterations, 2);
-  EXPECT_EQ(calls, 3);
+  EXPECT_EQ(calls, 6);
   EXPECT_LE(s.final_cost, s.initial_cost);
   EXPECT_EQ(toString(s.termination), "terminated");
+}
+
+TEST(LevenbergMarquardt, ShouldStopIsHonouredBeforeTheFirstLinearisation) {
+  Problem p(2);
+  p.addVariable(0, Eigen::Vector2d(-1.2, 1.0));
+  p.addFactor(std::make_shared<RosenbrockFactor>(0));
+  for (int stop_at = 1; stop_at <= 3; ++stop_at) {
+    int calls = 0;
+    LevenbergMarquardtOptions o;
+    o.should_stop = [&calls, stop_at] { return ++calls >= stop_at; };
+    LevenbergMarquardt lm(o);
+    const auto s = lm.optimize(p);
+    EXPECT_EQ(s.termination, TerminationReason::terminated) << stop_at;
+    EXPECT_EQ(s.iterations, 0) << stop_at;
+    // Stopped before the analysis (and, at the first two polls, before any linearisation).
+    EXPECT_FALSE(s.analyzed) << stop_at;
+    if (stop_at <= 2) {
+      EXPECT_EQ(s.time_linearize, 0.0) << stop_at;
+    }
+    EXPECT_TRUE(p.value(0).isApprox(Eigen::Vector2d(-1.2, 1.0))) << stop_at;
+  }
 }
 
 TEST(LevenbergMarquardt, RemoveAndAddVariablesResolvesAndRebuildsPatternOnlyThen) {
