@@ -310,7 +310,14 @@ bool TrajectoryGraph::inBounds(const Eigen::Vector3d& p) const {
 }
 
 const GraphPath& TrajectoryGraph::updateBestPath() {
+  return *updateBestPath(std::function<bool()>());
+}
+
+const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& should_stop) {
   if (!built()) throw std::logic_error("TrajectoryGraph::updateBestPath before build");
+  auto stop = [&should_stop](std::size_t i) {
+    return should_stop && (i & 63u) == 0 && should_stop();
+  };
   // One distance query per hinge point gives both its cost and its collision check (a point is
   // in collision when some obstacle is closer than the robot radius, docs/design.md §3, and the
   // factor's cut-off r + eps is never below r). Node terms are computed once per node, not once
@@ -328,6 +335,7 @@ const GraphPath& TrajectoryGraph::updateBestPath() {
     if (topology_->node(n).alive) node_values_[n] = base + values.slot(n) * block;
   }
   for (std::size_t n = 0; n < nodes; ++n) {
+    if (stop(n)) return nullptr;
     if (!topology_->node(n).alive || !node_obstacle_[n]) continue;
     const double* x[1] = {node_values_[n]};
     const factors::HingeCost h = node_obstacle_[n]->evaluateCost(x);
@@ -335,6 +343,7 @@ const GraphPath& TrajectoryGraph::updateBestPath() {
     node_feasible_[n] = h.min_distance >= radius && inBounds(h.point) ? 1 : 0;
   }
   for (std::size_t e = 0; e < topology_->edges().size(); ++e) {
+    if (stop(e)) return nullptr;
     const GraphEdge& edge = topology_->edge(e);
     if (!edge.alive) continue;
     const EdgeFactors& ef = edge_factors_[e];
@@ -353,7 +362,7 @@ const GraphPath& TrajectoryGraph::updateBestPath() {
     edge_feasible_[e] = ok ? 1 : 0;
   }
   best_ = bestPath(*topology_, edge_cost_, edge_feasible_);
-  return best_;
+  return &best_;
 }
 
 void TrajectoryGraph::applyRemoval(const ChainGraph::Removed& removed) {

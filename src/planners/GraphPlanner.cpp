@@ -516,7 +516,8 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::toOmplPath(
   return path;
 }
 
-bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric& prefix) const {
+bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric& prefix,
+                               const ob::PlannerTerminationCondition* ptc) const {
   prefix.clear();
   const std::size_t n = path.getStateCount();
   if (n == 0) return true;
@@ -526,6 +527,10 @@ bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric&
   std::pair<ob::State*, double> last_valid(si_->allocState(), 0.0);
   bool all = true;
   for (std::size_t i = 0; i + 1 < n; ++i) {
+    if (ptc && *ptc) {
+      all = false;
+      break;
+    }
     const ob::State* a = path.getState(i);
     const ob::State* b = path.getState(i + 1);
     last_valid.second = 0.0;
@@ -577,7 +582,8 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::refine(
     if (b.nodes.empty()) return nullptr;
     auto path = toOmplPath(g.densePath(b, 2 * path_density_ + 1));
     og::PathGeometric prefix(si_);
-    if (validPrefix(*path, prefix) && pdef_->getGoal()->isSatisfied(path->getStates().back())) {
+    if (validPrefix(*path, prefix, &ptc) &&
+        pdef_->getGoal()->isSatisfied(path->getStates().back())) {
       OMPL_DEBUG("%s: plan repaired in %d refinement round(s)", getName().c_str(), round);
       return path;
     }
@@ -590,9 +596,21 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::refine(
 ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCondition& ptc,
                                                   const VectorXd& goal, bool online) {
   graph_->setTime(sceneTime());
-  last_summary_ = graph_->optimize([&ptc] { return static_cast<bool>(ptc); });
+  const std::function<bool()> stop = [&ptc] { return static_cast<bool>(ptc); };
+  last_summary_ = graph_->optimize(stop);
   total_iterations_ += last_summary_.iterations;
-  const graph::GraphPath& best = graph_->updateBestPath();
+  if (ptc && last_summary_.iterations == 0 && !online) {
+    // Out of time before the first iteration: extracting and checking a path from the
+    // initial values would cost milliseconds more (every edge evaluated) for an answer that is
+    // at best approximate.
+    return ob::PlannerStatus::TIMEOUT;
+  }
+  // Evaluating every edge costs distance queries (milliseconds on a large graph): outside an
+  // online step it stops with the condition, and there is no answer then.
+  const graph::GraphPath* best_or_null =
+      graph_->updateBestPath(online ? std::function<bool()>() : stop);
+  if (!best_or_null) return ob::PlannerStatus::TIMEOUT;
+  const graph::GraphPath& best = *best_or_null;
   if (best.nodes.empty()) return ob::PlannerStatus::ABORT;
   if (mode_ == GraphPlannerMode::GPMPGraph && !collapsed_) {
     graph_->collapseToBest();
@@ -609,7 +627,12 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   std::shared_ptr<og::PathGeometric> path = toOmplPath(last_states_);
   auto prefix = std::make_shared<og::PathGeometric>(si_);
   const ob::GoalPtr& goal_region = pdef_->getGoal();
-  bool exact = validPrefix(*path, *prefix) && goal_region->isSatisfied(path->getStates().back());
+  // Outside an online step the check stops when the condition fires (what is checked by then
+  // is a valid prefix, so an approximate answer); a replan's check runs to the end, since it
+  // is what tells the online loop whether the step's plan is collision-free.
+  const ob::PlannerTerminationCondition* check_ptc = online ? nullptr : &ptc;
+  bool exact =
+      validPrefix(*path, *prefix, check_ptc) && goal_region->isSatisfied(path->getStates().back());
   if (!exact && best.feasible && !online && !ptc) {
     // The graph thinks the plan is collision-free but the app's check says no: penetrations
     // between obstacle checks or a field's resolution. Repair while time is left. (Not mid

@@ -142,9 +142,11 @@ class GraphPlanner : public ompl::base::Planner {
       const std::vector<Eigen::VectorXd>& states) const;
   /// Copies into `prefix` the longest prefix of `path` that the space information accepts
   /// (states in bounds and valid, si->checkMotion per segment, the last valid point of a
-  /// failing segment included). Returns true when all of `path` is valid.
+  /// failing segment included). Returns true when all of `path` is valid. Stops (false) when
+  /// `ptc` is given and fires.
   bool validPrefix(const ompl::geometric::PathGeometric& path,
-                   ompl::geometric::PathGeometric& prefix) const;
+                   ompl::geometric::PathGeometric& prefix,
+                   const ompl::base::PlannerTerminationCondition* ptc) const;
   /// Re-optimises one chain seeded with `best` with denser checks and a larger margin until
   /// its path is valid; nullptr when the condition fires first or the rounds run out.
   std::shared_ptr<ompl::geometric::PathGeometric> refine(
