@@ -8,6 +8,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include "posh/ompl_bridge/OmplScene.h"
+#include "posh/util/DistanceTransform.h"
 
 namespace posh::ompl_bridge {
 
@@ -25,86 +26,6 @@ int realVectorDimension(const ob::SpaceInformationPtr& si) {
         "RealVectorStateSpace");
   }
   return static_cast<int>(rv->getDimension());
-}
-
-// Exact 1D squared Euclidean distance transform (lower envelope of parabolas, Felzenszwalb and
-// Huttenlocher 2012): d[q] = min_p (q - p)^2 + f[p], in cell units. v, z are scratch.
-void distanceTransform1D(const double* f, double* d, int n, std::vector<int>& v,
-                         std::vector<double>& z) {
-  const double inf = std::numeric_limits<double>::infinity();
-  v.assign(n, 0);
-  z.assign(n + 1, 0.0);
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    if (f[q] == inf) continue;
-    if (k < 0) {
-      k = 0;
-      v[0] = q;
-      z[0] = -inf;
-      z[1] = inf;
-      continue;
-    }
-    double s;
-    for (;;) {
-      const int p = v[k];
-      s = ((f[q] + q * q) - (f[p] + p * p)) / (2.0 * (q - p));
-      if (s <= z[k] && k > 0) {
-        --k;
-      } else {
-        break;
-      }
-    }
-    if (s <= z[k]) {  // k == 0 and the new parabola dominates everywhere
-      v[0] = q;
-      z[0] = -inf;
-      z[1] = inf;
-      continue;
-    }
-    ++k;
-    v[k] = q;
-    z[k] = s;
-    z[k + 1] = inf;
-  }
-  if (k < 0) {
-    std::fill(d, d + n, inf);
-    return;
-  }
-  int j = 0;
-  for (int q = 0; q < n; ++q) {
-    while (z[j + 1] < q) ++j;
-    const double dq = q - v[j];
-    d[q] = dq * dq + f[v[j]];
-  }
-}
-
-// Squared distance (cells^2) from each cell to the nearest cell with mask == target.
-std::vector<double> squaredDistanceTo(const std::vector<char>& mask, char target, const int n[3]) {
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> g(mask.size());
-  for (std::size_t i = 0; i < mask.size(); ++i) g[i] = mask[i] == target ? 0.0 : inf;
-  std::vector<double> line_in, line_out;
-  std::vector<int> v;
-  std::vector<double> z;
-  const int stride[3] = {1, n[0], n[0] * n[1]};
-  for (int axis = 0; axis < 3; ++axis) {
-    const int len = n[axis];
-    if (len == 1) continue;
-    line_in.resize(len);
-    line_out.resize(len);
-    const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-    for (int i2 = 0; i2 < n[a2]; ++i2) {
-      for (int i1 = 0; i1 < n[a1]; ++i1) {
-        const std::size_t base =
-            static_cast<std::size_t>(i1) * stride[a1] + static_cast<std::size_t>(i2) * stride[a2];
-        for (int q = 0; q < len; ++q)
-          line_in[q] = g[base + static_cast<std::size_t>(q) * stride[axis]];
-        distanceTransform1D(line_in.data(), line_out.data(), len, v, z);
-        for (int q = 0; q < len; ++q)
-          g[base + static_cast<std::size_t>(q) * stride[axis]] = line_out[q];
-      }
-    }
-  }
-  return g;
 }
 
 }  // namespace
@@ -208,18 +129,8 @@ GridDistanceField::GridDistanceField(const ob::SpaceInformationPtr& si, double c
   }
   si->freeState(s);
   // Outside: distance to the nearest invalid cell; inside: minus the distance to the nearest
-  // valid one. Half a cell puts the zero level between the two cell centres.
-  const std::vector<double> to_invalid = squaredDistanceTo(valid, 0, n_);
-  const std::vector<double> to_valid = squaredDistanceTo(valid, 1, n_);
-  const double far = extent.norm() + cell_;
-  sdf_.resize(total);
-  for (std::size_t c = 0; c < total; ++c) {
-    if (valid[c]) {
-      sdf_[c] = std::isfinite(to_invalid[c]) ? cell_ * (std::sqrt(to_invalid[c]) - 0.5) : far;
-    } else {
-      sdf_[c] = std::isfinite(to_valid[c]) ? -cell_ * (std::sqrt(to_valid[c]) - 0.5) : -far;
-    }
-  }
+  // valid one (util::signedDistanceField puts the zero level between the two cell centres).
+  sdf_ = util::signedDistanceField(valid, n_, cell_, extent.norm() + cell_);
 }
 
 double GridDistanceField::at(int i, int j, int k) const {
