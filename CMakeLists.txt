@@ -206,7 +206,7 @@ endif()
 #   P/include/posh/...                          public headers
 #   P/<libdir>/libposh.a (or .so)               the library
 #   P/bin/posh                                  the command-line tool
-#   P/share/posh/scenes/*.yaml                  the example scenes
+#   P/share/posh/scenes/...                     the example scenes, maps and tracks
 #   P/<libdir>/cmake/posh/poshConfig.cmake ...  find_package(posh): posh::posh, posh::cli
 include(CMakePackageConfigHelpers)
 set(POSH_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/posh)
@@ -224,8 +224,10 @@ install(TARGETS ${POSH_LAYER_TARGETS} posh_lib posh EXPORT poshTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Scenes with the maps (PGM) and track recordings (TXT) they refer to.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes/
-  DESTINATION ${POSH_INSTALL_SCENESDIR} FILES_MATCHING PATTERN "*.yaml")
+  DESTINATION ${POSH_INSTALL_SCENESDIR}
+  FILES_MATCHING PATTERN "*.yaml" PATTERN "*.pgm" PATTERN "*.txt")
 install(EXPORT poshTargets NAMESPACE posh:: DESTINATION ${POSH_INSTALL_CMAKEDIR})
 
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/poshConfig.cmake.in

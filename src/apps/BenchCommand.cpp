@@ -20,6 +20,7 @@
 #include "posh/bench/Benchmark.h"
 #include "posh/bench/Report.h"
 #include "posh/scene/SceneLoader.h"
+#include "posh/scene/TrackImport.h"
 #include "posh/viz/BenchPlots.h"
 
 namespace posh::apps {
@@ -32,7 +33,7 @@ const char* kBenchUsage =
     "usage: posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--first-run K]\n"
     "                  [--threads N] [--budget SECONDS] [--set key=value ...]\n"
     "                  [--config FILE | --no-config] [--json FILE] [--markdown FILE]\n"
-    "                  [--ompl-log FILE] [--plots DIR]\n"
+    "                  [--ompl-log FILE] [--plots DIR] [--windows SECONDS [--window-step S]]\n"
     "                  [--quiet] [--verbose]\n"
     "  Monte-Carlo benchmark (docs/design.md §9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
@@ -55,6 +56,10 @@ const char* kBenchUsage =
     "  --plots      SVG bar charts of the tables into DIR (created if missing): per scene set\n"
     "               <set>_success, _collision_intensity, _time_step (median, p95 whisker)\n"
     "               and _time_first .svg, and DIR/index.html showing them all\n"
+    "  --windows    cut every scene with recorded tracks into time windows of SECONDS, one\n"
+    "               scene NAME_wKKK per window start (k * --window-step, default SECONDS):\n"
+    "               a recording gives as many worlds as it has windows (use --runs 1 for\n"
+    "               one episode per window); the tables group them as the NAME family\n"
     "  --quiet      no progress lines on stderr\n"
     "  --verbose    OMPL's messages (off by default)\n"
     "exit codes: 0 benchmark ran, 1 runtime failure, 2 invalid input\n";
@@ -116,6 +121,7 @@ int benchCommand(const Args& args) {
   std::vector<std::string> scene_files;
   std::string config_file, json, markdown, ompl_log, plots;
   bool no_config = false, quiet = false, verbose = false;
+  double window_length = 0.0, window_step = 0.0;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
       const std::string& a = args[i];
@@ -172,6 +178,12 @@ int benchCommand(const Args& args) {
         ompl_log = v;
       } else if (a == "--plots") {
         plots = v;
+      } else if (a == "--windows") {
+        window_length = parseNumber(a, v);
+        if (!(window_length > 0)) throw UsageError("--windows must be > 0");
+      } else if (a == "--window-step") {
+        window_step = parseNumber(a, v);
+        if (!(window_step > 0)) throw UsageError("--window-step must be > 0");
       } else {
         throw UsageError("unknown option " + a);
       }
@@ -208,10 +220,21 @@ int benchCommand(const Args& args) {
 
   try {
     for (const auto& file : scene_files) {
-      options.scenes.push_back(std::make_shared<const scene::Scene>(scene::loadScene(file)));
+      scene::Scene s = scene::loadScene(file);
+      if (window_length > 0) {
+        for (auto& w :
+             scene::trackWindows(s, window_length, window_step > 0 ? window_step : window_length)) {
+          options.scenes.push_back(std::make_shared<const scene::Scene>(std::move(w)));
+        }
+      } else {
+        options.scenes.push_back(std::make_shared<const scene::Scene>(std::move(s)));
+      }
     }
   } catch (const scene::SceneError& e) {
     std::cerr << "error " << e.what() << "\n";
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "posh bench: " << e.what() << "\n";
     return 2;
   }
   try {

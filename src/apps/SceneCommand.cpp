@@ -22,6 +22,8 @@ const char* kSceneUsage =
     "                                         generate a dynamic forest scene (YAML)\n"
     "  posh scene draw FILE --svg OUT [--time T] [--run R]\n"
     "                                         draw a scene at time T [s] (default 0)\n"
+    "  posh scene import-tracks FILE --fps F --radius R --start X Y --goal X Y ...\n"
+    "                                         recorded people (frame id x y) as a scene\n"
     "exit codes: 0 ok, 1 runtime failure, 2 invalid input\n";
 
 int usageError(const std::string& message) {
@@ -137,6 +139,7 @@ int sceneCommand(const Args& args) {
     if (args[0] == "validate") return validate(rest);
     if (args[0] == "forest") return forest(rest);
     if (args[0] == "draw") return draw(rest);
+    if (args[0] == "import-tracks") return importTracksCommand(rest);
   } catch (const std::invalid_argument& e) {
     return usageError(e.what());
   } catch (const scene::SceneError& e) {

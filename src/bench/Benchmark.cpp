@@ -16,6 +16,7 @@
 
 #include "planner_params.h"
 #include "posh/planners/PlannerRegistry.h"
+#include "posh/scene/TrackImport.h"
 
 namespace posh::bench {
 
@@ -312,7 +313,10 @@ std::vector<Aggregate> totals(const BenchResult& result) {
 }
 
 std::string sceneSet(const std::string& scene_name) {
-  return scene_name.rfind("forest_", 0) == 0 ? std::string("forest") : scene_name;
+  if (scene_name.rfind("forest_", 0) == 0) return "forest";
+  // Time windows of one recording (posh bench --windows) form one family.
+  const std::string family = scene::trackWindowFamily(scene_name);
+  return family.empty() ? scene_name : family;
 }
 
 }  // namespace posh::bench

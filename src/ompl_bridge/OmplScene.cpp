@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "posh/scene/Track.h"
+
 namespace posh::ompl_bridge {
 
 using namespace posh::scene;  // the bridge is the OMPL face of the scene layer
@@ -57,6 +59,9 @@ double maxObstacleSpeed(const Scene& scene) {
         break;
       case MotionKind::Waypoints:
         v = std::max(v, o.motion.speed);
+        break;
+      case MotionKind::Track:
+        v = std::max(v, trackMaxSpeed(o.motion));
         break;
     }
   }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "posh/scene/Track.h"
 #include "posh/util/Random.h"
 
 namespace posh::scene {
@@ -106,6 +107,12 @@ DynamicScene::Impl::Impl(const Scene& s, std::uint64_t run_index)
   tracks.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Obstacle& o = s.obstacles[i];
+    if (o.motion.kind == MotionKind::Track) {
+      const std::string problem = trackProblem(o.motion);
+      if (!problem.empty()) {
+        throw std::invalid_argument("DynamicScene: obstacle '" + o.name + "': track " + problem);
+      }
+    }
     if (o.motion.kind == MotionKind::Waypoints) {
       Loop& loop = loops[i];
       std::vector<Vec3> pts;
@@ -206,6 +213,9 @@ Kinematics DynamicScene::Impl::evaluate(std::size_t i, double t) const {
       k.v = loop.dir[leg] * o.motion.speed;
       break;
     }
+    case MotionKind::Track:
+      k.p = trackPosition(o.motion, t, &k.v);
+      break;
     case MotionKind::RandomAcceleration: {
       std::size_t step = static_cast<std::size_t>(std::floor(t / dt));
       double tau = t - static_cast<double>(step) * dt;
@@ -258,8 +268,20 @@ ObstaclePose DynamicScene::pose(std::size_t i, double t) const {
 
 Vec3 DynamicScene::predictedPosition(std::size_t i, double t) const {
   if (!std::isfinite(t)) throw std::invalid_argument("DynamicScene: time must be finite");
+  const MotionSpec& motion = scene_->obstacles.at(i).motion;
+  // A recorded track predicts from the samples it has shown by now, not from the future ones.
+  if (motion.kind == MotionKind::Track) return trackPrediction(motion, time_, t);
   const Kinematics now = impl_->evaluate(i, time_);
   return now.p + now.v * (t - time_);
+}
+
+bool DynamicScene::present(std::size_t i, double t) const {
+  return scene_->obstacles.at(i).motion.presentAt(t);
+}
+
+bool DynamicScene::predictedPresent(std::size_t i, double /*t*/) const {
+  // A predictor knows whether the obstacle is there now, not when it will leave or arrive.
+  return scene_->obstacles.at(i).motion.presentAt(time_);
 }
 
 ObstaclePose DynamicScene::predictedPose(std::size_t i, double t) const {

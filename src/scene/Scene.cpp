@@ -36,6 +36,8 @@ const char* toString(MotionKind kind) {
       return "random_acceleration";
     case MotionKind::Waypoints:
       return "waypoints";
+    case MotionKind::Track:
+      return "track";
   }
   return "unknown";
 }

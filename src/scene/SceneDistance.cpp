@@ -40,6 +40,7 @@
 #include <utility>
 
 #include "distance_geometry.h"
+#include "posh/scene/OccupancyMap.h"
 
 namespace posh::scene {
 
@@ -115,6 +116,7 @@ struct SceneDistance::Impl {
     int edge_begin = 0, edge_count = 0;              // polygon edges in `edges`
     double bound = 0.0;  // radius of a ball about the reference point containing the shape [m]
     bool moving = false;
+    bool absent = false;  // outside its presence interval at the cached time: never reported
     bool fcl_closed_form = false;  // FCL has a closed-form sphere-vs-this distance
     Eigen::Vector3d center = Eigen::Vector3d::Zero();  // world position of the reference point
     Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // obstacle frame -> world
@@ -126,6 +128,8 @@ struct SceneDistance::Impl {
   SceneDistanceOptions options;
   std::vector<Body> bodies;
   std::vector<detail::PolygonEdge> edges;
+  // The scene's occupancy map (static, 2D), reported as obstacle index bodies.size().
+  std::shared_ptr<const OccupancyMap> map;
   std::vector<fcl::CollisionObjectd*> moving_objects;
   std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> manager;  // destroyed before bodies
   std::unique_ptr<BroadphaseObject> query;
@@ -272,6 +276,7 @@ struct SceneDistance::Impl {
   // it cannot change a result; it only skips work (brute force, AABB false positives).
   bool beyond(std::size_t i, const Eigen::Vector3d& p, double cutoff) const {
     const Body& b = bodies[i];
+    if (b.absent) return true;
     const double reach = cutoff + b.bound;
     if (!(reach > 0.0)) return true;
     return (p - b.center).squaredNorm() >= reach * reach;
@@ -307,6 +312,7 @@ struct SceneDistance::Impl {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       if (!bodies[i].moving) continue;
       place(bodies[i], predicted ? scene.predictedPose(i, t) : scene.pose(i, t));
+      bodies[i].absent = !(predicted ? scene.predictedPresent(i, t) : scene.present(i, t));
     }
     // The objects' AABBs are current; the tree is refitted lazily (useTree()), the grid rebuilt
     // lazily (useGrid()).
@@ -564,10 +570,13 @@ SceneDistance::SceneDistance(const DynamicScene& scene, SceneDistanceOptions opt
     b.object->setUserData(reinterpret_cast<void*>(static_cast<std::uintptr_t>(i)));
     // Static obstacles are placed once; moving ones at every new query time.
     m.place(b, scene.pose(i, 0.0));
+    b.absent = !scene.present(i, 0.0);
     all_objects.push_back(b.object.get());
     if (b.moving) m.moving_objects.push_back(b.object.get());
   }
   m.candidates.reserve(n);
+  m.map = s.map;
+  if (m.map && m.dim != 2) throw std::invalid_argument("SceneDistance: a map needs a 2D scene");
   m.grid.enabled = m.options.use_grid &&
                    n >= static_cast<std::size_t>(std::max(0, m.options.grid_min_obstacles));
   m.query = std::make_unique<BroadphaseObject>(std::make_shared<fcl::Sphered>(1.0));
@@ -596,10 +605,19 @@ void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
                               std::vector<ObstacleDistance>& out) const {
   out.clear();
   Impl& m = *impl_;
-  if (m.bodies.empty()) return;
-  m.ensurePoses(scene_, t);
   const Eigen::Vector3d q(p.x(), p.y(), m.dim == 2 ? 0.0 : p.z());
   ObstacleDistance od;
+  // The map has the highest index, so it goes last to keep `out` ordered by index.
+  const auto add_map = [&]() {
+    if (!m.map) return;
+    Eigen::Vector2d g;
+    od.obstacle = m.bodies.size();
+    od.distance = m.map->signedDistance(q.head<2>(), &g);
+    od.gradient << g, 0.0;
+    if (od.distance < cutoff) out.push_back(od);
+  };
+  if (m.bodies.empty()) return add_map();
+  m.ensurePoses(scene_, t);
   if (m.useGrid(cutoff)) {
     const auto [first, last] = m.gridCell(q);
     for (const std::size_t* it = first; it != last; ++it) {
@@ -621,16 +639,29 @@ void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
       if (od.distance < cutoff) out.push_back(od);
     }
   }
+  add_map();
 }
 
 double SceneDistance::minDistance(const Eigen::Vector3d& p, double t,
                                   ObstacleDistance* nearest) const {
   Impl& m = *impl_;
-  if (m.bodies.empty()) return std::numeric_limits<double>::infinity();
-  m.ensurePoses(scene_, t);
   const Eigen::Vector3d q(p.x(), p.y(), m.dim == 2 ? 0.0 : p.z());
   ObstacleDistance best, od;
   best.distance = std::numeric_limits<double>::infinity();
+  if (m.map) {
+    // The map first: its distance is a tight bound that lets beyond() skip most obstacles. Ties
+    // go to the obstacles (strict < below), as the map has the highest index.
+    Eigen::Vector2d g;
+    best.obstacle = m.bodies.size();
+    best.distance = m.map->signedDistance(q.head<2>(), &g);
+    best.gradient << g, 0.0;
+  }
+  const ObstacleDistance from_map = best;
+  if (m.bodies.empty()) {
+    if (nearest) *nearest = best;
+    return best.distance;
+  }
+  m.ensurePoses(scene_, t);
   // Strict < and ascending index order: ties go to the lowest index in both modes.
   auto consider = [&](std::size_t i) {
     if (m.beyond(i, q, best.distance)) return;  // cannot be strictly below the best so far
@@ -642,7 +673,7 @@ double SceneDistance::minDistance(const Eigen::Vector3d& p, double t,
     // the best candidate is within it, it is the global minimum.
     for (double radius = kMinDistanceInitialRadius;; radius *= 4.0) {
       m.gather(q, radius);
-      best.distance = std::numeric_limits<double>::infinity();
+      best = from_map;
       for (const std::size_t i : m.candidates) consider(i);
       if (best.distance <= radius || m.candidates.size() == m.bodies.size()) break;
     }

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "loader_rules.h"
+#include "map_loader.h"
 
 namespace posh::scene {
 
@@ -459,10 +460,41 @@ MotionSpec readMotion(Reader& r, const Entry& entry, const std::string& field, i
       m.points.push_back(r.vector(p, ef, line, dim));
     }
     m.speed = r.number(v, "speed");
+  } else if (type == "track") {
+    const MapView v = r.map(entry.value, field, entry.line, {"type", "times", "points", "present"});
+    m.kind = MotionKind::Track;
+    const Entry& times = r.require(v, "times");
+    r.sequence(times.value, field + ".times", times.line, loader::kMaxWaypoints, "times");
+    for (std::size_t k = 0; k < times.value.size(); ++k) {
+      const YAML::Node t = times.value[k];
+      const std::string ef = field + ".times[" + std::to_string(k) + "]";
+      const int line = lineOf(t) ? lineOf(t) : times.line;
+      r.record(ef, line);
+      m.times.push_back(r.number(t, ef, line));
+    }
+    const Entry& pts = r.require(v, "points");
+    const std::string pf = field + ".points";
+    r.sequence(pts.value, pf, pts.line, loader::kMaxWaypoints, "points");
+    for (std::size_t k = 0; k < pts.value.size(); ++k) {
+      const YAML::Node p = pts.value[k];
+      const std::string ef = pf + "[" + std::to_string(k) + "]";
+      const int line = lineOf(p) ? lineOf(p) : pts.line;
+      r.record(ef, line);
+      m.points.push_back(r.vector(p, ef, line, dim));
+    }
+    if (!m.times.empty()) {
+      m.present_from = m.times.front();
+      m.present_until = m.times.back();
+    }
+    if (v.find("present")) {
+      const Vec3 interval = r.vector(v, "present", 2);
+      m.present_from = interval[0];
+      m.present_until = interval[1];
+    }
   } else {
     r.fail(type_line, field + ".type",
            "unknown motion type '" + type +
-               "'; allowed: static, bounce, random_acceleration, waypoints");
+               "'; allowed: static, bounce, random_acceleration, waypoints, track");
   }
   return m;
 }
@@ -581,9 +613,9 @@ Scene buildScene(Reader& r, const YAML::Node& root) {
     r.fail(lineOf(root), "",
            "the top level must be a map of scene keys, got " + describeNode(root));
   }
-  const MapView top = r.map(
-      root, "", lineOf(root),
-      {"name", "workspace", "robot", "start", "goal", "horizon", "noise", "seed", "obstacles"});
+  const MapView top = r.map(root, "", lineOf(root),
+                            {"name", "workspace", "robot", "start", "goal", "horizon", "noise",
+                             "seed", "obstacles", "map"});
   Scene s;
   s.name = r.string(top, "name");
   if (!loader::isValidName(s.name)) {
@@ -634,6 +666,8 @@ Scene buildScene(Reader& r, const YAML::Node& root) {
       }
     }
   }
+  if (const Entry* e = top.find("map"))
+    s.map = loader::readMap(e->value, r.file(), e->line, s.workspace);
   return s;
 }
 
@@ -776,6 +810,7 @@ std::string toYaml(const Scene& s) {
   out << "noise: {execution: " << formatNumber(s.noise.execution)
       << ", localization: " << formatNumber(s.noise.localization) << "}\n";
   out << "seed: " << s.seed << "\n";
+  if (s.map) out << loader::mapYaml(*s.map);
   if (s.obstacles.empty()) {
     out << "obstacles: []\n";
     return out.str();
@@ -832,6 +867,21 @@ std::string toYaml(const Scene& s) {
         for (std::size_t k = 0; k < m.points.size(); ++k)
           out << (k ? ", " : "") << vec(m.points[k], dim);
         out << "], speed: " << formatNumber(m.speed) << "}";
+        break;
+      case MotionKind::Track:
+        out << ", motion: {type: track, times: [";
+        for (std::size_t k = 0; k < m.times.size(); ++k)
+          out << (k ? ", " : "") << formatNumber(m.times[k]);
+        out << "], points: [";
+        for (std::size_t k = 0; k < m.points.size(); ++k)
+          out << (k ? ", " : "") << vec(m.points[k], dim);
+        out << "]";
+        if (!m.times.empty() &&
+            (m.present_from != m.times.front() || m.present_until != m.times.back())) {
+          out << ", present: [" << formatNumber(m.present_from) << ", "
+              << formatNumber(m.present_until) << "]";
+        }
+        out << "}";
         break;
     }
     out << "}\n";

@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "posh/scene/SceneLoader.h"
+#include "posh/scene/Track.h"
 
 namespace posh::scene::loader {
 
@@ -302,6 +303,12 @@ void Checker::motion(const std::string& at, const Obstacle& o) {
       }
       positive(at + ".speed", m.speed);
       return;
+    case MotionKind::Track: {
+      std::string field;
+      const std::string problem = trackProblem(m, &field);
+      if (!problem.empty()) fail(at + field, problem);
+      return;
+    }
   }
   fail(at + ".type", "unknown motion kind");
 }

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "posh/viz/MapDrawing.h"
 #include "posh/viz/SceneDrawing.h"
 
 namespace posh::viz {
@@ -249,7 +250,7 @@ class EpisodePainter {
     const double t = timeline_.stepTime(k);
     std::string out = staticLayer();
     for (std::size_t i = 0; i < sc_.obstacles.size(); ++i) {
-      if (sc_.obstacles[i].isMoving()) out += obstacleShape(i, t);
+      if (sc_.obstacles[i].isMoving() && dyn_.present(i, t)) out += obstacleShape(i, t);
     }
     out += stepLayer(k);
     // Travelled so far: the executed samples up to this step's start.
@@ -382,6 +383,7 @@ class EpisodePainter {
     std::string out;
     out += workspaceRect("fill=\"#fbfbf8\" stroke=\"none\"") + "\n";
     out += openClip();  // closed after the robot
+    if (sc_.map) out += mapMarkup(*sc_.map, geometry_);
     for (std::size_t i = 0; i < sc_.obstacles.size(); ++i) {
       if (!sc_.obstacles[i].isMoving()) out += obstacleShape(i, 0.0);
     }
@@ -433,7 +435,20 @@ class EpisodePainter {
         for (int j = 0; j < per_step; ++j) key(t0 + (t1 - t0) * j / per_step);
       }
       key(timeline_.endTime());
-      out += "<g>" +
+      // A presence interval (recorded tracks): shown only while the obstacle exists.
+      const auto& motion = sc_.obstacles[i].motion;
+      if (motion.present_from > timeline_.endTime() ||
+          motion.present_until < timeline_.stepTime(0)) {
+        continue;
+      }
+      const long from = motion.present_from <= timeline_.stepTime(0)
+                            ? 0
+                            : timeline_.tick(timeline_.playback(motion.present_from));
+      const long until = motion.present_until >= timeline_.endTime()
+                             ? kTicks
+                             : timeline_.tick(timeline_.playback(motion.present_until));
+      const std::string presence = visibilityAnimation(timeline_, from, until);
+      out += (presence.empty() ? "<g>" : "<g visibility=\"hidden\">" + presence) +
              track.element(timeline_,
                            "<animateTransform attributeName=\"transform\" type=\"translate\"") +
              "\n" + obstacleShape(i, timeline_.stepTime(0)) + "</g>\n";

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "posh/viz/MapDrawing.h"
+
 namespace posh::viz {
 
 using Eigen::Vector2d;
@@ -119,9 +121,11 @@ void drawScene(SvgCanvas& canvas, const scene::DynamicScene& dyn, double t,
   const scene::Scene& s = dyn.scene();
   canvas.rect(s.workspace.lower.head<2>(), s.workspace.upper.head<2>(),
               "fill=\"#fbfbf8\" stroke=\"#333\" stroke-width=\"1.5\"");
+  if (s.map) drawMap(canvas, *s.map);
   const double horizon = s.horizon.duration;
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     const auto& o = s.obstacles[i];
+    if (!dyn.present(i, t)) continue;  // outside its presence interval
     if (o.isMoving() && options.motion_traces) {
       std::vector<Vector2d> trace;
       const int samples = 200;

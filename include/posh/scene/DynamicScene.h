@@ -55,8 +55,15 @@ class DynamicScene {
 
   /// Constant-velocity prediction of obstacle i's reference point for time t, from its true
   /// position and velocity at the current time().
+  /// Tracks (MotionKind::Track) predict from their samples at or before time() only.
   Vec3 predictedPosition(std::size_t i, double t) const;
   ObstaclePose predictedPose(std::size_t i, double t) const;
+
+  /// Whether obstacle i exists at time t (its presence interval, MotionSpec::presentAt).
+  bool present(std::size_t i, double t) const;
+  /// Whether a predictor at time() expects obstacle i at time t: it knows only whether the
+  /// obstacle is there now.
+  bool predictedPresent(std::size_t i, double t) const;
 
  private:
   struct Impl;

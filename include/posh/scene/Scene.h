@@ -6,12 +6,16 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace posh::scene {
 
 using Vec3 = Eigen::Vector3d;
+
+class OccupancyMap;  // posh/scene/OccupancyMap.h
 
 /// Obstacle shapes. Circle, Box2D and Polygon live in 2D scenes; the rest in 3D scenes.
 enum class ShapeKind { Circle, Box2D, Polygon, Sphere, Box3D, Cylinder, Capsule };
@@ -33,7 +37,7 @@ struct Shape {
   double boundingRadius() const;
 };
 
-enum class MotionKind { Static, Bounce, RandomAcceleration, Waypoints };
+enum class MotionKind { Static, Bounce, RandomAcceleration, Waypoints, Track };
 const char* toString(MotionKind kind);
 
 /// How an obstacle's reference point moves. Orientation never changes.
@@ -54,6 +58,16 @@ struct MotionSpec {
   // back to the initial position, looping.
   std::vector<Vec3> points;
   double speed = 0.0;
+  // track: recorded positions `points` at strictly increasing `times` [s] (at least two),
+  // linear in between; the position holds at the first / last sample outside them.
+  std::vector<double> times;
+  // Presence interval [s]: the obstacle exists only for present_from <= t <= present_until
+  // (planners, checker, collision metrics and pictures ignore it otherwise). A track defaults
+  // to [times.front(), times.back()]; other motions exist always.
+  double present_from = -std::numeric_limits<double>::infinity();
+  double present_until = std::numeric_limits<double>::infinity();
+
+  bool presentAt(double t) const { return t >= present_from && t <= present_until; }
 };
 
 struct Obstacle {
@@ -103,6 +117,8 @@ struct Scene {
   Noise noise;
   std::uint64_t seed = 0;  ///< obstacle randomness; the run index is mixed in
   std::vector<Obstacle> obstacles;
+  /// Static occupancy-grid map under the obstacles (2D only), or null.
+  std::shared_ptr<const OccupancyMap> map;
 
   int dimension() const { return workspace.dimension; }
   std::size_t movingObstacleCount() const;

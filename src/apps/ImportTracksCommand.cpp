@@ -1,0 +1,209 @@
+// posh scene import-tracks FILE --fps F --radius R [--window T0 T1] [--transform S A TX TY]
+//                          [--map MAP.yaml] --start X Y --goal X Y [--output SCENE.yaml] ...
+// Turns a frame/id/x/y track file into a scene with one track obstacle per person.
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "CliUtil.h"
+#include "Commands.h"
+#include "posh/scene/OccupancyMap.h"
+#include "posh/scene/SceneLoader.h"
+#include "posh/scene/TrackImport.h"
+
+namespace posh::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* kImportUsage =
+    "usage: posh scene import-tracks FILE --fps F --radius R --start X Y --goal X Y\n"
+    "           [--window T0 T1] [--transform SCALE ROTATION TX TY] [--map MAP.yaml]\n"
+    "           [--name NAME] [--robot-radius R] [--robot-speed V] [--dt DT]\n"
+    "           [--output SCENE.yaml]\n"
+    "  FILE: one observation per line, 'frame id x y' (white space or commas; '#' comments).\n"
+    "  Time is frame / F [s]; --window keeps [T0, T1] of it (default: the whole recording),\n"
+    "  times relative to T0. --transform maps (x, y) to SCALE * R(ROTATION [rad]) (x, y) +\n"
+    "  (TX, TY). --map names a map_server YAML: the workspace is the map's extent and the\n"
+    "  scene refers to it relative to --output. The horizon is the window rounded down to\n"
+    "  DT (default 0.5 s). A summary of what was dropped or split goes to stderr.\n"
+    "exit codes: 0 ok, 1 runtime failure, 2 invalid input\n";
+
+struct Point2 {
+  double x = 0, y = 0;
+};
+
+}  // namespace
+
+int importTracksCommand(const Args& args) {
+  std::string file, output, map_path, name = "tracks";
+  scene::TrackReadOptions read;
+  double radius = -1.0, robot_radius = 0.3, robot_speed = 1.5, dt = 0.5;
+  bool have_window = false, have_start = false, have_goal = false, have_fps = false;
+  double t0 = 0.0, t1 = 0.0;
+  Point2 start, goal;
+  try {
+    auto need = [&](std::size_t i, std::size_t n, const std::string& a) {
+      if (i + n >= args.size()) {
+        throw UsageError(a + " needs " + std::to_string(n) + " value" + (n > 1 ? "s" : ""));
+      }
+    };
+    for (std::size_t i = 0; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "--help" || a == "-h") {
+        std::cout << kImportUsage;
+        return 0;
+      }
+      if (a.rfind("--", 0) != 0) {
+        if (!file.empty()) throw UsageError("import-tracks takes one FILE");
+        file = a;
+        continue;
+      }
+      if (a == "--window") {
+        need(i, 2, a);
+        t0 = parseNumber(a, args[++i]);
+        t1 = parseNumber(a, args[++i]);
+        have_window = true;
+      } else if (a == "--start" || a == "--goal") {
+        need(i, 2, a);
+        Point2& p = a == "--start" ? start : goal;
+        p.x = parseNumber(a, args[++i]);
+        p.y = parseNumber(a, args[++i]);
+        (a == "--start" ? have_start : have_goal) = true;
+      } else if (a == "--transform") {
+        need(i, 4, a);
+        read.scale = parseNumber(a, args[++i]);
+        read.rotation = parseNumber(a, args[++i]);
+        read.translation.x() = parseNumber(a, args[++i]);
+        read.translation.y() = parseNumber(a, args[++i]);
+        if (!(read.scale > 0)) throw UsageError("--transform: SCALE must be > 0");
+      } else {
+        need(i, 1, a);
+        const std::string& v = args[++i];
+        if (a == "--fps") {
+          read.fps = parseNumber(a, v);
+          if (!(read.fps > 0)) throw UsageError("--fps must be > 0, got " + v);
+          have_fps = true;
+        } else if (a == "--radius") {
+          radius = parseNumber(a, v);
+          if (!(radius > 0)) throw UsageError("--radius must be > 0, got " + v);
+        } else if (a == "--map") {
+          map_path = v;
+        } else if (a == "--output") {
+          output = v;
+        } else if (a == "--name") {
+          name = v;
+        } else if (a == "--robot-radius") {
+          robot_radius = parseNumber(a, v);
+          if (!(robot_radius > 0)) throw UsageError("--robot-radius must be > 0");
+        } else if (a == "--robot-speed") {
+          robot_speed = parseNumber(a, v);
+          if (!(robot_speed > 0)) throw UsageError("--robot-speed must be > 0");
+        } else if (a == "--dt") {
+          dt = parseNumber(a, v);
+          if (!(dt > 0)) throw UsageError("--dt must be > 0");
+        } else {
+          throw UsageError("unknown option " + a);
+        }
+      }
+    }
+    if (file.empty()) throw UsageError("import-tracks needs a track FILE");
+    if (!have_fps) throw UsageError("import-tracks needs --fps F");
+    if (radius <= 0) throw UsageError("import-tracks needs --radius R");
+    if (!have_start || !have_goal)
+      throw UsageError("import-tracks needs --start X Y and --goal X Y");
+    if (have_window && !(t1 > t0)) throw UsageError("--window needs T0 < T1");
+  } catch (const UsageError& e) {
+    std::cerr << "posh scene import-tracks: " << e.what() << "\n" << kImportUsage;
+    return 2;
+  }
+  try {
+    scene::TrackReport report;
+    const auto segments = scene::readTracks(file, read, report);
+    if (!have_window) {
+      const auto span = scene::trackTimeSpan(segments);
+      t0 = span.first;
+      t1 = span.second;
+    }
+    scene::Scene s;
+    s.name = name;
+    s.workspace.dimension = 2;
+    s.robot.radius = robot_radius;
+    s.robot.max_speed = robot_speed;
+    s.start = scene::Vec3(start.x, start.y, 0);
+    s.goal = scene::Vec3(goal.x, goal.y, 0);
+    const double steps = std::floor((t1 - t0) / dt + 1e-9);
+    if (!(steps >= 1)) {
+      std::cerr << "error " << file << ": the window [" << t0 << ", " << t1
+                << "] s is shorter than one --dt step\n";
+      return 2;
+    }
+    s.horizon.dt = dt;
+    s.horizon.duration = steps * dt;
+    s.obstacles = scene::tracksInWindow(segments, t0, t1, radius, report);
+    if (!map_path.empty()) {
+      s.map = scene::loadMapFile(map_path);
+      Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
+      for (const auto& c : s.map->corners()) {
+        lo = lo.cwiseMin(c);
+        hi = hi.cwiseMax(c);
+      }
+      s.workspace.lower << lo, 0;
+      s.workspace.upper << hi, 0;
+      // The scene names the map relative to where the scene is written (the field is rebuilt
+      // with that reference, as the loader would).
+      scene::MapSpec spec = s.map->spec();
+      const fs::path base =
+          output.empty() ? fs::current_path() : fs::absolute(output).parent_path();
+      spec.reference = fs::relative(fs::absolute(map_path), base).string();
+      auto cells = std::vector<scene::OccupancyMap::Cell>();
+      cells.reserve(static_cast<std::size_t>(s.map->width()) * s.map->height());
+      for (int j = 0; j < s.map->height(); ++j)
+        for (int i = 0; i < s.map->width(); ++i) cells.push_back(s.map->cell(i, j));
+      s.map = std::make_shared<const scene::OccupancyMap>(s.map->width(), s.map->height(),
+                                                          std::move(cells), spec);
+      for (const auto* p : {&s.start, &s.goal}) {
+        const double clearance = s.map->signedDistance(p->head<2>()) - robot_radius;
+        if (clearance < 0) {
+          std::cerr << "error " << map_path << ": " << (p == &s.start ? "--start" : "--goal")
+                    << " (" << p->x() << ", " << p->y() << ") is in the map's walls (clearance "
+                    << clearance << " m)\n";
+          return 2;
+        }
+      }
+    } else {
+      // Workspace: every track point, start and goal, with a margin.
+      Eigen::Vector2d lo = s.start.head<2>().cwiseMin(s.goal.head<2>()),
+                      hi = s.start.head<2>().cwiseMax(s.goal.head<2>());
+      for (const auto& o : s.obstacles)
+        for (const auto& p : o.motion.points) {
+          lo = lo.cwiseMin(p.head<2>());
+          hi = hi.cwiseMax(p.head<2>());
+        }
+      const double margin = 1.0 + radius;
+      s.workspace.lower << lo.array() - margin, 0;
+      s.workspace.upper << hi.array() + margin, 0;
+    }
+    scene::validateScene(s);
+    std::string yaml = "# Generated by: posh scene import-tracks " + file + " (window [" +
+                       std::to_string(t0) + ", " + std::to_string(t1) + "] s)\n" + scene::toYaml(s);
+    std::cerr << "posh scene import-tracks: " << file << ": " << report.summary() << "\n";
+    for (const auto& n : report.notes) std::cerr << "  " << n << "\n";
+    if (output.empty()) {
+      std::cout << yaml;
+    } else {
+      writeFile(output, yaml);
+      // Check that what was written reads back (map reference resolved from its folder).
+      scene::loadScene(output);
+      std::cerr << "wrote " << output << ": " << scene::describe(s) << "\n";
+    }
+  } catch (const scene::SceneError& e) {
+    std::cerr << "error " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace posh::apps

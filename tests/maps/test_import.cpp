@@ -1,0 +1,208 @@
+// Track files: reading (malformed lines, duplicates, NaN, reappearing ids), cutting to a window,
+// the benchmark's windows, and `posh scene import-tracks` end to end (exit codes, messages).
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "maps/map_test_util.h"
+#include "posh/scene/SceneLoader.h"
+#include "posh/scene/TrackImport.h"
+
+namespace posh::scene {
+namespace {
+
+using maps_test::pgmFromRows;
+using maps_test::ScratchDir;
+
+// Two people, 10 frames per sample at 25 fps (0.4 s); person 2 has a duplicate frame, a NaN
+// and reappears after a gap; person 3 is only seen late.
+const char* kTracks =
+    "# frame id x y\n"
+    "0 1 1.0 1.0\n"
+    "0 2 5.0 5.0\n"
+    "10,1,1.4,1.0\n"
+    "10\t2\t5.0\t5.4\n"
+    "10 2 9.0 9.0\n"  // duplicate frame: dropped
+    "20 1 1.8 1.0\n"
+    "20 2 nan 5.8\n"  // dropped
+    "30 1 2.2 1.0\n"
+    "30 2 5.0 6.2\n"
+    "\n"
+    "200 2 6.0 6.0\n"  // after a gap of 6.8 s: a new track
+    "210 2 6.0 6.4\n"
+    "400 3 3.0 3.0\n"
+    "410 3 3.0 3.4\n";
+
+TEST(TrackImport, ReadsSplitsAndReports) {
+  ScratchDir dir("read");
+  const std::string file = dir.write("t.txt", kTracks);
+  TrackReadOptions options;
+  options.fps = 25.0;
+  TrackReport report;
+  const auto segs = readTracks(file, options, report);
+  EXPECT_EQ(report.lines, 13u);
+  EXPECT_EQ(report.people, 3u);
+  EXPECT_EQ(report.dropped_duplicates, 1u);
+  EXPECT_EQ(report.dropped_nonfinite, 1u);
+  EXPECT_EQ(report.reappearances, 1u);
+  ASSERT_EQ(segs.size(), 4u);  // 1, 2 (two parts), 3
+  EXPECT_EQ(segs[1].id, "2");
+  EXPECT_EQ(segs[1].times.size(), 3u);  // frames 0, 10, 30
+  EXPECT_EQ(segs[2].part, 1);
+  EXPECT_DOUBLE_EQ(segs[2].times[0], 8.0);
+  // Window [0.2, 1.0] s: person 1 interpolated at both ends, times relative to 0.2.
+  const auto obstacles = tracksInWindow(segs, 0.2, 1.0, 0.3, report);
+  ASSERT_EQ(obstacles.size(), 2u);
+  EXPECT_EQ(obstacles[0].name, "person_1");
+  EXPECT_DOUBLE_EQ(obstacles[0].motion.times.front(), 0.0);
+  EXPECT_NEAR(obstacles[0].motion.points.front().x(), 1.2, 1e-12);
+  EXPECT_NEAR(obstacles[0].motion.times.back(), 0.8, 1e-12);
+  EXPECT_NEAR(obstacles[0].motion.points.back().x(), 2.0, 1e-12);  // at t = 1.0
+  EXPECT_EQ(report.outside_window, 2u);  // person 2's second part and person 3
+  // The transform: scale 2, a quarter turn, then (10, 0).
+  options.scale = 2.0;
+  options.rotation = std::acos(-1.0) / 2;
+  options.translation = Eigen::Vector2d(10.0, 0.0);
+  TrackReport r2;
+  const auto moved = readTracks(file, options, r2);
+  EXPECT_NEAR(moved[0].points[0].x(), 8.0, 1e-12);
+  EXPECT_NEAR(moved[0].points[0].y(), 2.0, 1e-12);
+}
+
+void expectReadError(const std::string& text, int line, const std::string& field,
+                     const std::string& words, double fps = 25.0) {
+  SCOPED_TRACE(words);
+  ScratchDir dir("bad");
+  const std::string file = dir.write("t.txt", text);
+  TrackReadOptions options;
+  options.fps = fps;
+  TrackReport report;
+  try {
+    readTracks(file, options, report);
+    ADD_FAILURE() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.file(), file);
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+TEST(TrackImport, MalformedInputNamesFileAndLine) {
+  expectReadError("0 1 1 1\n10 1 1\n", 2, "", "expected 4 fields");
+  expectReadError("0 1 1 1\n10 1 1 1 7\n", 2, "", "expected 4 fields");
+  expectReadError("0 1 1 1\nten 1 1 1\n", 2, "frame", "finite number");
+  expectReadError("0 1 1 1\nnan 1 1 1\n", 2, "frame", "finite number");
+  expectReadError("0 1 1 1\n10 1 x 1\n", 2, "x", "expected a number");
+  expectReadError("0 1 1 1\n", 0, "fps", "must be > 0", 0.0);
+  expectReadError("0 1 1 1\n", 0, "fps", "must be > 0", -25.0);
+}
+
+TEST(TrackImport, WindowsOfARecording) {
+  Scene s;
+  s.name = "rec";
+  s.workspace.lower = Vec3(0, 0, 0);
+  s.workspace.upper = Vec3(10, 10, 0);
+  s.horizon.dt = 0.5;
+  s.horizon.duration = 100;
+  Obstacle o;
+  o.name = "walker";
+  o.shape.radius = 0.3;
+  o.motion.kind = MotionKind::Track;
+  for (int k = 0; k <= 30; ++k) {
+    o.motion.times.push_back(k);
+    o.motion.points.emplace_back(0.2 * k, 5, 0);
+  }
+  o.motion.present_from = 0;
+  o.motion.present_until = 30;
+  s.obstacles.push_back(o);
+  const auto windows = trackWindows(s, 10.0, 5.0);
+  ASSERT_EQ(windows.size(), 5u);  // starts 0, 5, 10, 15, 20
+  EXPECT_EQ(windows[3].name, "rec_w003");
+  EXPECT_EQ(trackWindowFamily(windows[3].name), "rec");
+  EXPECT_EQ(trackWindowFamily("forest_01"), "");
+  EXPECT_DOUBLE_EQ(windows[3].horizon.duration, 10.0);
+  ASSERT_EQ(windows[3].obstacles.size(), 1u);
+  EXPECT_NEAR(windows[3].obstacles[0].motion.points.front().x(), 3.0, 1e-12);  // t = 15
+  EXPECT_EQ(windows[3].obstacles[0].motion.times.back(), 10.0);
+  EXPECT_THROW(trackWindows(s, 0.0, 1.0), std::invalid_argument);
+  EXPECT_EQ(trackWindows(s, 100.0, 1.0).size(), 1u);  // longer than the recording: itself
+}
+
+// Runs the CLI; returns the exit code, stderr in `err`.
+int runCli(const std::string& args, std::string& err, const ScratchDir& dir) {
+  const std::string err_file = dir.file("stderr.txt");
+  const std::string cmd =
+      std::string(POSH_CLI) + " " + args + " >" + dir.file("stdout.txt") + " 2>" + err_file;
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(err_file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  err = ss.str();
+  return WEXITSTATUS(status);
+}
+
+TEST(ImportTracksCli, WritesAValidSceneWithTheMapAndReportsDrops) {
+  ScratchDir dir("cli");
+  const std::string tracks = dir.write("t.txt", kTracks);
+  std::vector<std::string> rows(20, std::string(20, '.'));
+  rows.front() = rows.back() = std::string(20, '#');
+  dir.write("m.pgm", pgmFromRows(rows));
+  const std::string map = dir.write("m.yaml", "image: m.pgm\nresolution: 0.5\norigin: [0, 0, 0]\n");
+  std::string err;
+  const std::string out = dir.file("sub_scene.yaml");
+  EXPECT_EQ(runCli("scene import-tracks " + tracks +
+                       " --fps 25 --radius 0.3 --window 0 1.2 --start 2 4 --goal 8 8 --map " + map +
+                       " --output " + out,
+                   err, dir),
+            0)
+      << err;
+  EXPECT_NE(err.find("1 duplicate frames dropped"), std::string::npos) << err;
+  EXPECT_NE(err.find("1 non-finite positions dropped"), std::string::npos) << err;
+  EXPECT_NE(err.find("1 reappearances"), std::string::npos) << err;
+  EXPECT_NE(err.find("t.txt:6: person 2: frame 10 again"), std::string::npos) << err;
+  const Scene s = loadScene(out);
+  ASSERT_TRUE(s.map);
+  EXPECT_EQ(s.obstacles.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.workspace.upper.x(), 10.0);
+  EXPECT_DOUBLE_EQ(s.horizon.duration, 1.0);
+}
+
+TEST(ImportTracksCli, BadInputExitsTwoWithFileAndLine) {
+  ScratchDir dir("clibad");
+  std::string err;
+  const std::string bad = dir.write("bad.txt", "0 1 1 1\n10 1 1\n");
+  EXPECT_EQ(runCli("scene import-tracks " + bad + " --fps 25 --radius 0.3 --start 0 0 --goal 1 1",
+                   err, dir),
+            2);
+  EXPECT_NE(err.find("bad.txt:2: expected 4 fields"), std::string::npos) << err;
+  const std::string good = dir.write("good.txt", kTracks);
+  EXPECT_EQ(runCli("scene import-tracks " + good + " --fps 0 --radius 0.3 --start 0 0 --goal 1 1",
+                   err, dir),
+            2);
+  EXPECT_NE(err.find("--fps must be > 0"), std::string::npos) << err;
+  EXPECT_EQ(runCli("scene import-tracks " + good + " --fps 25 --start 0 0 --goal 1 1", err, dir),
+            2);
+  EXPECT_EQ(runCli("scene import-tracks " + dir.file("none.txt") +
+                       " --fps 25 --radius 0.3 --start 0 0 --goal 1 1",
+                   err, dir),
+            2);
+  EXPECT_NE(err.find("cannot open"), std::string::npos) << err;
+  // Start inside the map's walls.
+  std::vector<std::string> rows(4, std::string(4, '#'));
+  dir.write("m.pgm", pgmFromRows(rows));
+  const std::string map = dir.write("m.yaml", "image: m.pgm\nresolution: 1\norigin: [0, 0, 0]\n");
+  EXPECT_EQ(runCli("scene import-tracks " + good +
+                       " --fps 25 --radius 0.3 --start 1 1 --goal 2 2 --map " + map,
+                   err, dir),
+            2);
+  EXPECT_NE(err.find("--start"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace posh::scene
