@@ -250,7 +250,8 @@ void GraphPlanner::setup() {
     ctx->scene = &checker->dynamicScene();
     ctx->distance = std::make_unique<scene::SceneDistance>(checker->dynamicScene(), options);
     const scene::Scene& sc = checker->dynamicScene().scene();
-    ctx->obstacles = std::max<int>(1, static_cast<int>(sc.obstacles.size()));
+    // One more row for the occupancy map (SceneDistance reports it as its own obstacle).
+    ctx->obstacles = std::max<int>(1, static_cast<int>(sc.obstacles.size()) + (sc.map ? 1 : 0));
     ctx->horizon_duration = sc.horizon.duration;
     ctx->horizon_layers = sc.horizon.layers();
     ctx->robot_radius = sc.robot.radius;

@@ -193,8 +193,9 @@ std::vector<Obstacle> tracksInWindow(const std::vector<TrackSegment>& segments, 
       return Eigen::Vector2d((1 - a) * seg.points[k - 1] + a * seg.points[k]);
     };
     auto push = [&](double t, const Eigen::Vector2d& p) {
-      if (!times.empty() && !(t - t0 > times.back())) return;
-      times.push_back(t - t0);
+      if (!times.empty() && !(std::round((t - t0) * 1e9) / 1e9 > times.back())) return;
+      // Rounded to 1 ns so that frame / fps - t0 does not write 0.3999999999999986 for 0.4.
+      times.push_back(std::round((t - t0) * 1e9) / 1e9);
       points.emplace_back(p.x(), p.y(), 0.0);
     };
     if (!T.empty() && T.front() < t0 && T.back() > t0) push(t0, at(t0));

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "maps/map_test_util.h"
+#include "posh/scene/OccupancyMap.h"
 #include "posh/scene/SceneLoader.h"
 #include "posh/scene/TrackImport.h"
 
@@ -202,6 +203,27 @@ TEST(ImportTracksCli, BadInputExitsTwoWithFileAndLine) {
                    err, dir),
             2);
   EXPECT_NE(err.find("--start"), std::string::npos) << err;
+}
+
+}  // namespace
+}  // namespace posh::scene
+
+namespace posh::scene {
+namespace {
+
+TEST(BuildingWorld, CommittedSceneAndRecordingLoad) {
+  const std::string dir = std::string(POSH_SOURCE_DIR) + "/scenes/";
+  const Scene s = loadScene(dir + "building.yaml");
+  ASSERT_TRUE(s.map);
+  EXPECT_EQ(s.map->width(), 300);
+  EXPECT_EQ(s.map->height(), 200);
+  EXPECT_GT(s.obstacles.size(), 5u);
+  EXPECT_GT(s.map->signedDistance(s.start.head<2>()), s.robot.radius);
+  EXPECT_GT(s.map->signedDistance(s.goal.head<2>()), s.robot.radius);
+  const Scene rec = loadScene(dir + "tracks/building_recording.yaml");
+  const auto windows = trackWindows(rec, 25.0, 25.0);
+  EXPECT_GE(windows.size(), 6u);
+  for (const auto& w : windows) EXPECT_NO_THROW(validateScene(w));
 }
 
 }  // namespace

@@ -101,7 +101,8 @@ TEST(SceneModel, RepositoryScenesLoad) {
     EXPECT_EQ(s.source_file, path);
     EXPECT_NO_THROW(validateScene(s));
     EXPECT_EQ(describe(s).rfind(s.name + ": " + std::to_string(s.dimension()) + "D, ", 0), 0u);
-    EXPECT_NO_THROW(parseScene(toYaml(s))) << path;
+    // Named with its path, so that a map reference resolves from the scene's folder.
+    EXPECT_NO_THROW(parseScene(toYaml(s), path)) << path;
     ++count;
   }
   EXPECT_GE(count, 3);
