@@ -18,7 +18,12 @@ for planner in POSH GPMP2; do
     --svg "out/narrow_passage_${planner}.svg" --json "out/narrow_passage_${planner}.json"
 done
 echo
+echo "== building: POSH crossing a corridor of recorded people (occupancy map + tracks)"
+"$POSH" run scenes/building.yaml --planner POSH --seed 0 \
+  --svg out/building_POSH.svg --json out/building_POSH.json
+echo
 echo "Pictures (open in a browser; the episodes are animated):"
 echo "  $POSH_ROOT/out/narrow_passage.svg         the scene at t = 0"
 echo "  $POSH_ROOT/out/narrow_passage_POSH.svg    POSH switching homotopy class around the guard"
 echo "  $POSH_ROOT/out/narrow_passage_GPMP2.svg   GPMP2 pushed into the guard"
+echo "  $POSH_ROOT/out/building_POSH.svg         POSH through the building's corridor of walking people"
