@@ -315,8 +315,10 @@ const GraphPath& TrajectoryGraph::updateBestPath() {
 
 const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& should_stop) {
   if (!built()) throw std::logic_error("TrajectoryGraph::updateBestPath before build");
+  // Every 8 nodes / edges: an edge is check_inter distance queries, tens of microseconds in a
+  // cluttered scene.
   auto stop = [&should_stop](std::size_t i) {
-    return should_stop && (i & 63u) == 0 && should_stop();
+    return should_stop && (i & 7u) == 0 && should_stop();
   };
   // One distance query per hinge point gives both its cost and its collision check (a point is
   // in collision when some obstacle is closer than the robot radius, docs/design.md §3, and the

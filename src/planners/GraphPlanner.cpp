@@ -579,8 +579,9 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::refine(
     graph::TrajectoryGraph g(s, d, context_->distance.get());
     if (!g.build(start_state, goal, sceneTime(), &seeds, stop)) return nullptr;
     g.optimize(stop);
-    const graph::GraphPath& b = g.updateBestPath();
-    if (b.nodes.empty()) return nullptr;
+    const graph::GraphPath* b_or_null = g.updateBestPath(stop);
+    if (!b_or_null || b_or_null->nodes.empty()) return nullptr;
+    const graph::GraphPath& b = *b_or_null;
     auto path = toOmplPath(g.densePath(b, 2 * path_density_ + 1));
     og::PathGeometric prefix(si_);
     if (validPrefix(*path, prefix, &ptc) &&

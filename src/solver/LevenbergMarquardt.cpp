@@ -103,9 +103,18 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
     trial_.resize(n);
   }
 
+  // The linearisations poll should_stop as well (an interrupted trial is rejected, an
+  // interrupted first linearisation ends the call as terminated); cleared on every return.
+  struct InterruptGuard {
+    NormalEquations& ne;
+    ~InterruptGuard() { ne.setInterrupt(nullptr); }
+  } guard{ne};
+  if (o.should_stop) ne.setInterrupt(&o.should_stop);
+
   auto t0 = Clock::now();
   double cost = ne.linearize(x);
   s.time_linearize += secondsSince(t0);
+  if (std::isinf(cost) && stopRequested()) return s;
   s.initial_cost = s.final_cost = cost;
   if (!std::isfinite(cost)) {
     s.termination = TerminationReason::invalid_initial;

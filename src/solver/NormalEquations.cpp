@@ -256,7 +256,12 @@ double NormalEquations::linearizeImpl(const Eigen::VectorXd& x, double stop_abov
   Eigen::VectorXd& gradient = out.gradient;
   gradient.setZero();
   double cost = 0.0;
+  std::size_t evaluated = 0;
   for (const FactorLayout& L : layouts_) {
+    // A distance-heavy problem takes milliseconds to linearise: poll the caller's condition.
+    if ((++evaluated & 31u) == 0 && interrupt_ && (*interrupt_)()) {
+      return std::numeric_limits<double>::infinity();
+    }
     const int rows = evaluate(L);
     if (rows == 0) continue;
     const Eigen::Map<const Eigen::VectorXd> ev(error_scratch_.data(), rows);

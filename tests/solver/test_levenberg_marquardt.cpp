@@ -269,6 +269,29 @@ TEST(LevenbergMarquardt, ShouldStopIsHonouredBeforeTheFirstLinearisation) {
   }
 }
 
+TEST(LevenbergMarquardt, ShouldStopInterruptsALongLinearisation) {
+  // 64 factors: the linearisation polls after every 32, so the third poll comes from inside
+  // the first linearisation, which then ends the call.
+  Problem p(2);
+  for (int i = 0; i < 64; ++i) {
+    p.addVariable(i, Eigen::Vector2d(-1.2, 1.0));
+    p.addFactor(std::make_shared<RosenbrockFactor>(i));
+  }
+  int calls = 0;
+  LevenbergMarquardtOptions o;
+  o.should_stop = [&calls] { return ++calls >= 3; };
+  LevenbergMarquardt lm(o);
+  const auto s = lm.optimize(p);
+  EXPECT_EQ(s.termination, TerminationReason::terminated);
+  EXPECT_EQ(s.iterations, 0);
+  EXPECT_FALSE(s.analyzed);
+  EXPECT_EQ(calls, 4);  // the interrupted linearisation's poll, then LM's own confirmation
+  // The hook is gone after the call: a plain linearisation runs to the end.
+  calls = -1000;
+  EXPECT_TRUE(std::isfinite(p.normalEquations().linearize(p.valueData())));
+  EXPECT_EQ(calls, -1000);
+}
+
 TEST(LevenbergMarquardt, RemoveAndAddVariablesResolvesAndRebuildsPatternOnlyThen) {
   // Linear chain x_{k+1} - x_k = d_k with a prior on x_0: the optimum is the running sum.
   const int n = 2;

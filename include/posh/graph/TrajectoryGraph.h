@@ -84,7 +84,7 @@ class TrajectoryGraph {
   /// Evaluates every edge's cost and feasibility at the current values and returns the optimal
   /// path (feasible paths preferred). Also stored as best().
   const GraphPath& updateBestPath();
-  /// The same, polling `should_stop` every 64 nodes / edges (each costs distance queries);
+  /// The same, polling `should_stop` every 8 nodes / edges (each costs distance queries);
   /// nullptr when it returned true: best() is then unchanged and some edgeCost() values are
   /// from the current values, others from before.
   const GraphPath* updateBestPath(const std::function<bool()>& should_stop);

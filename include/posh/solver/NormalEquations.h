@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -59,6 +60,12 @@ class NormalEquations {
   /// evaluateCost(x) and linearize(x).
   double linearizeTrial(const Eigen::VectorXd& x,
                         double stop_above = std::numeric_limits<double>::infinity());
+  /// Cancellation hook polled every 32 factors by linearize() and linearizeTrial() (nullptr:
+  /// none). When it returns true the linearisation stops and returns +infinity: an interrupted
+  /// trial cannot be accepted, and an interrupted linearize() leaves H and g incomplete (the
+  /// caller must not solve with them). The function must outlive its use.
+  void setInterrupt(const std::function<bool()>* interrupt) { interrupt_ = interrupt; }
+
   /// Make the last linearizeTrial() the current linearisation (O(1): swaps buffers; damping is
   /// cleared as after linearize()).
   /// @throws std::logic_error if there is no complete trial (none, stopped early, or the
@@ -169,6 +176,7 @@ class NormalEquations {
   Linearization current_;
   Linearization trial_;  // same pattern as current_; see linearizeTrial()
   bool trial_complete_ = false;
+  const std::function<bool()>* interrupt_ = nullptr;
 };
 
 }  // namespace posh::solver
