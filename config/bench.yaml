@@ -19,6 +19,7 @@
 shared:
   safety_distance: 0.5    # epsilon [m]: clearance beyond the robot radius the obstacle cost wants
   obstacle_sigma: 0.1     # sigma_obs [m]: obstacle factor std dev (smoothness vs. avoidance)
+  prediction: none        # none (the paper) | constant_velocity | oracle (ceiling only)
 
 # N_I, R_I and Q_I were tuned per algorithm, as the paper does, on runs the reported tables do
 # not use: `posh bench --scenes scenes/forest_*.yaml --first-run 100 --runs 10`, then the best
@@ -43,3 +44,14 @@ GPMP2: {}                 # one chain, straight-line initialisation; only `share
 #   posh bench --scenes scenes/forest_*.yaml --planners POSH_N2,POSH_N4,POSH
 POSH_N2: {planner: POSH, chains: 2}
 POSH_N4: {planner: POSH, chains: 4}
+
+# Prediction (planner parameter `prediction`): what the obstacle factors know of the future.
+# constant_velocity extrapolates each obstacle from its pose and velocity now, which is what a
+# robot can know; oracle reads the true future poses and is only the ceiling of the tables.
+#   posh bench --planners POSH,POSH_cv,POSH_oracle,GPMP2,GPMP2_cv,GPMP2_oracle
+POSH_cv: {planner: POSH, prediction: constant_velocity}
+POSH_oracle: {planner: POSH, prediction: oracle}
+GPMP2_cv: {planner: GPMP2, prediction: constant_velocity}
+GPMP2_oracle: {planner: GPMP2, prediction: oracle}
+GPMPGraph_cv: {planner: GPMPGraph, prediction: constant_velocity}
+GPMPGraph_oracle: {planner: GPMPGraph, prediction: oracle}

@@ -219,7 +219,13 @@ std::string toMarkdown(const BenchResult& result) {
        << ": ";
     std::string list;
     for (const auto& [k, v] : p.parameters) list += (list.empty() ? "" : ", ") + k + "=" + v;
-    md << (list.empty() ? std::string("defaults") : list) << "\n";
+    md << (list.empty() ? std::string("defaults") : list);
+    const auto prediction = p.settings.find("prediction");
+    if (prediction != p.settings.end() && prediction->second == "oracle") {
+      md << " -- **oracle ceiling**: plans against the true future obstacle poses, which no robot "
+            "knows";
+    }
+    md << "\n";
   }
   md << "\n";
 

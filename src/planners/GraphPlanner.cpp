@@ -46,9 +46,30 @@ void check(bool ok, const std::string& message) {
 
 }  // namespace
 
+const char* toString(Prediction p) {
+  switch (p) {
+    case Prediction::None:
+      return "none";
+    case Prediction::ConstantVelocity:
+      return "constant_velocity";
+    case Prediction::Oracle:
+      return "oracle";
+  }
+  return "none";
+}
+
+Prediction parsePrediction(const std::string& name) {
+  for (const Prediction p : {Prediction::None, Prediction::ConstantVelocity, Prediction::Oracle}) {
+    if (name == toString(p)) return p;
+  }
+  throw std::invalid_argument("prediction must be none, constant_velocity or oracle, not '" + name +
+                              "'");
+}
+
 struct GraphPlanner::Context {
   int dimension = 2;
   const scene::DynamicScene* scene = nullptr;  // null for checkers that are not ours
+  Prediction prediction = Prediction::None;    // what `distance` was made for (our scene only)
   std::unique_ptr<distance::DistanceSource> distance;
   const char* source_kind = "scene";
   int obstacles = 1;
@@ -108,8 +129,8 @@ void GraphPlanner::declareParameters() {
                        &GraphPlanner::getLmLambdaInitial);
   declareParam<std::string>("linear_solver", this, &GraphPlanner::setLinearSolver,
                             &GraphPlanner::getLinearSolver);
-  declareParam<bool>("time_aware", this, &GraphPlanner::setTimeAware, &GraphPlanner::getTimeAware,
-                     "0,1");
+  declareParam<std::string>("prediction", this, &GraphPlanner::setPrediction,
+                            &GraphPlanner::getPrediction, "none,constant_velocity,oracle");
   declareParam<double>("sdf_resolution", this, &GraphPlanner::setSdfResolution,
                        &GraphPlanner::getSdfResolution, "0.:0.05:1.");
   if (mode_ != GraphPlannerMode::GPMP2) {
@@ -193,8 +214,10 @@ void GraphPlanner::setLinearSolver(const std::string& name) {
   }
   throw std::invalid_argument("unknown linear_solver '" + name + "'; valid: " + valid);
 }
-void GraphPlanner::setTimeAware(bool on) {
-  settings_.time_aware = on;
+void GraphPlanner::setPrediction(const std::string& name) {
+  prediction_ = parsePrediction(name);
+  // The graph's factors query their own time unless the paper's frozen view is asked for.
+  settings_.time_aware = prediction_ != Prediction::None;
 }
 void GraphPlanner::setSdfResolution(double cell) {
   check(cell >= 0 && std::isfinite(cell), "sdf_resolution must be >= 0 (0 = auto)");
@@ -245,10 +268,8 @@ void GraphPlanner::setup() {
   if (const auto* checker =
           dynamic_cast<const ompl_bridge::SceneValidityChecker*>(base_checker.get())) {
     // Our scene: exact FCL distances and gradients, obstacles at the scene's time.
-    scene::SceneDistanceOptions options;
-    if (settings_.time_aware) options.poses = scene::SceneDistanceOptions::Poses::Predicted;
     ctx->scene = &checker->dynamicScene();
-    ctx->distance = std::make_unique<scene::SceneDistance>(checker->dynamicScene(), options);
+    makeSceneDistance(*ctx);
     const scene::Scene& sc = checker->dynamicScene().scene();
     // One more row for the occupancy map (SceneDistance reports it as its own obstacle).
     ctx->obstacles = std::max<int>(1, static_cast<int>(sc.obstacles.size()) + (sc.map ? 1 : 0));
@@ -281,6 +302,17 @@ void GraphPlanner::setup() {
   context_ = std::move(ctx);
 }
 
+void GraphPlanner::makeSceneDistance(Context& ctx) const {
+  // constant_velocity: predicted poses from the scene's current time; none and oracle: the true
+  // poses (none queries them at the current time only, see TrajectoryGraphSettings::time_aware).
+  scene::SceneDistanceOptions options;
+  if (prediction_ == Prediction::ConstantVelocity) {
+    options.poses = scene::SceneDistanceOptions::Poses::Predicted;
+  }
+  ctx.distance = std::make_unique<scene::SceneDistance>(*ctx.scene, options);
+  ctx.prediction = prediction_;
+}
+
 void GraphPlanner::clear() {
   ob::Planner::clear();
   graph_.reset();
@@ -291,6 +323,10 @@ void GraphPlanner::clear() {
   collapsed_ = false;
   total_iterations_ = 0;
   last_summary_ = {};
+}
+
+const distance::DistanceSource* GraphPlanner::distanceSource() const {
+  return context_ ? context_->distance.get() : nullptr;
 }
 
 double GraphPlanner::sceneTime() const {
@@ -386,6 +422,10 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
                                                        : 20;
     s.dt = horizon / s.support_states;
     if (mode_ == GraphPlannerMode::GPMP2) s.chains = 1;
+    // `prediction` changed after setup(): the distance source follows before the graph uses it.
+    if (context_->scene && context_->prediction != prediction_) {
+      makeSceneDistance(*context_);
+    }
     s.robot_radius = context_->robot_radius;
     s.max_obstacles = context_->obstacles;
     const auto* rv = si_->getStateSpace()->as<ob::RealVectorStateSpace>();

@@ -72,14 +72,23 @@ void applyParameters(ob::Planner& planner, const std::map<std::string, std::stri
   auto& params = planner.params();
   for (const auto& [key, value] : parameters) {
     if (!params.hasParam(key)) {
+      if (key == "time_aware" && params.hasParam("prediction")) {
+        throw std::invalid_argument(
+            "planner " + planner.getName() +
+            ": parameter 'time_aware' was replaced by 'prediction' (none | constant_velocity | "
+            "oracle); time_aware=0 is prediction=none, time_aware=1 is "
+            "prediction=constant_velocity");
+      }
       std::vector<std::string> names;
       params.getParamNames(names);
       throw std::invalid_argument("planner " + planner.getName() + " has no parameter '" + key +
                                   "'; its parameters: " + join(names));
     }
     if (!params.setParam(key, value)) {
+      // The declared range (e.g. "none,constant_velocity,oracle") says what would be accepted.
+      const std::string range = params.getParam(key)->getRangeSuggestion();
       throw std::invalid_argument("planner " + planner.getName() + " rejected " + key + "=" +
-                                  value);
+                                  value + (range.empty() ? "" : " (range " + range + ")"));
     }
   }
 }

@@ -309,3 +309,80 @@ TEST(PlannerRegistry, AllocatesEveryPlannerByName) {
   posh::planners::applyParameters(*posh, {{"chains", "6"}, {"interconnect_ratio", "1"}});
   EXPECT_EQ(std::dynamic_pointer_cast<GraphPlanner>(posh)->getChains(), 6);
 }
+
+namespace {
+
+// One disc moving +x at 1 m/s from (3, 5); at t = 3 s it reaches (6, 5) and turns to +y.
+std::shared_ptr<const Scene> turningObstacleScene() {
+  Scene s;
+  s.name = "turn";
+  s.workspace.dimension = 2;
+  s.workspace.lower = Vec3(0, 0, 0);
+  s.workspace.upper = Vec3(20, 20, 0);
+  s.start = Vec3(1, 1, 0);
+  s.goal = Vec3(19, 19, 0);
+  s.horizon.duration = 10.0;
+  s.horizon.dt = 0.5;
+  posh::scene::Obstacle o;
+  o.name = "turner";
+  o.shape.kind = posh::scene::ShapeKind::Circle;
+  o.shape.radius = 0.5;
+  o.center = Vec3(3, 5, 0);
+  o.motion.kind = posh::scene::MotionKind::Waypoints;
+  o.motion.points = {Vec3(6, 5, 0), Vec3(6, 15, 0)};
+  o.motion.speed = 1.0;
+  s.obstacles.push_back(o);
+  posh::scene::validateScene(s);
+  return std::make_shared<const Scene>(s);
+}
+
+}  // namespace
+
+// prediction = none reads the obstacle where it is now; constant_velocity extrapolates it from
+// its pose and velocity now, so a turn after now is not seen (predicted straight on); oracle
+// reads the true, turned pose. Checked at the time a factor 5 s after the root queries.
+TEST(Prediction, NoneConstantVelocityAndOracleSeeWhatTheyShould) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  for (const std::string mode : {"none", "constant_velocity", "oracle"}) {
+    auto dyn = std::make_shared<DynamicScene>(turningObstacleScene());
+    dyn->advance(1.0);  // the disc is at (4, 5), moving +x; it turns at t = 3
+    auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+    auto pdef = makeProblem(si, dyn->scene());
+    auto planner =
+        std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner("POSH", si));
+    posh::planners::applyParameters(*planner, {{"prediction", mode}});
+    EXPECT_EQ(planner->getPrediction(), mode);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    ASSERT_NE(planner->solve(1.0), ob::PlannerStatus::CRASH);
+    const auto* graph = planner->trajectoryGraph();
+    ASSERT_NE(graph, nullptr);
+    EXPECT_EQ(graph->settings().time_aware, mode != "none") << mode;
+    const double t = graph->settings().time_aware ? graph->time() + 5.0 : graph->time();
+    const Vec3 expected = mode == "none"                ? Vec3(4, 5, 0)   // now
+                          : mode == "constant_velocity" ? Vec3(9, 5, 0)   // straight on
+                                                        : Vec3(6, 8, 0);  // the truth at t = 6
+    EXPECT_NEAR(planner->distanceSource()->minDistance(expected, t), -0.5, 1e-9) << mode;
+  }
+}
+
+TEST(Prediction, TheFormerTimeAwareParameterIsRejectedWithAPointer) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  auto dyn = std::make_shared<DynamicScene>(turningObstacleScene());
+  auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+  auto planner = posh::planners::allocatePlanner("GPMP2", si);
+  try {
+    posh::planners::applyParameters(*planner, {{"time_aware", "1"}});
+    FAIL() << "time_aware was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("prediction=constant_velocity"), std::string::npos)
+        << e.what();
+  }
+  try {
+    posh::planners::applyParameters(*planner, {{"prediction", "psychic"}});
+    FAIL() << "a bad prediction was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("none,constant_velocity,oracle"), std::string::npos)
+        << e.what();
+  }
+}

@@ -46,6 +46,20 @@ namespace posh::planners {
 
 enum class GraphPlannerMode { POSH, GPMP2, GPMPGraph };
 
+/// What the obstacle factors know of the obstacles' future (parameter `prediction`).
+///  - None (the paper): every factor reads the obstacles at the current time.
+///  - ConstantVelocity: a factor at time offset s after the root reads each obstacle
+///    extrapolated from its pose and velocity at the current time only (what a robot can know).
+///  - Oracle: the true future poses. No robot has them; it exists as the ceiling of the
+///    benchmark tables.
+/// Only for our own scene checker (SceneValidityChecker); other checkers know no time, so every
+/// mode reads them as they are.
+enum class Prediction { None, ConstantVelocity, Oracle };
+/// "none", "constant_velocity", "oracle".
+const char* toString(Prediction p);
+/// @throws std::invalid_argument naming the valid values.
+Prediction parsePrediction(const std::string& name);
+
 class GraphPlanner : public ompl::base::Planner {
  public:
   GraphPlanner(const ompl::base::SpaceInformationPtr& si, GraphPlannerMode mode);
@@ -64,6 +78,9 @@ class GraphPlanner : public ompl::base::Planner {
   /// @throws std::logic_error if there is no graph or no best path yet.
   void commitStep(const Eigen::VectorXd& measured_state);
 
+  /// Where the graph reads distances (nullptr before setup()): with our scene checker a
+  /// SceneDistance over true or predicted poses, as `prediction` says.
+  const distance::DistanceSource* distanceSource() const;
   /// The graph after the last solve (nullptr before the first).
   const graph::TrajectoryGraph* trajectoryGraph() const { return graph_.get(); }
   /// Summary of the last LM solve.
@@ -110,8 +127,12 @@ class GraphPlanner : public ompl::base::Planner {
   double getLmLambdaInitial() const { return settings_.lm.lambda_initial; }
   void setLinearSolver(const std::string& name);
   std::string getLinearSolver() const { return settings_.lm.linear_solver; }
-  void setTimeAware(bool on);
-  bool getTimeAware() const { return settings_.time_aware; }
+  /// "none" | "constant_velocity" | "oracle" (see Prediction); takes effect at the next graph
+  /// build. The former boolean `time_aware` is rejected with a pointer here (time_aware=1 was
+  /// constant_velocity).
+  void setPrediction(const std::string& name);
+  std::string getPrediction() const { return toString(prediction_); }
+  Prediction prediction() const { return prediction_; }
   /// Grid cell [m] of the distance field built from an isValid-only checker; 0 = auto
   /// (1/256 of the largest bound extent in 2D, 1/64 in 3D).
   void setSdfResolution(double cell);
@@ -160,7 +181,10 @@ class GraphPlanner : public ompl::base::Planner {
       const ompl::base::PlannerTerminationCondition& ptc);
   void declareParameters();
 
+  void makeSceneDistance(Context& ctx) const;
+
   GraphPlannerMode mode_;
+  Prediction prediction_ = Prediction::None;
   graph::TrajectoryGraphSettings settings_;
   int support_states_ = 0;
   double total_time_ = 0.0;
