@@ -14,6 +14,8 @@
 //   committed step (the scene advances by dt, the new start is the planned state at t = dt, as
 //   tests/planners/test_posh.cpp ReplansOnlineThroughTheProblemDefinition does). The last
 //   argument value (13) pools all 13 scenes. Targets: t = 0 <= 10 ms, replan <= 2 ms median.
+//   The second argument is the planner's `prediction`: 0 none (the paper), 1 constant_velocity,
+//   2 oracle; the target for 1 is within 1.3x of 0 (BM_PoshForestReplan/14/1 vs /14/0).
 // - BM_PoshChains / BM_PoshLayers: POSH first-solve time vs chains {1, 2, 4, 8} and vs the number
 //   of layers (support states) on forest_01.
 //
@@ -304,15 +306,20 @@ BENCHMARK(BM_Gpmp2SupportStates)
 const std::map<std::string, std::string> kPoshParams = {{"chains", "4"},
                                                         {"interconnect_ratio", "0.5"}};
 
-// range(0): forest index 1..13, or 14 = all 13 scenes pooled (one solve of each per iteration).
+const char* const kPredictions[] = {"none", "constant_velocity", "oracle"};
+
+// range(0): forest index 1..13, or 14 = all 13 scenes pooled (one solve of each per iteration);
+// range(1): index into kPredictions.
 void poshForest(benchmark::State& st, bool replan) {
+  std::map<std::string, std::string> params = kPoshParams;
+  params["prediction"] = kPredictions[st.range(1)];
   std::vector<std::unique_ptr<Setup>> setups;
   if (st.range(0) <= 13) {
     setups.push_back(
-        std::make_unique<Setup>(forestName(static_cast<int>(st.range(0))), "POSH", kPoshParams));
+        std::make_unique<Setup>(forestName(static_cast<int>(st.range(0))), "POSH", params));
   } else {
     for (int i = 1; i <= 13; ++i)
-      setups.push_back(std::make_unique<Setup>(forestName(i), "POSH", kPoshParams));
+      setups.push_back(std::make_unique<Setup>(forestName(i), "POSH", params));
   }
   Samples samples;
   int exact = 0, solves = 0;
@@ -339,7 +346,8 @@ void poshForest(benchmark::State& st, bool replan) {
   samples.report(st);
   st.counters["exact_fraction"] = static_cast<double>(exact) / std::max(1, solves);
   phases.report(st);  // means per solve
-  st.SetLabel(st.range(0) <= 13 ? forestName(static_cast<int>(st.range(0))) : "all forests");
+  st.SetLabel((st.range(0) <= 13 ? forestName(static_cast<int>(st.range(0))) : "all forests") +
+              std::string(", prediction ") + kPredictions[st.range(1)]);
 }
 
 void BM_PoshForestFirstSolve(benchmark::State& st) {
@@ -349,10 +357,13 @@ void BM_PoshForestReplan(benchmark::State& st) {
   poshForest(st, true);
 }
 BENCHMARK(BM_PoshForestFirstSolve)
-    ->DenseRange(1, 14)
+    ->ArgsProduct({benchmark::CreateDenseRange(1, 14, 1), {0, 1, 2}})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PoshForestReplan)->DenseRange(1, 14)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoshForestReplan)
+    ->ArgsProduct({benchmark::CreateDenseRange(1, 14, 1), {0, 1, 2}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 // ---- (e) POSH vs chains and vs layers ----------------------------------------------------------
 

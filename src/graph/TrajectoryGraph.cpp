@@ -280,7 +280,26 @@ solver::LevenbergMarquardtSummary TrajectoryGraph::optimize(
       optimized_ ? settings_.replan_relative_tolerance : settings_.lm.relative_tolerance;
   lm_->setOptions(options);
   optimized_ = true;
+  prepareQueryTimes();
   return lm_->optimize(*problem_);
+}
+
+void TrajectoryGraph::prepareQueryTimes() {
+  // Paper mode: every factor queries query_->time, which the source caches on its own.
+  if (!settings_.time_aware) return;
+  // The times the obstacle factors will query, computed with the factors' own expressions
+  // (queryTime(offset), offset = layer offset [+ tau]) so that they match to the bit.
+  query_times_.clear();
+  const int root_layer = rootLayer();
+  for (int layer = root_layer; layer <= settings_.support_states; ++layer) {
+    const double offset = (layer - root_layer) * settings_.dt;
+    query_times_.push_back(query_->queryTime(offset));
+    for (const auto& g : interpolators2_)
+      query_times_.push_back(query_->queryTime(offset + g->tau()));
+    for (const auto& g : interpolators3_)
+      query_times_.push_back(query_->queryTime(offset + g->tau()));
+  }
+  query_->source->prepareTimes(query_times_, query_->cutoff());
 }
 
 double TrajectoryGraph::factorCost(solver::FactorId id) const {
@@ -325,6 +344,7 @@ const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& sh
   // factor's cut-off r + eps is never below r). Node terms are computed once per node, not once
   // per incoming edge. Costs are summed in the same order as the factors' own costs, so edge
   // costs are what the optimiser minimised, to the bit.
+  prepareQueryTimes();  // free when optimize() prepared the same times
   const solver::Values& values = problem_->values();
   const int block = 2 * dim_;
   const double* base = values.data().data();

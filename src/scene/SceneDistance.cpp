@@ -35,10 +35,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <utility>
 
+#include "cell_grid.h"
 #include "distance_geometry.h"
 #include "posh/scene/OccupancyMap.h"
 
@@ -156,6 +158,29 @@ struct SceneDistance::Impl {
     std::vector<std::size_t> items;
   } grid;
 
+  // Prepared query times (prepareTimes): every obstacle's centre at each time (rotations never
+  // change with time), and one grid per group of consecutive times over the obstacles' inflated
+  // bounding balls swept through the group. A query finds its time through an open-addressing
+  // table on the time's bits, so the lookup costs a few ns and the LM loop allocates nothing.
+  struct Frames {
+    bool active = false;
+    double scene_time = std::numeric_limits<double>::quiet_NaN();  // predicted: made at
+    double cutoff = -1.0;       // the grids were built for cut-offs up to this [m]; < 0: none
+    std::vector<double> times;  // sorted, distinct
+    std::vector<Eigen::Vector3d> centers;  // times x bodies, time-major
+    std::vector<char> absent;              // the same: outside the presence interval
+    std::vector<int> group;                // per time: index into grids
+    std::vector<detail::CellGrid> grids;   // only the first `groups` are current
+    int groups = 0;
+    std::vector<std::uint64_t> slot_key;  // hash table: time bits -> time index
+    std::vector<int> slot_time;           // -1: empty slot
+    int shift = 64;
+    // Scratch of prepareTimes.
+    std::vector<double> request;
+    std::vector<Eigen::Vector3d> lo, hi, now_p, now_v;
+    std::vector<char> linear;  // predicted: extrapolated from the current kinematics
+  } frames;
+
   ~Impl() { manager.reset(); }
 
   void updateWorldAABB(Body& b) const {
@@ -225,12 +250,20 @@ struct SceneDistance::Impl {
   // Exact signed distance from p (already projected to the plane in 2D) to body i.
   void evaluate(std::size_t i, const Eigen::Vector3d& p, ObstacleDistance& od) const {
     const Body& b = bodies[i];
-    od.obstacle = i;
     if (options.narrowphase == SceneDistanceOptions::Narrowphase::FclClosedForm &&
         b.fcl_closed_form && evaluateFcl(b, p, od)) {
+      od.obstacle = i;
       return;
     }
-    const Eigen::Vector3d w = p - b.center;
+    evaluateAt(i, p, b.center, od);
+  }
+
+  // The exact routine with body i's reference point at `center` (its rotation is fixed).
+  void evaluateAt(std::size_t i, const Eigen::Vector3d& p, const Eigen::Vector3d& center,
+                  ObstacleDistance& od) const {
+    const Body& b = bodies[i];
+    od.obstacle = i;
+    const Eigen::Vector3d w = p - center;
     switch (b.kind) {
       case ShapeKind::Circle: {
         // A disc is rotation invariant: work in world axes directly.
@@ -275,11 +308,202 @@ struct SceneDistance::Impl {
   // cut-off (d >= |p - c| - bound), or a cut-off below -bound (no point is that deep). Exact, so
   // it cannot change a result; it only skips work (brute force, AABB false positives).
   bool beyond(std::size_t i, const Eigen::Vector3d& p, double cutoff) const {
-    const Body& b = bodies[i];
-    if (b.absent) return true;
-    const double reach = cutoff + b.bound;
+    if (bodies[i].absent) return true;
+    return beyondAt(i, p, cutoff, bodies[i].center);
+  }
+  // The same for body i's reference point at `center` (its presence is the caller's business).
+  bool beyondAt(std::size_t i, const Eigen::Vector3d& p, double cutoff,
+                const Eigen::Vector3d& center) const {
+    const double reach = cutoff + bodies[i].bound;
     if (!(reach > 0.0)) return true;
-    return (p - b.center).squaredNorm() >= reach * reach;
+    return (p - center).squaredNorm() >= reach * reach;
+  }
+
+  // ---- prepared times ----
+
+  static std::uint64_t timeKey(double t) {
+    std::uint64_t k = 0;
+    std::memcpy(&k, &t, sizeof k);
+    return k;
+  }
+  std::size_t slotOf(std::uint64_t key) const {
+    return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ULL) >> frames.shift);
+  }
+
+  // Index of prepared time t, or -1 (not prepared, or predicted frames of another scene time).
+  int findFrame(const DynamicScene& scene, double t) const {
+    if (!frames.active) return -1;
+    if (options.poses == SceneDistanceOptions::Poses::Predicted &&
+        scene.time() != frames.scene_time) {
+      return -1;
+    }
+    const std::uint64_t key = timeKey(t);
+    const std::size_t mask = frames.slot_time.size() - 1;
+    for (std::size_t h = slotOf(key);; h = (h + 1) & mask) {
+      const int f = frames.slot_time[h];
+      if (f < 0) return -1;
+      if (frames.slot_key[h] == key) return f;
+    }
+  }
+
+  // (Re)builds the grid of group g for cut-offs up to `cutoff`: the union, per obstacle, of its
+  // inflated bounding ball at every time of the group (an axis-aligned box).
+  void buildGroupGrid(int g, double cutoff) {
+    const std::size_t n = bodies.size();
+    const double c = std::max(cutoff, 0.0) + kQueryMargin;
+    frames.lo.resize(n);
+    frames.hi.resize(n);
+    const Eigen::Vector3d inf = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    for (std::size_t i = 0; i < n; ++i) {
+      frames.lo[i] = inf;
+      frames.hi[i] = -inf;
+    }
+    for (std::size_t f = 0; f < frames.times.size(); ++f) {
+      if (frames.group[f] != g) continue;
+      const Eigen::Vector3d* centers = frames.centers.data() + f * n;
+      for (std::size_t i = 0; i < n; ++i) {
+        frames.lo[i] = frames.lo[i].cwiseMin(centers[i]);
+        frames.hi[i] = frames.hi[i].cwiseMax(centers[i]);
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(bodies[i].bound + c);
+      frames.lo[i] -= r;
+      frames.hi[i] += r;
+      if (dim == 2) frames.lo[i].z() = frames.hi[i].z() = 0.0;
+    }
+    frames.grids[static_cast<std::size_t>(g)].build(dim, frames.lo.data(), frames.hi.data(), n, c);
+  }
+
+  void prepare(const DynamicScene& scene, const std::vector<double>& times, double cutoff) {
+    const bool predicted = options.poses == SceneDistanceOptions::Poses::Predicted;
+    // FCL's narrowphase reads the objects' transforms: it keeps the single-time cache.
+    if (options.narrowphase != SceneDistanceOptions::Narrowphase::Exact || moving_objects.empty()) {
+      frames.active = false;
+      return;
+    }
+    frames.request.assign(times.begin(), times.end());
+    std::sort(frames.request.begin(), frames.request.end());
+    frames.request.erase(std::unique(frames.request.begin(), frames.request.end()),
+                         frames.request.end());
+    for (const double t : frames.request) {
+      if (!std::isfinite(t) || t < 0.0) {
+        throw std::invalid_argument("SceneDistance::prepareTimes: times must be finite and >= 0");
+      }
+    }
+    const double scene_time = predicted ? scene.time() : 0.0;
+    const bool same_poses = frames.active && frames.request == frames.times &&
+                            (!predicted || scene_time == frames.scene_time);
+    if (same_poses && !(cutoff > frames.cutoff)) return;
+    const std::size_t n = bodies.size();
+    const std::size_t count = frames.request.size();
+    if (!same_poses) {
+      frames.times.swap(frames.request);
+      frames.scene_time = scene_time;
+      frames.centers.resize(count * n);
+      frames.absent.assign(count * n, 0);
+      // Constant velocity: the same expression as DynamicScene::predictedPosition, from the
+      // kinematics at the scene time read once per obstacle instead of once per time.
+      if (predicted) {
+        frames.now_p.resize(n);
+        frames.now_v.resize(n);
+        frames.linear.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+          frames.linear[i] = scene.scene().obstacles[i].motion.kind != MotionKind::Track;
+          if (!bodies[i].moving || !frames.linear[i]) continue;
+          frames.now_p[i] = scene.position(i, scene.time());
+          frames.now_v[i] = scene.velocity(i, scene.time());
+        }
+      }
+      for (std::size_t f = 0; f < count; ++f) {
+        const double t = frames.times[f];
+        Eigen::Vector3d* centers = frames.centers.data() + f * n;
+        char* absent = frames.absent.data() + f * n;
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!bodies[i].moving) {
+            centers[i] = bodies[i].center;  // placed once, never moved
+            absent[i] = bodies[i].absent ? 1 : 0;
+            continue;
+          }
+          absent[i] = (predicted ? scene.predictedPresent(i, t) : scene.present(i, t)) ? 0 : 1;
+          if (predicted && !frames.linear[i]) {  // a recorded track predicts from its samples
+            Eigen::Vector3d c = scene.predictedPosition(i, t);
+            if (dim == 2) c.z() = 0.0;
+            centers[i] = c;
+            continue;
+          }
+          Eigen::Vector3d c =
+              predicted ? Eigen::Vector3d(frames.now_p[i] + frames.now_v[i] * (t - scene.time()))
+                        : Eigen::Vector3d(scene.position(i, t));
+          if (dim == 2) c.z() = 0.0;
+          centers[i] = c;
+        }
+      }
+      // Groups of consecutive times within frame_group_span of the group's first.
+      frames.group.resize(count);
+      frames.groups = 0;
+      double first = 0.0;
+      for (std::size_t f = 0; f < count; ++f) {
+        if (f == 0 || !(frames.times[f] - first < options.frame_group_span)) {
+          first = frames.times[f];
+          ++frames.groups;
+        }
+        frames.group[f] = frames.groups - 1;
+      }
+      if (frames.grids.size() < static_cast<std::size_t>(frames.groups)) {
+        frames.grids.resize(static_cast<std::size_t>(frames.groups));
+      }
+      // Hash table at most half full.
+      std::size_t slots = 4;
+      int bits = 2;
+      while (slots < 2 * count) {
+        slots *= 2;
+        ++bits;
+      }
+      frames.shift = 64 - bits;
+      frames.slot_key.assign(slots, 0);
+      frames.slot_time.assign(slots, -1);
+      for (std::size_t f = 0; f < count; ++f) {
+        const std::uint64_t key = timeKey(frames.times[f]);
+        std::size_t h = slotOf(key);
+        while (frames.slot_time[h] >= 0) h = (h + 1) & (slots - 1);
+        frames.slot_key[h] = key;
+        frames.slot_time[h] = static_cast<int>(f);
+      }
+    }
+    frames.cutoff = -1.0;  // no grids (few obstacles, or no finite cut-off to build them for)
+    if (grid.enabled && cutoff <= kGridMaxCutoff) {
+      frames.cutoff = std::max(cutoff, 0.0);
+      for (int g = 0; g < frames.groups; ++g) buildGroupGrid(g, frames.cutoff);
+    }
+    frames.active = true;
+  }
+
+  // distances() at prepared time f.
+  void framedDistances(int f, const Eigen::Vector3d& q, double cutoff,
+                       std::vector<ObstacleDistance>& out) {
+    const std::size_t n = bodies.size();
+    const Eigen::Vector3d* centers = frames.centers.data() + static_cast<std::size_t>(f) * n;
+    const char* absent = frames.absent.data() + static_cast<std::size_t>(f) * n;
+    ObstacleDistance od;
+    if (grid.enabled && cutoff <= kGridMaxCutoff) {
+      if (cutoff > frames.cutoff) {  // a larger cut-off than prepared for: rebuild (rare)
+        frames.cutoff = cutoff;
+        for (int g = 0; g < frames.groups; ++g) buildGroupGrid(g, frames.cutoff);
+      }
+      const auto [first, last] = frames.grids[static_cast<std::size_t>(frames.group[f])].cell(q);
+      for (const std::size_t* it = first; it != last; ++it) {
+        if (absent[*it] || beyondAt(*it, q, cutoff, centers[*it])) continue;
+        evaluateAt(*it, q, centers[*it], od);
+        if (od.distance < cutoff) out.push_back(od);
+      }
+      return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (absent[i] || beyondAt(i, q, cutoff, centers[i])) continue;
+      evaluateAt(i, q, centers[i], od);
+      if (od.distance < cutoff) out.push_back(od);
+    }
   }
 
   // FCL's closed form for a separated probe sphere; false when FCL reports contact (then the
@@ -597,6 +821,10 @@ SceneDistance::SceneDistance(const DynamicScene& scene, SceneDistanceOptions opt
 
 SceneDistance::~SceneDistance() = default;
 
+void SceneDistance::prepareTimes(const std::vector<double>& times, double cutoff) const {
+  impl_->prepare(scene_, times, cutoff);
+}
+
 int SceneDistance::dimension() const {
   return impl_->dim;
 }
@@ -617,6 +845,10 @@ void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
     if (od.distance < cutoff) out.push_back(od);
   };
   if (m.bodies.empty()) return add_map();
+  if (const int f = m.findFrame(scene_, t); f >= 0) {
+    m.framedDistances(f, q, cutoff, out);
+    return add_map();
+  }
   m.ensurePoses(scene_, t);
   if (m.useGrid(cutoff)) {
     const auto [first, last] = m.gridCell(q);
@@ -658,6 +890,18 @@ double SceneDistance::minDistance(const Eigen::Vector3d& p, double t,
   }
   const ObstacleDistance from_map = best;
   if (m.bodies.empty()) {
+    if (nearest) *nearest = best;
+    return best.distance;
+  }
+  if (const int f = m.findFrame(scene_, t); f >= 0) {
+    const std::size_t n = m.bodies.size();
+    const Eigen::Vector3d* centers = m.frames.centers.data() + static_cast<std::size_t>(f) * n;
+    const char* absent = m.frames.absent.data() + static_cast<std::size_t>(f) * n;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (absent[i] || m.beyondAt(i, q, best.distance, centers[i])) continue;
+      m.evaluateAt(i, q, centers[i], od);
+      if (od.distance < best.distance) best = od;
+    }
     if (nearest) *nearest = best;
     return best.distance;
   }

@@ -425,6 +425,95 @@ TEST(Poses, PredictedPosesFollowTheSceneTime) {
   }
 }
 
+// prepareTimes() must not change any result: prepared times (per-time poses and swept grids),
+// unprepared times and minDistance all equal an unprepared source's answers to the bit, for true
+// and predicted poses, in 2D and 3D, also after the scene time moves (stale predicted frames).
+void checkPreparedTimes(int dim, int count, Options::Poses poses, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  World w = makeWorld(dim, randomScene(dim, count, 0.7, rng));
+  Options options;
+  options.poses = poses;
+  options.grid_min_obstacles = 0;
+  const SceneDistance prepared(*w.dynamic, options), plain(*w.dynamic, options);
+  std::uniform_real_distribution<double> pos(-45.0, 45.0), cut(0.0, 8.0);
+  std::vector<ObstacleDistance> a, b;
+  int reported = 0;
+  for (int step = 0; step < 3; ++step) {
+    std::vector<double> times;
+    for (int layer = 0; layer < 8; ++layer)
+      for (int k = 0; k < 4; ++k) times.push_back(w.dynamic->time() + 0.5 * layer + 0.125 * k);
+    prepared.prepareTimes(times, 8.0);
+    times.push_back(w.dynamic->time() + 0.3);  // not prepared
+    for (int j = 0; j < 400; ++j) {
+      const double t = times[static_cast<std::size_t>(j) % times.size()];
+      // Near an obstacle (true pose), so that most queries have hits.
+      const std::size_t near = static_cast<std::size_t>(j) % w.scene->obstacles.size();
+      const Vec3 p = w.dynamic->position(near, t) +
+                     Vec3(0.2 * pos(rng), 0.2 * pos(rng), dim == 3 ? 0.2 * pos(rng) : 0.0);
+      const double cutoff = j % 7 == 0 ? 12.0 : cut(rng);  // 12 m: above the prepared 8 m
+      prepared.distances(p, cutoff, t, a);
+      plain.distances(p, cutoff, t, b);
+      ASSERT_EQ(a.size(), b.size()) << "t " << t;
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        ASSERT_EQ(a[k].obstacle, b[k].obstacle);
+        ASSERT_EQ(a[k].distance, b[k].distance);
+        ASSERT_EQ(a[k].gradient, b[k].gradient);
+      }
+      reported += static_cast<int>(a.size());
+      ObstacleDistance na, nb;
+      ASSERT_EQ(prepared.minDistance(p, t, &na), plain.minDistance(p, t, &nb));
+      ASSERT_EQ(na.obstacle, nb.obstacle);
+    }
+    // Predicted frames belong to the scene time they were made at: after this, the same times
+    // must be answered from the new prediction origin (checked in the next round before the
+    // next prepareTimes, then again after it).
+    w.dynamic->advance(1.0);
+    for (int j = 0; j < 50; ++j) {
+      const Vec3 p(pos(rng), pos(rng), dim == 3 ? pos(rng) : 0.0);
+      const double t = times[static_cast<std::size_t>(j) % times.size()];
+      prepared.distances(p, 3.0, t, a);
+      plain.distances(p, 3.0, t, b);
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k].distance, b[k].distance);
+    }
+  }
+  EXPECT_GT(reported, 400);  // not vacuous
+}
+
+TEST(PreparedTimes, EqualUnpreparedQueries2D) {
+  checkPreparedTimes(2, 40, Options::Poses::Predicted, 21);
+  checkPreparedTimes(2, 40, Options::Poses::True, 22);
+  checkPreparedTimes(2, 5, Options::Poses::Predicted, 23);  // few obstacles: no grid
+}
+
+TEST(PreparedTimes, EqualUnpreparedQueries3D) {
+  checkPreparedTimes(3, 40, Options::Poses::Predicted, 24);
+  checkPreparedTimes(3, 40, Options::Poses::True, 25);
+}
+
+TEST(PreparedTimes, QueriesDoNotAllocate) {
+  std::mt19937_64 rng(12);
+  World w = makeWorld(2, randomScene(2, 60, 0.7, rng));
+  Options options;
+  options.poses = Options::Poses::Predicted;
+  const SceneDistance sd(*w.dynamic, options);
+  std::vector<double> times;
+  for (int k = 0; k < 120; ++k) times.push_back(0.125 * k);
+  std::vector<ObstacleDistance> out;
+  out.reserve(w.scene->obstacles.size());
+  sd.prepareTimes(times, 3.0);  // poses and grids are made here, outside the query loop
+  const long before = g_allocations.load();
+  std::uniform_real_distribution<double> pos(-45.0, 45.0);
+  double sink = 0.0;
+  for (int j = 0; j < 2000; ++j) {
+    const Vec3 p(pos(rng), pos(rng), 0.0);
+    sd.distances(p, 3.0, times[static_cast<std::size_t>(j) % times.size()], out);
+    sink += sd.minDistance(p, times[static_cast<std::size_t>(j) % times.size()]);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(sink));
+}
+
 // ---- the FCL-defect cases -----------------------------------------------------------------------
 
 TEST(Penetration, ReportsEveryOverlappingObstacleWithItsOwnDepth) {

@@ -35,6 +35,14 @@ class DistanceSource {
   virtual double minDistance(const Eigen::Vector3d& p, double t,
                              ObstacleDistance* nearest = nullptr) const = 0;
 
+  /// Announces the query times [s] of the coming distances() calls, exactly as they will be
+  /// passed, and their largest cut-off [m], so that a source whose obstacles move can pose them
+  /// and build its broadphase once per time instead of once per query (a planner whose factors
+  /// read the obstacles at their own time queries one time per layer and interpolation point).
+  /// Must not change any result: queries at other times stay exact. Not thread-safe, like the
+  /// queries. Default: nothing to prepare.
+  virtual void prepareTimes(const std::vector<double>& /*times*/, double /*cutoff*/) const {}
+
   /// Workspace dimension, 2 or 3.
   virtual int dimension() const = 0;
 };

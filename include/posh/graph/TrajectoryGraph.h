@@ -42,8 +42,11 @@ struct TrajectoryGraphSettings {
   /// Largest minor radius of the initial half-ellipses, as a fraction of half the start-goal
   /// distance; chains get radii evenly spread in [-ratio, ratio] (N_I = 1: the straight line).
   double ellipse_ratio = 0.6;
-  bool time_aware = false;  ///< factors query obstacle poses at their own time (extension)
-  int max_obstacles = 1;    ///< most obstacles one distance query can return
+  /// Factors query the obstacles at their own time (root time + time offset) instead of the
+  /// root's (the paper). The planners set it for prediction = constant_velocity or oracle; what
+  /// the source returns at a future time (prediction or truth) is the source's business.
+  bool time_aware = false;
+  int max_obstacles = 1;  ///< most obstacles one distance query can return
   /// Workspace box [m]; a state outside it makes its edge infeasible (z ignored in 2D).
   Eigen::Vector3d lower = Eigen::Vector3d::Constant(-1e300);
   Eigen::Vector3d upper = Eigen::Vector3d::Constant(1e300);
@@ -138,6 +141,9 @@ class TrajectoryGraph {
   void addNodeFactors(int node);
   void addEdgeFactors(int edge);
   void refreshTimeOffsets();
+  /// Time-aware factors: tells the distance source every time they will query (each layer and
+  /// interpolation point from the root on), so it poses the obstacles once per time.
+  void prepareQueryTimes();
   double factorCost(solver::FactorId id) const;
   // 0.5 ||e||^2 of `factor` at the given variable values (as in its evaluate()).
   double factorCost(const solver::Factor& factor, const double* const* x) const;
@@ -180,7 +186,8 @@ class TrajectoryGraph {
   // factors keeps every slot, so the solver keeps its pattern and symbolic analysis. They are
   // removed for real once they are a quarter of the variables (kRetiredFraction).
   std::vector<solver::Key> retired_;
-  bool optimized_ = false;  // optimize() ran since build(): the next one is a warm replan
+  std::vector<double> query_times_;  // scratch of prepareQueryTimes()
+  bool optimized_ = false;           // optimize() ran since build(): the next one is a warm replan
 };
 
 }  // namespace posh::graph

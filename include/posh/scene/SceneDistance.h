@@ -61,6 +61,10 @@ struct SceneDistanceOptions {
   /// times (predicted poses, one time per factor layer) would otherwise pay it on every query. 0:
   /// refit at once.
   int broadphase_refresh_after = 64;
+  /// prepareTimes(): consecutive prepared times within this span [s] share one broadphase grid
+  /// over the obstacles swept through them. Longer spans build fewer grids but list more
+  /// obstacles per cell (an obstacle at 1 m/s sweeps 0.5 m in the default span).
+  double frame_group_span = 0.5;
 };
 
 class SceneDistance final : public DistanceSource {
@@ -76,6 +80,13 @@ class SceneDistance final : public DistanceSource {
   double minDistance(const Eigen::Vector3d& p, double t,
                      ObstacleDistance* nearest = nullptr) const override;
   int dimension() const override;
+  /// Poses every obstacle at each of `times` (true or predicted, as the options say) and builds
+  /// one broadphase grid per group of nearby times (SceneDistanceOptions::frame_group_span) over
+  /// the obstacles swept through the group. Queries at exactly one of these times then cost what
+  /// a query at a frozen time costs; other times use the single-time cache. Predicted frames
+  /// belong to the scene time they were made at and are ignored once it moves. Results are
+  /// bit-identical either way. Calling it again with the same times (and scene time) is free.
+  void prepareTimes(const std::vector<double>& times, double cutoff) const override;
 
   const DynamicScene& dynamicScene() const { return scene_; }
 
