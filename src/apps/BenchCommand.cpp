@@ -1,4 +1,5 @@
-// posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--first-run K] [--threads N]
+// posh bench [--scenes FILE...] [--family F,... [--seeds A:B]] [--planners A,B,...] [--runs N]
+//            [--first-run K] [--threads N]
 //            [--budget S]
 //            [--set key=value ...] [--config FILE] [--json FILE] [--markdown FILE]
 //            [--ompl-log FILE] [--plots DIR]
@@ -19,6 +20,7 @@
 #include "posh/bench/BenchConfig.h"
 #include "posh/bench/Benchmark.h"
 #include "posh/bench/Report.h"
+#include "posh/scene/SceneFamilies.h"
 #include "posh/scene/SceneLoader.h"
 #include "posh/scene/TrackImport.h"
 #include "posh/viz/BenchPlots.h"
@@ -30,7 +32,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const char* kBenchUsage =
-    "usage: posh bench [--scenes FILE...] [--planners A,B,...] [--runs N] [--first-run K]\n"
+    "usage: posh bench [--scenes FILE...] [--family F,... [--seeds A:B]]\n"
+    "                  [--planners A,B,...] [--runs N] [--first-run K]\n"
     "                  [--threads N] [--budget SECONDS] [--set key=value ...]\n"
     "                  [--config FILE | --no-config] [--json FILE] [--markdown FILE]\n"
     "                  [--ompl-log FILE] [--plots DIR] [--windows SECONDS [--window-step S]]\n"
@@ -38,7 +41,12 @@ const char* kBenchUsage =
     "  Monte-Carlo benchmark (docs/design.md §9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
     "  over threads. Prints the paper's tables (Markdown) at the end.\n"
-    "  --scenes     scene files (default: scenes/narrow_passage.yaml and scenes/forest_*.yaml)\n"
+    "  --scenes     scene files (default: scenes/narrow_passage.yaml and scenes/forest_*.yaml\n"
+    "               when no --family is given either)\n"
+    "  --family     generated scene families (forest, passage, crossing; comma-separated), one\n"
+    "               scene per seed, made in memory as `posh scene FAMILY --seed S` makes them;\n"
+    "               tables pool each family\n"
+    "  --seeds      seeds of --family, A:B inclusive (default 0:19); tune on seeds >= 1000\n"
     "  --planners   planner names or variants of the config (default POSH,GPMP2,GPMPGraph)\n"
     "  --runs       Monte-Carlo runs per scene and planner (default 10)\n"
     "  --first-run  run index of the first run (default 0): runs K .. K+N-1, other worlds\n"
@@ -118,7 +126,8 @@ int benchCommand(const Args& args) {
     return 0;
   }
   bench::BenchOptions options;
-  std::vector<std::string> scene_files;
+  std::vector<std::string> scene_files, families;
+  std::uint64_t seed_first = 0, seed_last = 19;
   std::string config_file, json, markdown, ompl_log, plots;
   bool no_config = false, quiet = false, verbose = false;
   double window_length = 0.0, window_step = 0.0;
@@ -155,6 +164,23 @@ int benchCommand(const Args& args) {
         const auto n = parseCount(a, v);
         if (n < 1 || n > 100000) throw UsageError("--runs must be in [1, 100000]");
         options.runs = static_cast<int>(n);
+      } else if (a == "--family") {
+        for (const auto& f : split(v, ',')) {
+          const auto valid = scene::sceneFamilies();
+          if (std::find(valid.begin(), valid.end(), f) == valid.end()) {
+            throw UsageError("unknown --family '" + f + "'; valid: forest, passage, crossing");
+          }
+          families.push_back(f);
+        }
+        if (families.empty()) throw UsageError("--family needs at least one name");
+      } else if (a == "--seeds") {
+        const auto colon = v.find(':');
+        if (colon == std::string::npos) throw UsageError("--seeds must be A:B, got '" + v + "'");
+        seed_first = parseCount(a, v.substr(0, colon));
+        seed_last = parseCount(a, v.substr(colon + 1));
+        if (seed_last < seed_first || seed_last - seed_first >= 10000) {
+          throw UsageError("--seeds A:B needs A <= B and at most 10000 seeds");
+        }
       } else if (a == "--first-run") {
         const auto n = parseCount(a, v);
         if (n > 1000000000) throw UsageError("--first-run must be at most 1000000000");
@@ -200,7 +226,7 @@ int benchCommand(const Args& args) {
       }
     }
     if (!plots.empty()) checkWritableFolder(plots);
-    if (scene_files.empty()) {
+    if (scene_files.empty() && families.empty()) {
       scene_files = defaultScenes();
       if (scene_files.empty()) {
         throw UsageError(
@@ -227,6 +253,13 @@ int benchCommand(const Args& args) {
           options.scenes.push_back(std::make_shared<const scene::Scene>(std::move(w)));
         }
       } else {
+        options.scenes.push_back(std::make_shared<const scene::Scene>(std::move(s)));
+      }
+    }
+    for (const auto& family : families) {
+      for (std::uint64_t seed = seed_first; seed <= seed_last; ++seed) {
+        scene::Scene s = scene::generateFamilyScene(family, seed);
+        scene::validateScene(s);
         options.scenes.push_back(std::make_shared<const scene::Scene>(std::move(s)));
       }
     }

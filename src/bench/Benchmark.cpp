@@ -313,7 +313,11 @@ std::vector<Aggregate> totals(const BenchResult& result) {
 }
 
 std::string sceneSet(const std::string& scene_name) {
-  if (scene_name.rfind("forest_", 0) == 0) return "forest";
+  // Generated families (posh scene forest|passage|crossing) are pooled per family.
+  for (const char* family : {"forest", "passage", "crossing"}) {
+    const std::string prefix = std::string(family) + "_";
+    if (scene_name.rfind(prefix, 0) == 0) return family;
+  }
   // Time windows of one recording (posh bench --windows) form one family.
   const std::string family = scene::trackWindowFamily(scene_name);
   return family.empty() ? scene_name : family;

@@ -117,7 +117,9 @@ std::vector<Aggregate> perScene(const BenchResult& result);
 /// Per planner over all scenes (scene "all").
 std::vector<Aggregate> totals(const BenchResult& result);
 
-/// The set a scene belongs to in the tables: "forest" for forest_*, otherwise its own name.
+/// The set a scene belongs to in the tables: its family for forest_*, passage_* and crossing_*
+/// (the generated families), the recording for its time windows (<recording>_wK), otherwise
+/// its own name.
 std::string sceneSet(const std::string& scene_name);
 
 }  // namespace posh::bench
