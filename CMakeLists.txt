@@ -17,6 +17,7 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(POSH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(POSH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # BUILD_SHARED_LIBS (default OFF) makes libposh a shared library; both kinds install and export.
+include(${PROJECT_SOURCE_DIR}/cmake/Sanitizers.cmake)  # -DPOSH_SANITIZE=address,undefined | thread
 
 include(GNUInstallDirs)
 
@@ -90,7 +91,7 @@ posh_layer(gp PUBLIC Eigen3::Eigen)
 posh_layer(solver PUBLIC Eigen3::Eigen PRIVATE posh::cholmod)
 posh_layer(distance PUBLIC Eigen3::Eigen)
 posh_layer(factors PUBLIC posh_solver posh_gp posh_distance)
-posh_layer(graph PUBLIC posh_factors posh_solver posh_gp posh_distance)
+posh_layer(graph PUBLIC posh_factors posh_solver posh_gp posh_distance posh_util)
 posh_layer(homotopy PUBLIC Eigen3::Eigen)
 posh_layer(scene PUBLIC posh_distance posh_util PRIVATE fcl ${POSH_YAML_TARGET})
 posh_layer(ompl_bridge PUBLIC posh_scene posh_distance posh::ompl
@@ -114,6 +115,12 @@ target_link_libraries(posh PRIVATE posh_lib)
 # Installed as posh::cli; finds a shared libposh next to it after installation.
 set_target_properties(posh PROPERTIES EXPORT_NAME cli
   INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# ---- fuzzing: fuzz/CMakeLists.txt (clang only; scripts/fuzz.sh) --------------------------------
+option(POSH_BUILD_FUZZ "Build the libFuzzer target fuzz_scene_loader (needs clang)" OFF)
+if(POSH_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # ---- demos ----------------------------------------------------------------------------------
 # Each demo takes an optional scene path; its default is a committed scene in POSH_SCENES_DIR.
@@ -184,6 +191,7 @@ if(POSH_BUILD_TESTS)
       -DCONFIG=$<CONFIG>
       -DGENERATOR=${CMAKE_GENERATOR}
       -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      "-DSANITIZE_FLAGS=${POSH_SANITIZE_FLAGS}"
       -P ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer_test.cmake)
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 300 LABELS install)
 endif()

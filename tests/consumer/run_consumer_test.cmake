@@ -3,7 +3,8 @@
 #   2. checks that the installed package files do not point into the source or build tree
 #   3. configures tests/consumer with -DCMAKE_PREFIX_PATH=WORK_DIR/prefix, builds it, runs it
 # Inputs (-D): POSH_BINARY_DIR, POSH_SOURCE_DIR, WORK_DIR; optional CONFIG, GENERATOR,
-# CXX_COMPILER.
+# CXX_COMPILER, SANITIZE_FLAGS (a list: the -fsanitize flags of a POSH_SANITIZE build, which the
+# consumer needs too, since a sanitized library only links into a sanitized program).
 cmake_minimum_required(VERSION 3.16)
 
 foreach(var POSH_BINARY_DIR POSH_SOURCE_DIR WORK_DIR)
@@ -67,6 +68,11 @@ if(GENERATOR)
 endif()
 if(CXX_COMPILER)
   list(APPEND configure_args -DCMAKE_CXX_COMPILER=${CXX_COMPILER})
+endif()
+if(SANITIZE_FLAGS)
+  string(JOIN " " sanitize_flags ${SANITIZE_FLAGS})
+  list(APPEND configure_args "-DCMAKE_CXX_FLAGS=${sanitize_flags}"
+       "-DCMAKE_EXE_LINKER_FLAGS=${sanitize_flags}")
 endif()
 run_step("configure consumer" ${CMAKE_COMMAND} ${configure_args})
 string(FIND "${step_output}" "config: ${prefix}/" at)
