@@ -8,6 +8,7 @@
 #include "posh/factors/PriorFactor.h"
 #include "posh/factors/WorkspaceBoundsFactor.h"
 #include "posh/gp/GpMath.h"
+#include "posh/util/Limits.h"
 
 namespace posh::graph {
 
@@ -52,8 +53,8 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
   require(dimension == 2 || dimension == 3, "dimension must be 2 or 3");
   require(source != nullptr, "a distance source is required");
   require(s.chains >= 1 && s.chains <= 64, "chains must be in [1, 64]");
-  require(s.support_states >= 2 && s.support_states <= 10000,
-          "support_states must be in [2, 10000]");
+  require(s.support_states >= 2 && s.support_states <= util::kMaxSupportStates,
+          "support_states must be in [2, " + std::to_string(util::kMaxSupportStates) + "]");
   require(s.interconnect_ratio >= 0 && s.interconnect_ratio <= 1,
           "interconnect_ratio must be in [0, 1]");
   require(s.interconnect_noise > 0 && std::isfinite(s.interconnect_noise),

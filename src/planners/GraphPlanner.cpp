@@ -19,6 +19,7 @@
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneDistance.h"
+#include "posh/util/Limits.h"
 
 namespace posh::planners {
 
@@ -159,7 +160,9 @@ void GraphPlanner::setInterconnectNoise(double q) {
   settings_.interconnect_noise = q;
 }
 void GraphPlanner::setSupportStates(int n) {
-  check(n == 0 || (n >= 2 && n <= 10000), "support_states must be 0 (auto) or in [2, 10000]");
+  check(
+      n == 0 || (n >= 2 && n <= util::kMaxSupportStates),
+      "support_states must be 0 (auto) or in [2, " + std::to_string(util::kMaxSupportStates) + "]");
   support_states_ = n;
 }
 void GraphPlanner::setTotalTime(double t) {

@@ -557,7 +557,12 @@ struct SceneDistance::Impl {
     return i - (static_cast<double>(i) > v ? 1 : 0);
   }
 
-  void buildGrid(double cutoff) {
+  // Builds the cell grid for queries up to `cutoff`; false (grid left invalid) when the
+  // obstacles' extent is not finite in double precision, e.g. a scene built in code with
+  // obstacles near +-1e308 (the loader's range, SceneLimits.h, keeps loaded scenes far from
+  // that). The cell count is computed in double and compared before any conversion, so it can
+  // never overflow an int, and the coarsening loop is bounded.
+  bool buildGrid(double cutoff) {
     const int axes = dim;
     const double c = std::max(cutoff, 0.0) + kQueryMargin;
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -567,6 +572,11 @@ struct SceneDistance::Impl {
       hi = hi.cwiseMax(b.center + Eigen::Vector3d::Constant(b.bound + c));
     }
     if (axes == 2) lo.z() = hi.z() = 0.0;
+    for (int a = 0; a < axes; ++a) {
+      if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || !std::isfinite(hi[a] - lo[a])) {
+        return false;
+      }
+    }
     grid.origin = lo;
     grid.size[2] = 1;
     // Cell range of body i along axis a, clamped to the grid.
@@ -577,15 +587,21 @@ struct SceneDistance::Impl {
           std::min(static_cast<long>(grid.size[a]) - 1, cellCoordinate(a, bodies[i].center[a] + r));
     };
     // The finest cells within both budgets (large obstacles span many cells).
+    // Each pass grows the edge by 1.5; 2000 passes grow it by 1e352, past any finite extent,
+    // so the last pass always has a single cell.
     std::size_t cells = 0;
-    for (double edge = std::max(c, kGridMinCell);; edge *= 1.5) {
+    double edge = std::max(c, kGridMinCell);
+    for (int pass = 0;; ++pass, edge *= 1.5) {
+      if (pass == 2000 || !std::isfinite(edge)) return false;
       grid.inv_cell = 1.0 / edge;
+      double count = 1.0;
+      for (int a = 0; a < axes; ++a) count *= std::floor((hi[a] - lo[a]) / edge) + 1.0;
+      if (!(count <= static_cast<double>(kGridMaxCells))) continue;
       cells = 1;
       for (int a = 0; a < axes; ++a) {
         grid.size[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / edge)) + 1;
         cells *= static_cast<std::size_t>(grid.size[a]);
       }
-      if (cells > kGridMaxCells) continue;
       std::size_t items = 0;
       for (std::size_t i = 0; i < bodies.size(); ++i) {
         std::size_t spanned = 1;
@@ -625,6 +641,7 @@ struct SceneDistance::Impl {
       }
     }
     grid.valid = true;
+    return true;
   }
 
   // Whether a query with this cut-off may use the grid; (re)builds it once enough queries were
@@ -633,7 +650,12 @@ struct SceneDistance::Impl {
     if (!grid.enabled || !(cutoff <= kGridMaxCutoff)) return false;
     if (grid.valid && cutoff <= grid.cutoff) return true;
     if (!grid.valid && grid.queries_since_move++ < options.broadphase_refresh_after) return false;
-    buildGrid(grid.valid ? std::max(cutoff, grid.cutoff) : cutoff);
+    if (!buildGrid(grid.valid ? std::max(cutoff, grid.cutoff) : cutoff)) {
+      // No grid at this extent: the tree or the scan answers every query instead.
+      grid.enabled = false;
+      grid.valid = false;
+      return false;
+    }
     return true;
   }
 

@@ -41,13 +41,17 @@ std::string printable(const std::string& text) {
   return out;
 }
 
+// Most characters of a message after escaping: the places that quote user input clip it to
+// loader::kMaxQuoted already; this bounds what any message can grow to.
+constexpr std::size_t kMaxMessage = 1000;
+
 std::string composeWhat(const std::string& file, int line, const std::string& field,
                         const std::string& message) {
   std::string out = file;
   if (line > 0) out += ":" + std::to_string(line);
   out += ": ";
-  if (!field.empty()) out += printable(field) + ": ";
-  return out + printable(message);
+  if (!field.empty()) out += loader::clip(printable(field)) + ": ";
+  return out + loader::clip(printable(message), kMaxMessage);
 }
 
 }  // namespace
@@ -56,10 +60,11 @@ SceneError::SceneError(std::string file, int line, std::string field, const std:
     : std::runtime_error(composeWhat(file, line, field, message)),
       file_(std::move(file)),
       line_(line),
-      field_(std::move(field)) {}
+      field_(loader::clip(field)) {}
 
 namespace {
 
+using loader::clip;
 using loader::formatNumber;
 
 constexpr std::size_t kMaxFileBytes = std::size_t{4} << 20;  // 4 MiB
@@ -282,7 +287,7 @@ class Reader {
   double number(const YAML::Node& node, const std::string& field, int line) const {
     if (!node.IsScalar()) fail(line, field, "expected a number, got " + describeNode(node));
     if (node.Tag() == "!") {
-      fail(line, field, "expected a number, got the quoted string \"" + node.Scalar() + "\"");
+      fail(line, field, "expected a number, got the quoted string \"" + clip(node.Scalar()) + "\"");
     }
     std::string text = node.Scalar();
     static const char* const kNonFinite[] = {".nan",  ".NaN",  ".NAN",  ".inf",  ".Inf",  ".INF",
@@ -297,7 +302,7 @@ class Reader {
     const char* last = text.data() + text.size();
     const auto result = std::from_chars(first, last, value, std::chars_format::general);
     if (result.ec == std::errc::result_out_of_range) {
-      fail(line, field, "number " + text + " is out of range");
+      fail(line, field, "number " + clip(text) + " is out of range");
     }
     if (result.ec != std::errc() || result.ptr != last || first == last ||
         (start == 1 && (*first == '-' || *first == '+'))) {
@@ -323,14 +328,14 @@ class Reader {
     const std::string& text = node.Scalar();
     std::size_t start = (!text.empty() && text[0] == '+') ? 1 : 0;
     if (!text.empty() && text[0] == '-') {
-      fail(line, field, "must be a non-negative integer, got " + text);
+      fail(line, field, "must be a non-negative integer, got " + clip(text));
     }
     std::uint64_t value = 0;
     const char* first = text.data() + start;
     const char* last = text.data() + text.size();
     const auto result = std::from_chars(first, last, value, 10);
     if (result.ec == std::errc::result_out_of_range) {
-      fail(line, field, "integer " + text + " is out of range");
+      fail(line, field, "integer " + clip(text) + " is out of range");
     }
     if (result.ec != std::errc() || result.ptr != last || first == last) {
       fail(line, field, "expected a non-negative integer, got " + describeNode(node));
@@ -493,7 +498,7 @@ MotionSpec readMotion(Reader& r, const Entry& entry, const std::string& field, i
     }
   } else {
     r.fail(type_line, field + ".type",
-           "unknown motion type '" + type +
+           "unknown motion type '" + clip(type) +
                "'; allowed: static, bounce, random_acceleration, waypoints, track");
   }
   return m;
@@ -533,8 +538,8 @@ Obstacle readObstacle(Reader& r, const YAML::Node& node, std::size_t index, int 
     } else {
       const bool other = shape == "sphere" || shape == "cylinder" || shape == "capsule";
       r.fail(shape_line, at + ".shape",
-             (other ? "shape '" + shape + "' is only valid in 3D scenes"
-                    : "unknown shape '" + shape + "'") +
+             (other ? "shape '" + clip(shape) + "' is only valid in 3D scenes"
+                    : "unknown shape '" + clip(shape) + "'") +
                  "; 2D shapes: circle, box, polygon");
     }
   } else {
@@ -550,8 +555,8 @@ Obstacle readObstacle(Reader& r, const YAML::Node& node, std::size_t index, int 
     } else {
       const bool other = shape == "circle" || shape == "polygon";
       r.fail(shape_line, at + ".shape",
-             (other ? "shape '" + shape + "' is only valid in 2D scenes"
-                    : "unknown shape '" + shape + "'") +
+             (other ? "shape '" + clip(shape) + "' is only valid in 2D scenes"
+                    : "unknown shape '" + clip(shape) + "'") +
                  "; 3D shapes: sphere, box, cylinder, capsule");
     }
   }
@@ -590,6 +595,11 @@ Obstacle readObstacle(Reader& r, const YAML::Node& node, std::size_t index, int 
         const std::string ef = vf + "[" + std::to_string(k) + "]";
         const int pline = lineOf(p) ? lineOf(p) : e.line;
         world.push_back(r.vector(p, ef, pline, 2).head<2>());
+        // Range first: the geometry checks below would overflow on huge vertices.
+        for (int d = 0; d < 2; ++d) {
+          const std::string problem = loader::coordinateProblem(d, world.back()[d]);
+          if (!problem.empty()) r.fail(pline, ef, problem);
+        }
       }
       // Geometry is checked on the vertices as written (either orientation); then they are
       // stored counter-clockwise around their centroid, the form Scene.h promises.
@@ -619,7 +629,8 @@ Scene buildScene(Reader& r, const YAML::Node& root) {
   Scene s;
   s.name = r.string(top, "name");
   if (!loader::isValidName(s.name)) {
-    r.fail(r.require(top, "name").line, "name", "must match [A-Za-z0-9_-]+, got '" + s.name + "'");
+    r.fail(r.require(top, "name").line, "name",
+           "must match [A-Za-z0-9_-]+, got '" + clip(s.name) + "'");
   }
 
   const Entry& ws_entry = r.require(top, "workspace");
@@ -671,24 +682,51 @@ Scene buildScene(Reader& r, const YAML::Node& root) {
   return s;
 }
 
-// Counts documents (and remembers where the second one starts); ignores everything else.
+// Counts documents (and remembers where the second one starts) and refuses anchors and
+// aliases. yaml-cpp shares an aliased node, but everything that reads it (the checks, the
+// error messages, the Scene) copies it once per alias: 1000 aliases to a 3 MiB scalar made a
+// 3 MB file cost 3 GB and a minute. A scene has no use for them, so the first one stops the
+// parse (the exception propagates out of the parser).
 struct DocumentCounter : YAML::EventHandler {
+  explicit DocumentCounter(const std::string& file) : file_(file) {}
   int count = 0;
   int second_line = 0;
   void OnDocumentStart(const YAML::Mark& mark) override {
     if (++count == 2) second_line = mark.line >= 0 ? mark.line + 1 : 0;
   }
   void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                       YAML::EmitterStyle::value) override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    refuseAnchor(mark, anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    throw SceneError(file_, lineAt(mark), "",
+                     "YAML aliases (*name) are not supported in scene files; write the value out");
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    refuseAnchor(mark, anchor);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    refuseAnchor(mark, anchor);
+  }
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
-                  YAML::EmitterStyle::value) override {}
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    refuseAnchor(mark, anchor);
+  }
   void OnMapEnd() override {}
+
+ private:
+  static int lineAt(const YAML::Mark& mark) { return mark.line >= 0 ? mark.line + 1 : 0; }
+  void refuseAnchor(const YAML::Mark& mark, YAML::anchor_t anchor) const {
+    if (anchor != YAML::NullAnchor) {
+      throw SceneError(file_, lineAt(mark), "",
+                       "YAML anchors (&name) are not supported in scene files; write the value "
+                       "out");
+    }
+  }
+  const std::string& file_;
 };
 
 }  // namespace
@@ -700,7 +738,7 @@ Scene parseScene(const std::string& yaml_text, const std::string& file) {
     // Count the documents with the event parser instead of YAML::LoadAll: on some malformed
     // inputs (a leading ',' for one) yaml-cpp 0.7 reports an endless series of empty documents
     // and LoadAll never returns. Two are enough to know the file is not a single document.
-    DocumentCounter counter;
+    DocumentCounter counter(file);
     {
       std::istringstream in(yaml_text);
       YAML::Parser parser(in);

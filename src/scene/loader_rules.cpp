@@ -19,11 +19,45 @@ bool isValidName(const std::string& name) {
   return true;
 }
 
+std::string clip(const std::string& text, std::size_t max_chars) {
+  if (text.size() <= max_chars) return text;
+  return text.substr(0, max_chars) + "... (" + std::to_string(text.size()) + " bytes)";
+}
+
 std::string formatNumber(double value) {
   char buffer[64];
   // std::to_chars without a format gives the shortest representation that round-trips.
   const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
   return std::string(buffer, result.ptr);
+}
+
+namespace {
+
+// formatNumber's text with a plain exponent as in SceneLimits.h: "1e6", "1e-4", "-1.6e308"
+// instead of to_chars' "1e+06", "1e-04".
+std::string numberText(double value) {
+  std::string text = formatNumber(value);
+  const std::size_t e = text.find('e');
+  if (e == std::string::npos || e + 1 >= text.size()) return text;
+  std::size_t digits = e + 1;
+  const bool negative = text[digits] == '-';
+  if (text[digits] == '+' || negative) ++digits;
+  while (digits + 1 < text.size() && text[digits] == '0') ++digits;
+  return text.substr(0, e + 1) + (negative ? "-" : "") + text.substr(digits);
+}
+
+}  // namespace
+
+std::string coordinateProblem(int component, double value) {
+  if (!std::isfinite(value)) {
+    return "component " + std::to_string(component) + " must be finite, got " + formatNumber(value);
+  }
+  if (std::abs(value) > limits::kMaxCoordinate) {
+    return "component " + std::to_string(component) + " is outside the scene range [-" +
+           numberText(limits::kMaxCoordinate) + ", " + numberText(limits::kMaxCoordinate) +
+           "] m, got " + numberText(value);
+  }
+  return "";
 }
 
 double signedArea(const std::vector<Eigen::Vector2d>& v) {
@@ -107,18 +141,49 @@ class Checker {
     finite(field, x);
     if (!(x >= 0.0)) fail(field, "must be >= 0, got " + formatNumber(x));
   }
-  // Finite in the used components, and z = 0 in a 2D scene (the loader guarantees it; a scene
-  // built in code might not).
-  void vector(const std::string& field, const Vec3& v) const {
-    for (int d = 0; d < 3; ++d) {
-      if (d < dim_) {
-        if (!std::isfinite(v[d])) {
-          fail(field,
-               "component " + std::to_string(d) + " must be finite, got " + formatNumber(v[d]));
-        }
-      } else if (v[d] != 0.0) {
-        fail(field, "z must be 0 in a 2D scene, got " + formatNumber(v[d]));
+  // (lo, hi] or [lo, hi] with the unit, for the range of SceneLimits.h.
+  void within(const std::string& field, double x, double lo, bool lo_open, double hi,
+              const char* unit) const {
+    finite(field, x);
+    if ((lo_open ? !(x > lo) : !(x >= lo)) || !(x <= hi)) {
+      fail(field, std::string("must be in ") + (lo_open ? "(" : "[") + numberText(lo) + ", " +
+                      numberText(hi) + "] " + unit + ", got " + numberText(x));
+    }
+  }
+  void size(const std::string& field, double x) const {
+    positive(field, x);
+    within(field, x, 0.0, true, limits::kMaxSize, "m");
+  }
+  void speed(const std::string& field, double x) const {
+    within(field, x, 0.0, false, limits::kMaxSpeed, "m/s");
+  }
+  // z = 0 in a 2D scene (the loader guarantees it; a scene built in code might not).
+  void planar(const std::string& field, const Vec3& v) const {
+    for (int d = dim_; d < 3; ++d) {
+      if (v[d] != 0.0) fail(field, "z must be 0 in a 2D scene, got " + formatNumber(v[d]));
+    }
+  }
+  // A position: every used component finite and within the scene range.
+  void position(const std::string& field, const Vec3& v) const {
+    for (int d = 0; d < dim_; ++d) {
+      const std::string problem = coordinateProblem(d, v[d]);
+      if (!problem.empty()) fail(field, problem);
+    }
+    planar(field, v);
+  }
+  // A velocity: finite, norm at most the scene's speed limit.
+  void velocity(const std::string& field, const Vec3& v) const {
+    for (int d = 0; d < dim_; ++d) {
+      if (!std::isfinite(v[d])) {
+        fail(field,
+             "component " + std::to_string(d) + " must be finite, got " + formatNumber(v[d]));
       }
+    }
+    planar(field, v);
+    const double norm = v.head(dim_).norm();
+    if (!(norm <= limits::kMaxSpeed)) {
+      fail(field, "speed " + numberText(norm) + " m/s exceeds the scene limit " +
+                      numberText(limits::kMaxSpeed) + " m/s");
     }
   }
   std::string point(const Vec3& p) const {
@@ -148,8 +213,8 @@ void Checker::run() {
   if (dim_ != 2 && dim_ != 3) {
     fail("workspace.dimension", "must be 2 or 3, got " + std::to_string(dim_));
   }
-  vector("workspace.lower", s_.workspace.lower);
-  vector("workspace.upper", s_.workspace.upper);
+  position("workspace.lower", s_.workspace.lower);
+  position("workspace.upper", s_.workspace.upper);
   for (int d = 0; d < dim_; ++d) {
     if (!(s_.workspace.lower[d] < s_.workspace.upper[d])) {
       fail("workspace.upper", "must exceed lower in every component (component " +
@@ -158,19 +223,23 @@ void Checker::run() {
                                   formatNumber(s_.workspace.upper[d]) + ")");
     }
   }
-  positive("robot.radius", s_.robot.radius);
+  size("robot.radius", s_.robot.radius);
   positive("robot.max_speed", s_.robot.max_speed);
-  vector("start", s_.start);
+  speed("robot.max_speed", s_.robot.max_speed);
+  position("start", s_.start);
   insideWorkspace("start", s_.start, "start");
-  vector("goal", s_.goal);
+  position("goal", s_.goal);
   insideWorkspace("goal", s_.goal, "goal");
 
   positive("horizon.duration", s_.horizon.duration);
+  within("horizon.duration", s_.horizon.duration, 0.0, true, limits::kMaxDuration, "s");
   positive("horizon.dt", s_.horizon.dt);
+  within("horizon.dt", s_.horizon.dt, limits::kMinDt, false, limits::kMaxDt, "s");
   const double ratio = s_.horizon.duration / s_.horizon.dt;
   if (!std::isfinite(ratio) || ratio > kMaxLayers + 0.5) {
-    fail("horizon.dt", "duration / dt = " + formatNumber(ratio) + " layers exceeds the limit " +
-                           std::to_string(kMaxLayers));
+    fail("horizon.dt", "duration / dt = " + numberText(ratio) + " layers exceeds the limit " +
+                           std::to_string(kMaxLayers) +
+                           " (the most support states of a trajectory graph)");
   }
   if (std::abs(ratio - std::round(ratio)) > 1e-9 * std::max(1.0, ratio) ||
       std::round(ratio) < 1.0) {
@@ -180,6 +249,8 @@ void Checker::run() {
   }
   nonNegative("noise.execution", s_.noise.execution);
   nonNegative("noise.localization", s_.noise.localization);
+  within("noise.execution", s_.noise.execution, 0.0, false, limits::kMaxSize, "m");
+  within("noise.localization", s_.noise.localization, 0.0, false, limits::kMaxSize, "m");
 
   if (s_.obstacles.size() > kMaxObstacles) {
     fail("obstacles", "too many obstacles (" + std::to_string(s_.obstacles.size()) + ", limit " +
@@ -191,13 +262,14 @@ void Checker::run() {
 void Checker::obstacle(std::size_t i) {
   const Obstacle& o = s_.obstacles[i];
   const std::string at = "obstacles[" + std::to_string(i) + "]";
-  if (!isValidName(o.name)) fail(at + ".name", "must match [A-Za-z0-9_-]+, got '" + o.name + "'");
+  if (!isValidName(o.name))
+    fail(at + ".name", "must match [A-Za-z0-9_-]+, got '" + clip(o.name) + "'");
   const auto [it, inserted] = names_.emplace(o.name, i);
   if (!inserted) {
-    fail(at + ".name", "duplicate obstacle name '" + o.name + "' (also obstacles[" +
+    fail(at + ".name", "duplicate obstacle name '" + clip(o.name) + "' (also obstacles[" +
                            std::to_string(it->second) + "])");
   }
-  if (o.shape.kind != ShapeKind::Polygon) vector(at + ".center", o.center);
+  if (o.shape.kind != ShapeKind::Polygon) position(at + ".center", o.center);
   shape(at, o);
   motion(at + ".motion", o);
 }
@@ -224,20 +296,25 @@ void Checker::shape(const std::string& at, const Obstacle& o) {
   switch (k) {
     case ShapeKind::Circle:
     case ShapeKind::Sphere:
-      positive(at + ".radius", o.shape.radius);
+      size(at + ".radius", o.shape.radius);
       break;
     case ShapeKind::Box2D:
     case ShapeKind::Box3D:
       for (int d = 0; d < dim_; ++d) {
-        positive(at + ".size[" + std::to_string(d) + "]", o.shape.size[d]);
+        size(at + ".size[" + std::to_string(d) + "]", o.shape.size[d]);
       }
       break;
     case ShapeKind::Cylinder:
     case ShapeKind::Capsule:
-      positive(at + ".radius", o.shape.radius);
-      positive(at + ".length", o.shape.length);
+      size(at + ".radius", o.shape.radius);
+      size(at + ".length", o.shape.length);
       break;
     case ShapeKind::Polygon: {
+      position(at + ".center", o.center);
+      for (std::size_t k = 0; k < o.shape.vertices.size(); ++k) {
+        const Eigen::Vector2d& v = o.shape.vertices[k];
+        position(at + ".vertices[" + std::to_string(k) + "]", o.center + Vec3(v.x(), v.y(), 0.0));
+      }
       const std::string problem = polygonProblem(o.shape.vertices);
       if (!problem.empty()) fail(at + ".vertices", problem);
       // Stored form (Scene.h): counter-clockwise around the vertex centroid.
@@ -250,7 +327,6 @@ void Checker::shape(const std::string& at, const Obstacle& o) {
       if (mean.norm() > 1e-9 * std::max(1.0, o.shape.boundingRadius())) {
         fail(at + ".vertices", "polygon vertices must be relative to their centroid");
       }
-      vector(at + ".center", o.center);
       break;
     }
   }
@@ -262,9 +338,9 @@ void Checker::motion(const std::string& at, const Obstacle& o) {
     case MotionKind::Static:
       return;
     case MotionKind::Bounce:
-      vector(at + ".velocity", m.velocity);
-      vector(at + ".lower", m.lower);
-      vector(at + ".upper", m.upper);
+      velocity(at + ".velocity", m.velocity);
+      position(at + ".lower", m.lower);
+      position(at + ".upper", m.upper);
       for (int d = 0; d < dim_; ++d) {
         const std::string c = "component " + std::to_string(d);
         if (!(m.lower[d] <= m.upper[d])) {
@@ -283,9 +359,12 @@ void Checker::motion(const std::string& at, const Obstacle& o) {
       }
       return;
     case MotionKind::RandomAcceleration:
-      vector(at + ".initial_velocity", m.initial_velocity);
+      velocity(at + ".initial_velocity", m.initial_velocity);
       nonNegative(at + ".max_acceleration", m.max_acceleration);
+      within(at + ".max_acceleration", m.max_acceleration, 0.0, false, limits::kMaxAcceleration,
+             "m/s^2");
       positive(at + ".max_speed", m.max_speed);
+      speed(at + ".max_speed", m.max_speed);
       if (m.initial_velocity.norm() > m.max_speed * (1.0 + 1e-12)) {
         fail(at + ".initial_velocity", "speed " + formatNumber(m.initial_velocity.norm()) +
                                            " exceeds max_speed " + formatNumber(m.max_speed));
@@ -299,9 +378,10 @@ void Checker::motion(const std::string& at, const Obstacle& o) {
         fail(at + ".points", "too many points (limit " + std::to_string(kMaxWaypoints) + ")");
       }
       for (std::size_t k = 0; k < m.points.size(); ++k) {
-        vector(at + ".points[" + std::to_string(k) + "]", m.points[k]);
+        position(at + ".points[" + std::to_string(k) + "]", m.points[k]);
       }
       positive(at + ".speed", m.speed);
+      speed(at + ".speed", m.speed);
       return;
     case MotionKind::Track: {
       std::string field;

@@ -9,14 +9,15 @@
 #include <vector>
 
 #include "posh/scene/Scene.h"
+#include "posh/scene/SceneLimits.h"
 
 namespace posh::scene::loader {
 
-/// Upper bounds that keep a hostile file from allocating or looping without limit.
-constexpr std::size_t kMaxObstacles = 100000;
-constexpr std::size_t kMaxVertices = 100000;
-constexpr std::size_t kMaxWaypoints = 100000;
-constexpr int kMaxLayers = 1000000;
+// Counts that keep a hostile file from allocating or looping without limit (SceneLimits.h).
+using limits::kMaxLayers;
+using limits::kMaxObstacles;
+using limits::kMaxVertices;
+using limits::kMaxWaypoints;
 
 /// Maps a dotted field path ("obstacles[2].motion.velocity") to its 1-based line, 0 if unknown.
 using LineOf = std::function<int(const std::string& field)>;
@@ -32,6 +33,15 @@ double signedArea(const std::vector<Eigen::Vector2d>& vertices);
 
 /// True for a name matching [A-Za-z0-9_-]+.
 bool isValidName(const std::string& name);
+
+/// Why a coordinate is outside the scene range (SceneLimits.h), or "" if it is inside.
+std::string coordinateProblem(int component, double value);
+
+/// Most characters of user input an error message quotes.
+constexpr std::size_t kMaxQuoted = 200;
+
+/// `text` cut to its first `max_chars` characters, marked "... (N bytes)" when cut.
+std::string clip(const std::string& text, std::size_t max_chars = kMaxQuoted);
 
 /// Shortest decimal text that reads back to the same double.
 std::string formatNumber(double value);

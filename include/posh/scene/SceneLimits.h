@@ -1,0 +1,39 @@
+#pragma once
+// The numeric range of a scene: the one place where it is defined. loadScene(), parseScene()
+// and validateScene() reject anything outside it with the file, line and field. The range keeps
+// every derived quantity finite and well conditioned in double precision: squared distances
+// (<= 1e13 m^2), GP prior covariances (dt^3 over [1e-9, 1e12] s^3) and distance-grid cell
+// counts, so no planner ever sees an overflow or a NaN from a scene that loaded.
+//
+//   coordinates  |x| <= 1e6 m          workspace bounds, start, goal, obstacle centres, polygon
+//                                      vertices, bounce limits, waypoints
+//   sizes        (0, 1e6] m            robot radius, obstacle radius / size / length
+//   noise        [0, 1e6] m            execution and localization standard deviations
+//   speeds       <= 1e4 m/s            robot max_speed (> 0), bounce velocity and
+//                                      initial_velocity (norm), motion max_speed and speed
+//   acceleration [0, 1e6] m/s^2        random_acceleration max_acceleration
+//   time         horizon.dt in [1e-3, 1e4] s, horizon.duration <= 1e6 s
+//   layers       duration / dt in [1, util::kMaxSupportStates] (10000), a whole number
+//   counts       at most 100000 obstacles, 100000 polygon vertices, 100000 waypoints
+//
+// Angles (angle, rpy) only need to be finite: they are stored as a rotation matrix.
+
+#include <cstddef>
+
+#include "posh/util/Limits.h"
+
+namespace posh::scene::limits {
+
+constexpr double kMaxCoordinate = 1e6;    ///< |component| of any position [m]
+constexpr double kMaxSize = 1e6;          ///< radii, box sides, lengths, noise [m]
+constexpr double kMaxSpeed = 1e4;         ///< any speed or velocity norm [m/s]
+constexpr double kMaxAcceleration = 1e6;  ///< [m/s^2]
+constexpr double kMinDt = 1e-3;           ///< horizon.dt [s]
+constexpr double kMaxDt = 1e4;            ///< horizon.dt [s]
+constexpr double kMaxDuration = 1e6;      ///< horizon.duration [s]
+constexpr int kMaxLayers = util::kMaxSupportStates;
+constexpr std::size_t kMaxObstacles = 100000;
+constexpr std::size_t kMaxVertices = 100000;
+constexpr std::size_t kMaxWaypoints = 100000;
+
+}  // namespace posh::scene::limits
