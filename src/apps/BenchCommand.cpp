@@ -155,8 +155,10 @@ int benchCommand(const Args& args) {
         continue;
       }
       if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
-      if (i + 1 >= args.size()) throw UsageError("option " + a + " needs a value");
-      const std::string& v = args[++i];
+      const std::string& v =
+          optionValue(args, i,
+                      {"--planners", "--runs", "--first-run", "--threads", "--budget", "--set",
+                       "--config", "--json", "--markdown", "--ompl-log", "--plots"});
       if (a == "--planners") {
         options.planners = split(v, ',');
         if (options.planners.empty()) throw UsageError("--planners needs at least one name");

@@ -28,6 +28,16 @@ std::uint64_t parseCount(const std::string& option, const std::string& text) {
   return std::stoull(text);
 }
 
+const std::string& optionValue(const std::vector<std::string>& args, std::size_t& i,
+                               std::initializer_list<const char*> known) {
+  const std::string& option = args.at(i);
+  bool found = false;
+  for (const char* k : known) found = found || option == k;
+  if (!found) throw UsageError("unknown option " + option);
+  if (i + 1 >= args.size()) throw UsageError("option " + option + " needs a value");
+  return args[++i];
+}
+
 std::pair<std::string, std::string> parseAssignment(const std::string& option,
                                                     const std::string& text) {
   const auto eq = text.find('=');

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -21,6 +22,11 @@ class UsageError : public std::invalid_argument {
 double parseNumber(const std::string& option, const std::string& text);
 /// Parses a whole string as a non-negative integer; throws UsageError naming the option.
 std::uint64_t parseCount(const std::string& option, const std::string& text);
+/// The value of the option args[i], advancing i to it. Throws UsageError "unknown option X" when
+/// X is not one of `known` (checked first, so an unknown last argument is named as unknown) and
+/// "option X needs a value" when X is the last argument.
+const std::string& optionValue(const std::vector<std::string>& args, std::size_t& i,
+                               std::initializer_list<const char*> known);
 /// Splits "key=value"; throws UsageError if there is no '=' or the key is empty.
 std::pair<std::string, std::string> parseAssignment(const std::string& option,
                                                     const std::string& text);

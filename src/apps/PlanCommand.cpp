@@ -57,8 +57,8 @@ PlanOptions parse(const Args& args) {
       o.scene = a;
       continue;
     }
-    if (i + 1 >= args.size()) throw UsageError("option " + a + " needs a value");
-    const std::string& v = args[++i];
+    const std::string& v =
+        optionValue(args, i, {"--planner", "--set", "--time-limit", "--seed", "--json", "--svg"});
     if (a == "--planner")
       o.planner = v;
     else if (a == "--set")

@@ -87,8 +87,8 @@ int runCommand(const Args& args) {
         scene_file = a;
         continue;
       }
-      if (i + 1 >= args.size()) throw UsageError("option " + a + " needs a value");
-      const std::string& v = args[++i];
+      const std::string& v = optionValue(
+          args, i, {"--planner", "--seed", "--set", "--budget", "--json", "--svg", "--frames"});
       if (a == "--planner")
         options.planner = v;
       else if (a == "--seed")

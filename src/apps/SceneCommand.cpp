@@ -60,8 +60,7 @@ int forest(const Args& args) {
   bool have_seed = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
-    if (i + 1 >= args.size()) return usageError("option " + a + " needs a value");
-    const std::string& v = args[++i];
+    const std::string& v = optionValue(args, i, {"--seed", "--obstacles", "--output"});
     if (a == "--seed") {
       options.seed = parseCount(a, v);
       have_seed = true;
@@ -134,8 +133,7 @@ int draw(const Args& args) {
       file = a;
       continue;
     }
-    if (i + 1 >= args.size()) return usageError("option " + a + " needs a value");
-    const std::string& v = args[++i];
+    const std::string& v = optionValue(args, i, {"--svg", "--time", "--run"});
     if (a == "--svg")
       svg = v;
     else if (a == "--time")

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -110,6 +111,11 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   std::vector<Eigen::Vector2d> previous_full;  // last step's executed prefix + plan
   int collided_samples = 0, total_samples = 0;
   ob::ScopedState<> start(si);
+  // A planner that fails with an error (not a timeout, not an approximate answer) this many
+  // steps in a row will not recover: the episode stops with that error instead of printing it
+  // once per step for the rest of the horizon.
+  constexpr int kMaxErrorSteps = 3;
+  int error_steps = 0;
 
   for (int step = 0; step < steps; ++step) {
     const double t = dyn->time();
@@ -122,6 +128,14 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
     const auto t0 = std::chrono::steady_clock::now();
     const ob::PlannerStatus status =
         planner->solve(ob::timedPlannerTerminationCondition(options.budget));
+    const bool error = status == ob::PlannerStatus::ABORT || status == ob::PlannerStatus::CRASH;
+    error_steps = error ? error_steps + 1 : 0;
+    if (error_steps == kMaxErrorSteps) {
+      throw std::runtime_error("planner " + options.planner + " failed " +
+                               std::to_string(kMaxErrorSteps) + " steps in a row (status '" +
+                               status.asString() + "', last at t = " + std::to_string(t) +
+                               " s); episode stopped");
+    }
     if (!graph_planner && pdef->hasSolution()) {
       // As SimpleSetup would: shortcut the raw tree path with what is left of the budget, so a
       // sampling planner is followed along a sensible path rather than its tree's zig-zags.

@@ -1,0 +1,132 @@
+// The posh tool on bad input: unknown options are named as unknown, scenes outside the numeric
+// range (SceneLimits.h) stop at load time with one error and exit 2, never a hang, a NaN result
+// or one error per step.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+  double seconds = 0.0;
+};
+
+Result runPosh(const std::string& arguments) {
+  char pattern[] = "/tmp/posh_cli_test_XXXXXX";
+  const int fd = mkstemp(pattern);
+  if (fd >= 0) close(fd);
+  const std::string cmd = std::string("cd ") + POSH_SOURCE_DIR + " && " + POSH_CLI + " " +
+                          arguments + " > " + pattern + " 2>&1";
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = std::system(cmd.c_str());
+  Result r;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ifstream in(pattern);
+  std::ostringstream s;
+  s << in.rdbuf();
+  r.output = s.str();
+  std::remove(pattern);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class TempScene {
+ public:
+  explicit TempScene(const std::string& text) {
+    char pattern[] = "/tmp/posh_cli_scene_XXXXXX";
+    const int fd = mkstemp(pattern);
+    if (fd >= 0) close(fd);
+    path_ = pattern;
+    std::ofstream(path_) << text;
+  }
+  ~TempScene() { std::remove(path_.c_str()); }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+std::string scene(const std::string& workspace, const std::string& start, const std::string& goal,
+                  const std::string& horizon, const std::string& obstacles = "") {
+  return "name: cli_case\nworkspace: " + workspace + "\nrobot: {radius: 0.5}\nstart: " + start +
+         "\ngoal: " + goal + "\nhorizon: " + horizon + "\nobstacles:\n" + obstacles;
+}
+
+TEST(CliOptions, UnknownLastOptionIsNamedUnknown) {
+  for (const std::string& args :
+       {std::string("plan scenes/narrow_passage.yaml --frobnicate"),
+        std::string("run scenes/narrow_passage.yaml --frobnicate"),
+        std::string("bench --scenes scenes/narrow_passage.yaml --frobnicate"),
+        std::string("scene draw scenes/narrow_passage.yaml --frobnicate"),
+        std::string("scene forest --seed 1 --frobnicate")}) {
+    SCOPED_TRACE(args);
+    const Result r = runPosh(args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("unknown option --frobnicate"));
+    EXPECT_THAT(r.output, Not(HasSubstr("needs a value")));
+  }
+  // A known option without its value still says so.
+  const Result r = runPosh("plan scenes/narrow_passage.yaml --planner");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.output, HasSubstr("option --planner needs a value"));
+}
+
+TEST(CliScenes, HugeWorkspaceIsRejectedInsteadOfANanPath) {
+  const TempScene s(scene("{dimension: 2, lower: [-1e300, -1e300], upper: [1e300, 1e300]}",
+                          "[-5e299, -5e299]", "[5e299, 5e299]", "{duration: 10, dt: 0.5}"));
+  for (const std::string& command : {std::string("plan "), std::string("run ")}) {
+    const Result r = runPosh(command + s.path() + " --planner POSH");
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr(s.path() + ":2: workspace.lower: component 0 is outside "
+                                               "the scene range [-1e6, 1e6] m, got -1e300"));
+    EXPECT_THAT(r.output, Not(HasSubstr("nan")));
+  }
+}
+
+TEST(CliScenes, ObstaclesBeyondTheDoubleRangeDoNotHangPlan) {
+  std::string obstacles;
+  for (int i = 0; i < 8; ++i) {
+    obstacles += "  - {shape: circle, radius: 1, center: [" + std::string(i % 2 ? "-" : "") +
+                 "1.6e308, " + std::to_string(i) + "]}\n";
+  }
+  const TempScene s(scene("{dimension: 2, lower: [-1.7e308, -10], upper: [1.7e308, 10]}", "[0, 0]",
+                          "[1, 1]", "{duration: 10, dt: 0.5}", obstacles));
+  const Result r = runPosh("plan " + s.path() + " --time-limit 1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("workspace.lower: component 0 is outside the scene range"));
+  EXPECT_LT(r.seconds, 30.0);
+}
+
+TEST(CliScenes, TooManyLayersIsOneErrorAtLoadTime) {
+  // 1e6 layers used to load; plan then failed in the graph and run printed an error per step.
+  const TempScene s(scene("{dimension: 2, lower: [0, 0], upper: [20, 20]}", "[1, 1]", "[19, 19]",
+                          "{duration: 1000, dt: 0.001}"));
+  for (const std::string& command : {std::string("plan "), std::string("run ")}) {
+    const Result r = runPosh(command + s.path());
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output,
+                HasSubstr(s.path() + ":6: horizon.dt: duration / dt = 1e6 layers exceeds the "
+                                     "limit 10000"));
+    EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  }
+  const Result v = runPosh("scene validate " + s.path());
+  EXPECT_EQ(v.exit_code, 2);
+  EXPECT_THAT(v.output, HasSubstr("exceeds the limit 10000"));
+}
+
+}  // namespace
