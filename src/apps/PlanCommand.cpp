@@ -1,4 +1,5 @@
 // posh plan SCENE --planner NAME [--set key=value ...] [--json FILE] [--svg FILE]
+#include <algorithm>
 #include <chrono>
 #include <iomanip>
 #include <iostream>
@@ -79,21 +80,39 @@ PlanOptions parse(const Args& args) {
   return o;
 }
 
-// Smallest clearance [m] along the path at the scene's current time, sampled every 1 cm.
+// Smallest clearance [m] along the path at the scene's current time, sampled every 1 cm (every
+// length / 2e6 on paths longer than 20 km, so that a path across a 1e6 m workspace is checked
+// in bounded time). Clearance is 1-Lipschitz along the path: from a sample with clearance c,
+// the next (c - worst) / spacing samples cannot be below the smallest value seen so far, so they
+// are skipped without changing the result (the same holds for the distance to the workspace
+// boundary).
 double pathClearance(const og::PathGeometric& path,
                      const ompl_bridge::SceneValidityChecker& checker) {
+  constexpr double kSpacing = 0.01;    // [m]
+  constexpr double kMaxSamples = 2e6;  // per path
   const int d = checker.dynamicScene().scene().dimension();
+  const double spacing = std::max(kSpacing, path.length() / kMaxSamples);
   double worst = std::numeric_limits<double>::infinity();
   const double t = checker.dynamicScene().time();
   for (std::size_t i = 0; i + 1 < path.getStateCount(); ++i) {
     const scene::Vec3 a = ompl_bridge::toPosition(path.getState(i), d);
     const scene::Vec3 b = ompl_bridge::toPosition(path.getState(i + 1), d);
-    const int samples = std::max(1, static_cast<int>((b - a).norm() / 0.01));
-    for (int k = 0; k <= samples; ++k) {
-      const scene::Vec3 p = a + (b - a) * (static_cast<double>(k) / samples);
+    const double length = (b - a).norm();
+    const long samples = std::max(1L, static_cast<long>(length / spacing));
+    const double step = length / static_cast<double>(samples);
+    for (long k = 0; k <= samples;) {
+      const scene::Vec3 p = a + (b - a) * (static_cast<double>(k) / static_cast<double>(samples));
       double c = checker.clearanceAt(p, t);
       if (!checker.dynamicScene().scene().workspace.contains(p)) c = std::min(c, -1.0);
       worst = std::min(worst, c);
+      // The skip bound also needs the distance to the workspace boundary (leaving it counts).
+      double room = c;
+      const auto& ws = checker.dynamicScene().scene().workspace;
+      for (int k2 = 0; k2 < d; ++k2) {
+        room = std::min({room, p[k2] - ws.lower[k2], ws.upper[k2] - p[k2]});
+      }
+      const double skip = step > 0.0 ? (room - worst) / step : 0.0;
+      k += skip >= 1.0 ? static_cast<long>(std::min(skip, 1e12)) : 1;
     }
   }
   return worst;

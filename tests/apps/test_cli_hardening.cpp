@@ -112,6 +112,17 @@ TEST(CliScenes, ObstaclesBeyondTheDoubleRangeDoNotHangPlan) {
   EXPECT_LT(r.seconds, 30.0);
 }
 
+TEST(CliScenes, PlanAcrossTheWholeRangeReportsInBoundedTime) {
+  // A 2.5e6 m path used to be checked every 1 cm after planning (2.5e8 distance queries, minutes).
+  const TempScene s(scene("{dimension: 2, lower: [-1e6, -1e6], upper: [1e6, 1e6]}",
+                          "[-9e5, -9e5]", "[9e5, 9e5]", "{duration: 1000, dt: 100}",
+                          "  - {shape: circle, radius: 1e5, center: [0, 0]}\n"));
+  const Result r = runPosh("plan " + s.path() + " --planner RRTConnect --time-limit 0.5");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("collision_free: yes"));
+  EXPECT_LT(r.seconds, 30.0) << r.output;
+}
+
 TEST(CliScenes, TooManyLayersIsOneErrorAtLoadTime) {
   // 1e6 layers used to load; plan then failed in the graph and run printed an error per step.
   const TempScene s(scene("{dimension: 2, lower: [0, 0], upper: [20, 20]}", "[1, 1]", "[19, 19]",

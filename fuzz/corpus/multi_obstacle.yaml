@@ -1,0 +1,12 @@
+# GPMP2's 2D MultiObstacleDataset (three boxes), static; start, goal and robot as in GPMP2's
+# 2D point-robot example (radius 1.5 m, 10 s).
+name: multi_obstacle
+workspace: {dimension: 2, lower: [-20, -10], upper: [20, 20]}
+robot: {radius: 1.5, max_speed: 3.0}
+start: [0.0, 0.0]
+goal: [17.0, 14.0]
+horizon: {duration: 10.0, dt: 0.5}
+obstacles:
+  - {name: box_right, shape: box, size: [5.0, 7.0], center: [12.0, 10.0]}
+  - {name: box_left, shape: box, size: [10.0, 7.0], center: [-7.0, 10.0]}
+  - {name: box_bottom, shape: box, size: [10.0, 5.0], center: [0.0, -5.0]}

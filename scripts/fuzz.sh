@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# libFuzzer on the scene loader (fuzz/), one command:
+#   scripts/fuzz.sh [SECONDS] [libFuzzer flags...]
+# Builds build-fuzz/fuzz_scene_loader with clang, ASan and UBSan, then fuzzes for SECONDS
+# (default 600) from the seed corpus fuzz/corpus/ and scenes/; new inputs go to
+# build-fuzz/corpus/, crashes to build-fuzz/crash-*. Needs clang (Debian: apt-get install clang).
+set -euo pipefail
+POSH_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${POSH_BUILD:-$POSH_ROOT/build-fuzz}"
+seconds="${1:-600}"
+if [ $# -gt 0 ]; then shift; fi
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+cmake -S "$POSH_ROOT" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Release \
+  -DPOSH_BUILD_FUZZ=ON -DPOSH_SANITIZE=address,undefined -DPOSH_BUILD_TESTS=OFF \
+  -DPOSH_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+cmake --build "$build" -j "${POSH_JOBS:-2}" --target fuzz_scene_loader
+mkdir -p "$build/corpus"
+cd "$build"
+# 64 KiB inputs at most, 2 GiB of memory, 10 s per input: a slower input is a hang.
+ASAN_OPTIONS="detect_leaks=1 ${ASAN_OPTIONS:-}" \
+  ./fuzz/fuzz_scene_loader -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
+  -print_final_stats=1 "$@" corpus "$POSH_ROOT/fuzz/corpus" "$POSH_ROOT/scenes"

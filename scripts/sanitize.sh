@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Sanitizer runs, one command each (cmake/Sanitizers.cmake):
+#   scripts/sanitize.sh [address,undefined]   build-asan/: every target under ASan + UBSan, then
+#                                             the whole CTest suite (the consumer test included)
+#   scripts/sanitize.sh thread                build-tsan/: the posh tool under TSan, then a small
+#                                             `posh bench --threads 4` with graph and OMPL planners
+# Any finding fails the run (UBSan and TSan halt on the first report). Extra arguments go to
+# ctest (address,undefined) or replace the bench arguments (thread). POSH_JOBS sets the build
+# parallelism (default 2).
+set -euo pipefail
+POSH_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+mode="${1:-address,undefined}"
+if [ $# -gt 0 ]; then shift; fi
+jobs="${POSH_JOBS:-2}"
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+
+case "$mode" in
+  thread)
+    build="${POSH_BUILD:-$POSH_ROOT/build-tsan}"
+    cmake -S "$POSH_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOSH_SANITIZE=thread \
+      -DPOSH_BUILD_TESTS=OFF -DPOSH_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+    cmake --build "$build" -j "$jobs" --target posh
+    cd "$POSH_ROOT"
+    if [ $# -eq 0 ]; then
+      set -- --scenes scenes/forest_01.yaml scenes/narrow_passage.yaml \
+        --planners POSH,GPMP2,GPMPGraph,RRTConnect,RRTstar --runs 2 --threads 4 --budget 0.05 \
+        --quiet
+    fi
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}" \
+      "$build/posh" bench "$@"
+    ;;
+  *address*|*undefined*)
+    build="${POSH_BUILD:-$POSH_ROOT/build-asan}"
+    cmake -S "$POSH_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOSH_SANITIZE="$mode" \
+      -DPOSH_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+    cmake --build "$build" -j "$jobs"
+    cd "$build"
+    ASAN_OPTIONS="detect_leaks=1 abort_on_error=1 ${ASAN_OPTIONS:-}" \
+      UBSAN_OPTIONS="print_stacktrace=1 halt_on_error=1 ${UBSAN_OPTIONS:-}" \
+      ctest --output-on-failure --timeout 1800 -j "$jobs" "$@"
+    ;;
+  *)
+    echo "usage: scripts/sanitize.sh [address,undefined | thread] [args...]" >&2
+    exit 2
+    ;;
+esac
