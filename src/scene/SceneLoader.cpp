@@ -1,6 +1,5 @@
 #include "posh/scene/SceneLoader.h"
 
-#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -90,7 +89,19 @@ void prescan(const std::string& text, const std::string& file) {
   std::vector<int> indents;  // columns of the open block levels
   int dashes = 0;            // "- " indicators seen at the start of the current line
   char prev = '\n';
-  for (std::size_t i = 0; i < text.size(); ++i) {
+  // Documents: a "---" line starts one, content before any "---" starts the first one, "..."
+  // ends one. The loader reads one document; a second is an error.
+  int documents = 0;
+  bool ended = false;  // a "..." closed the current document
+  const auto startDocument = [&](bool marker) {
+    if (documents > 0 && (marker || ended)) {
+      throw SceneError(file, line, "", "expected a single YAML document");
+    }
+    if (documents == 0) documents = 1;
+  };
+  // A UTF-8 byte order mark is not content.
+  const std::size_t begin = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  for (std::size_t i = begin; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') {
       ++line;
@@ -139,8 +150,25 @@ void prescan(const std::string& text, const std::string& file) {
         comment = c == '#';
         continue;
       }
-      // First character of a content line at block level: track indentation levels.
       line_start = false;
+      if (column == 0 && (c == '-' || c == '.') && text.compare(i, 3, std::string(3, c)) == 0 &&
+          (i + 3 == text.size() || text[i + 3] == ' ' || text[i + 3] == '\t' ||
+           text[i + 3] == '\n' || text[i + 3] == '\r')) {
+        if (c == '-') {
+          startDocument(true);
+        } else {
+          ended = documents > 0;
+        }
+        i += 2;
+        prev = c;
+        continue;
+      }
+      if (column == 0 && c == '%') {  // a directive line (%YAML, %TAG)
+        comment = true;
+        continue;
+      }
+      startDocument(false);
+      // First character of a content line at block level: track indentation levels.
       if (flow == 0) {
         while (!indents.empty() && indents.back() > column) indents.pop_back();
         if (indents.empty() || indents.back() < column) indents.push_back(column);
@@ -168,9 +196,25 @@ void prescan(const std::string& text, const std::string& file) {
       prev = c;
       continue;
     }
+    // Anchors and aliases: yaml-cpp shares an aliased node, but everything that reads it (the
+    // checks, the error messages, the Scene) copies it once per alias: 1000 aliases to a 3 MiB
+    // scalar made a 3 MB file cost 3 GB and a minute. A scene has no use for them. An indicator
+    // starts a node, so it follows a separator; no scene word may contain '&' or '*' anyway.
+    if ((c == '&' || c == '*') &&
+        (prev == ' ' || prev == '\t' || prev == '\n' || prev == '[' || prev == '{' ||
+         prev == ',') &&
+        i + 1 < text.size() && text[i + 1] != ' ' && text[i + 1] != '\n' && text[i + 1] != '\t' &&
+        text[i + 1] != '\r' && text[i + 1] != ',' && text[i + 1] != ']' && text[i + 1] != '}') {
+      throw SceneError(file, line, "",
+                       c == '&' ? "YAML anchors (&name) are not supported in scene files; write "
+                                  "the value out"
+                                : "YAML aliases (*name) are not supported in scene files; write "
+                                  "the value out");
+    }
     if ((c == ']' || c == '}') && flow > 0) --flow;
     prev = c;
   }
+  if (documents == 0) throw SceneError(file, 0, "", "empty file: expected a map of scene keys");
 }
 
 // ---- strict YAML reading
@@ -682,75 +726,15 @@ Scene buildScene(Reader& r, const YAML::Node& root) {
   return s;
 }
 
-// Counts documents (and remembers where the second one starts) and refuses anchors and
-// aliases. yaml-cpp shares an aliased node, but everything that reads it (the checks, the
-// error messages, the Scene) copies it once per alias: 1000 aliases to a 3 MiB scalar made a
-// 3 MB file cost 3 GB and a minute. A scene has no use for them, so the first one stops the
-// parse (the exception propagates out of the parser).
-struct DocumentCounter : YAML::EventHandler {
-  explicit DocumentCounter(const std::string& file) : file_(file) {}
-  int count = 0;
-  int second_line = 0;
-  void OnDocumentStart(const YAML::Mark& mark) override {
-    if (++count == 2) second_line = mark.line >= 0 ? mark.line + 1 : 0;
-  }
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
-    refuseAnchor(mark, anchor);
-  }
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
-    throw SceneError(file_, lineAt(mark), "",
-                     "YAML aliases (*name) are not supported in scene files; write the value out");
-  }
-  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
-                const std::string&) override {
-    refuseAnchor(mark, anchor);
-  }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
-                       YAML::EmitterStyle::value) override {
-    refuseAnchor(mark, anchor);
-  }
-  void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
-                  YAML::EmitterStyle::value) override {
-    refuseAnchor(mark, anchor);
-  }
-  void OnMapEnd() override {}
-
- private:
-  static int lineAt(const YAML::Mark& mark) { return mark.line >= 0 ? mark.line + 1 : 0; }
-  void refuseAnchor(const YAML::Mark& mark, YAML::anchor_t anchor) const {
-    if (anchor != YAML::NullAnchor) {
-      throw SceneError(file_, lineAt(mark), "",
-                       "YAML anchors (&name) are not supported in scene files; write the value "
-                       "out");
-    }
-  }
-  const std::string& file_;
-};
-
 }  // namespace
 
 Scene parseScene(const std::string& yaml_text, const std::string& file) {
   try {
     prescan(yaml_text, file);
     Reader reader(file);
-    // Count the documents with the event parser instead of YAML::LoadAll: on some malformed
-    // inputs (a leading ',' for one) yaml-cpp 0.7 reports an endless series of empty documents
-    // and LoadAll never returns. Two are enough to know the file is not a single document.
-    DocumentCounter counter(file);
-    {
-      std::istringstream in(yaml_text);
-      YAML::Parser parser(in);
-      while (counter.count < 2 && parser.HandleNextDocument(counter)) {
-      }
-    }
-    if (counter.count == 0) {
-      throw SceneError(file, 0, "", "empty file: expected a map of scene keys");
-    }
-    if (counter.count > 1) {
-      throw SceneError(file, counter.second_line, "", "expected a single YAML document");
-    }
+    // prescan has made sure there is one document and no anchor or alias. YAML::Load reads the
+    // first document only (YAML::LoadAll never returns on some malformed inputs in yaml-cpp 0.7,
+    // a leading ',' for one: it reports an endless series of empty documents).
     const YAML::Node root = YAML::Load(yaml_text);
     Scene s = buildScene(reader, root);
     loader::checkSceneRules(s, file,
