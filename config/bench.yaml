@@ -11,7 +11,8 @@
 #             gets `shared`, then its planner's entry, then its own values.
 # Command-line `--set key=value` (every selected planner that has `key`) and
 # `--set PLANNER.key=value` (one planner) are applied last.
-# Every key must be a parameter the planner declares; an unknown key (the error lists the
+# Every key must be a parameter the planner declares (`posh params` lists the graph planners'
+# parameters with their ranges); an unknown key (the error lists the
 # planner's parameters) or a rejected value is an error naming this file and line.
 #
 # The values below are starting points; tune them on the scenes and record the final ones here.
@@ -31,7 +32,7 @@ shared:
 POSH:
   chains: 6                # N_I: chains of the factor graph (the paper's sweet spot is 4)
   interconnect_ratio: 0.75 # R_I in [0, 1]: ratio of interconnections between chains
-  interconnect_noise: 1000 # Q_I: GP prior noise scale of the interconnections (> 0)
+  interconnect_noise: 1000 # Q_I: GP prior noise scale of the interconnections, in [0.001, 1e6]
 
 GPMPGraph:
   chains: 6                # the full graph at t = 0, then only its best path (as GPMP2)

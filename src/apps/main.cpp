@@ -21,6 +21,8 @@ const Subcommand kSubcommands[] = {
     {"run", "one online episode among moving obstacles, with metrics", posh::apps::runCommand},
     {"bench", "Monte-Carlo benchmark: the paper's tables, JSON, OMPL log",
      posh::apps::benchCommand},
+    {"params", "the graph planners' parameters (--markdown: the README table)",
+     posh::apps::paramsCommand},
 };
 
 void printUsage(std::ostream& os) {

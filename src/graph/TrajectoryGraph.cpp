@@ -8,6 +8,7 @@
 #include "posh/factors/PriorFactor.h"
 #include "posh/factors/WorkspaceBoundsFactor.h"
 #include "posh/gp/GpMath.h"
+#include "posh/graph/PlannerParameters.h"
 #include "posh/util/Limits.h"
 
 namespace posh::graph {
@@ -52,25 +53,18 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
   const auto& s = settings_;
   require(dimension == 2 || dimension == 3, "dimension must be 2 or 3");
   require(source != nullptr, "a distance source is required");
-  require(s.chains >= 1 && s.chains <= 64, "chains must be in [1, 64]");
+  // The planner parameters among the settings, with the planners' own ranges.
+  PlannerSettings as_planner;
+  as_planner.graph = s;
+  const std::string parameter_error = checkPlannerSettings(as_planner);
+  require(parameter_error.empty(), parameter_error);
+  // Settings the planners derive rather than take as parameters.
   require(s.support_states >= 2 && s.support_states <= util::kMaxSupportStates,
           "support_states must be in [2, " + std::to_string(util::kMaxSupportStates) + "]");
-  require(s.interconnect_ratio >= 0 && s.interconnect_ratio <= 1,
-          "interconnect_ratio must be in [0, 1]");
-  require(s.interconnect_noise > 0 && std::isfinite(s.interconnect_noise),
-          "interconnect_noise must be > 0");
   require(s.dt > 0 && std::isfinite(s.dt), "dt must be > 0");
-  require(s.check_inter >= 0 && s.check_inter <= 100, "check_inter must be in [0, 100]");
-  require(s.qc > 0 && std::isfinite(s.qc), "qc must be > 0");
-  require(s.obstacle_sigma > 0 && std::isfinite(s.obstacle_sigma), "obstacle_sigma must be > 0");
-  require(s.safety_distance >= 0 && std::isfinite(s.safety_distance),
-          "safety_distance must be >= 0");
   require(s.robot_radius >= 0 && std::isfinite(s.robot_radius), "robot_radius must be >= 0");
   require(s.fix_sigma > 0 && s.goal_sigma > 0, "prior sigmas must be > 0");
-  require(s.ellipse_ratio >= 0 && std::isfinite(s.ellipse_ratio), "ellipse_ratio must be >= 0");
   require(s.max_obstacles >= 1, "max_obstacles must be >= 1");
-  require(s.replan_relative_tolerance >= 0 && std::isfinite(s.replan_relative_tolerance),
-          "replan_relative_tolerance must be >= 0");
   query_ = std::make_shared<factors::ObstacleQuery>();
   query_->source = source;
   query_->robot_radius = s.robot_radius;

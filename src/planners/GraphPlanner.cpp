@@ -15,6 +15,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Exception.h>
 
+#include "posh/graph/PlannerParameters.h"
 #include "posh/ompl_bridge/CheckerDistance.h"
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/PlannerRegistry.h"
@@ -85,7 +86,7 @@ GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, GraphPlannerMode m
   specs_.optimizingPaths = false;
   specs_.directed = true;
   specs_.multithreaded = false;
-  if (mode_ == GraphPlannerMode::GPMP2) settings_.chains = 1;
+  if (mode_ == GraphPlannerMode::GPMP2) params_.graph.chains = 1;
   declareParameters();
   addPlannerProgressProperty("iterations INTEGER",
                              [this] { return std::to_string(total_iterations_); });
@@ -99,153 +100,144 @@ GraphPlanner::~GraphPlanner() {
 }
 
 void GraphPlanner::declareParameters() {
-  if (mode_ != GraphPlannerMode::GPMP2) {
-    declareParam<int>("chains", this, &GraphPlanner::setChains, &GraphPlanner::getChains, "1:16");
-    declareParam<double>("interconnect_ratio", this, &GraphPlanner::setInterconnectRatio,
-                         &GraphPlanner::getInterconnectRatio, "0.:.25:1.");
-    declareParam<double>("interconnect_noise", this, &GraphPlanner::setInterconnectNoise,
-                         &GraphPlanner::getInterconnectNoise, "0.1:0.1:10.");
-    declareParam<double>("ellipse_ratio", this, &GraphPlanner::setEllipseRatio,
-                         &GraphPlanner::getEllipseRatio, "0.:0.1:2.");
+  for (const auto& spec : graph::plannerParameters()) {
+    if (spec.multiChainOnly() && mode_ == GraphPlannerMode::GPMP2) continue;
+    const std::string name = spec.name();
+    // Declared as text so that the table parses the value: OMPL's own conversion would turn
+    // "2.7" or "4abc" into 4 or 2 before a setter could see it. A rejected value throws
+    // std::invalid_argument, which OMPL logs (with the reason) and turns into setParam = false;
+    // setParameter() returns the reason to callers that want it.
+    params().declareParam<std::string>(
+        name,
+        [this, name](const std::string& value) {
+          const std::string error = setParameter(name, value);
+          if (!error.empty()) throw std::invalid_argument(error);
+        },
+        [this, name] { return getParameter(name); });
+    const std::string range = spec.omplRange();
+    if (!range.empty()) params()[name].setRangeSuggestion(range);
   }
-  declareParam<int>("support_states", this, &GraphPlanner::setSupportStates,
-                    &GraphPlanner::getSupportStates, "0:200");
-  declareParam<double>("total_time", this, &GraphPlanner::setTotalTime, &GraphPlanner::getTotalTime,
-                       "0.:1.:100.");
-  declareParam<int>("check_inter", this, &GraphPlanner::setCheckInter, &GraphPlanner::getCheckInter,
-                    "0:20");
-  declareParam<double>("qc", this, &GraphPlanner::setQc, &GraphPlanner::getQc, "0.01:0.1:10.");
-  declareParam<double>("obstacle_sigma", this, &GraphPlanner::setObstacleSigma,
-                       &GraphPlanner::getObstacleSigma, "0.001:0.01:1.");
-  declareParam<double>("safety_distance", this, &GraphPlanner::setSafetyDistance,
-                       &GraphPlanner::getSafetyDistance, "0.:0.1:5.");
-  declareParam<int>("lm_max_iterations", this, &GraphPlanner::setLmMaxIterations,
-                    &GraphPlanner::getLmMaxIterations, "1:1000");
-  declareParam<double>("lm_relative_tolerance", this, &GraphPlanner::setLmRelativeTolerance,
-                       &GraphPlanner::getLmRelativeTolerance);
-  declareParam<double>("lm_replan_relative_tolerance", this,
-                       &GraphPlanner::setLmReplanRelativeTolerance,
-                       &GraphPlanner::getLmReplanRelativeTolerance);
-  declareParam<double>("lm_lambda_initial", this, &GraphPlanner::setLmLambdaInitial,
-                       &GraphPlanner::getLmLambdaInitial);
-  declareParam<std::string>("linear_solver", this, &GraphPlanner::setLinearSolver,
-                            &GraphPlanner::getLinearSolver);
-  declareParam<std::string>("prediction", this, &GraphPlanner::setPrediction,
-                            &GraphPlanner::getPrediction, "none,constant_velocity,oracle");
-  declareParam<double>("sdf_resolution", this, &GraphPlanner::setSdfResolution,
-                       &GraphPlanner::getSdfResolution, "0.:0.05:1.");
-  if (mode_ != GraphPlannerMode::GPMP2) {
-    declareParam<std::string>("seed_planner", this, &GraphPlanner::setSeedPlanner,
-                              &GraphPlanner::getSeedPlanner);
-  }
-  declareParam<double>("seed_time", this, &GraphPlanner::setSeedTime, &GraphPlanner::getSeedTime,
-                       "0.001:0.01:1.");
-  declareParam<int>("path_density", this, &GraphPlanner::setPathDensity,
-                    &GraphPlanner::getPathDensity, "0:50");
 }
 
-// ---- parameter setters ----------------------------------------------------------------------
+// ---- parameters -----------------------------------------------------------------------------
+
+const graph::ParameterSpec* GraphPlanner::parameterSpec(const std::string& name) const {
+  const graph::ParameterSpec* spec = graph::findPlannerParameter(name);
+  if (spec == nullptr || (spec->multiChainOnly() && mode_ == GraphPlannerMode::GPMP2)) {
+    return nullptr;
+  }
+  return spec;
+}
+
+std::string GraphPlanner::setParameter(const std::string& name, const std::string& value) {
+  const graph::ParameterSpec* spec = parameterSpec(name);
+  if (spec == nullptr) {
+    std::string names;
+    for (const auto& p : graph::plannerParameters()) {
+      if (parameterSpec(p.name())) names += (names.empty() ? "" : ", ") + p.name();
+    }
+    return getName() + " has no parameter '" + name + "'; its parameters: " + names;
+  }
+  if (name == "seed_planner") {
+    const std::string error = checkSeedPlanner(value);
+    if (!error.empty()) return error;
+  }
+  return spec->set(params_, value);
+}
+
+std::string GraphPlanner::getParameter(const std::string& name) const {
+  const graph::ParameterSpec* spec = parameterSpec(name);
+  return spec ? spec->get(params_) : std::string();
+}
+
+std::string GraphPlanner::checkSeedPlanner(const std::string& name) {
+  if (name.empty() || name == "sampler") return "";
+  const auto names = plannerNames();
+  if (std::find(names.begin(), names.end(), name) == names.end() || name == "POSH" ||
+      name == "GPMP2" || name == "GPMPGraph") {
+    return "seed_planner: '" + name +
+           "' rejected; seed_planner must be empty, 'sampler' or an OMPL planner name "
+           "(RRTConnect, RRTstar, ...)";
+  }
+  return "";
+}
+
+namespace {
+
+// The row of a parameter every graph planner has (a programming error otherwise).
+const graph::ParameterSpec& row(const char* name) {
+  const graph::ParameterSpec* spec = graph::findPlannerParameter(name);
+  if (spec == nullptr) throw std::logic_error(std::string("no planner parameter ") + name);
+  return *spec;
+}
+
+void throwIfError(const std::string& error) {
+  if (!error.empty()) throw std::invalid_argument(error);
+}
+
+}  // namespace
 
 void GraphPlanner::setChains(int n) {
-  check(n >= 1 && n <= 64, "chains must be in [1, 64]");
   check(mode_ != GraphPlannerMode::GPMP2 || n == 1, "GPMP2 has exactly one chain");
-  settings_.chains = n;
+  throwIfError(row("chains").setInteger(params_, n));
 }
 void GraphPlanner::setInterconnectRatio(double r) {
-  check(r >= 0 && r <= 1, "interconnect_ratio must be in [0, 1]");
-  settings_.interconnect_ratio = r;
+  throwIfError(row("interconnect_ratio").setReal(params_, r));
 }
 void GraphPlanner::setInterconnectNoise(double q) {
-  check(q > 0 && std::isfinite(q), "interconnect_noise must be > 0");
-  settings_.interconnect_noise = q;
+  throwIfError(row("interconnect_noise").setReal(params_, q));
 }
 void GraphPlanner::setSupportStates(int n) {
-  check(
-      n == 0 || (n >= 2 && n <= util::kMaxSupportStates),
-      "support_states must be 0 (auto) or in [2, " + std::to_string(util::kMaxSupportStates) + "]");
-  support_states_ = n;
+  throwIfError(row("support_states").setInteger(params_, n));
 }
 void GraphPlanner::setTotalTime(double t) {
-  check(t >= 0 && std::isfinite(t), "total_time must be >= 0 (0 = auto)");
-  total_time_ = t;
+  throwIfError(row("total_time").setReal(params_, t));
 }
 void GraphPlanner::setCheckInter(int k) {
-  check(k >= 0 && k <= 100, "check_inter must be in [0, 100]");
-  settings_.check_inter = k;
+  throwIfError(row("check_inter").setInteger(params_, k));
 }
 void GraphPlanner::setQc(double qc) {
-  check(qc > 0 && std::isfinite(qc), "qc must be > 0");
-  settings_.qc = qc;
+  throwIfError(row("qc").setReal(params_, qc));
 }
 void GraphPlanner::setObstacleSigma(double s) {
-  check(s > 0 && std::isfinite(s), "obstacle_sigma must be > 0");
-  settings_.obstacle_sigma = s;
+  throwIfError(row("obstacle_sigma").setReal(params_, s));
 }
 void GraphPlanner::setSafetyDistance(double e) {
-  check(e >= 0 && std::isfinite(e), "safety_distance must be >= 0");
-  settings_.safety_distance = e;
+  throwIfError(row("safety_distance").setReal(params_, e));
 }
 void GraphPlanner::setEllipseRatio(double r) {
-  check(r >= 0 && std::isfinite(r), "ellipse_ratio must be >= 0");
-  settings_.ellipse_ratio = r;
+  throwIfError(row("ellipse_ratio").setReal(params_, r));
 }
 void GraphPlanner::setLmMaxIterations(int n) {
-  check(n >= 1, "lm_max_iterations must be >= 1");
-  settings_.lm.max_iterations = n;
+  throwIfError(row("lm_max_iterations").setInteger(params_, n));
 }
 void GraphPlanner::setLmRelativeTolerance(double tol) {
-  check(tol >= 0 && std::isfinite(tol), "lm_relative_tolerance must be >= 0");
-  settings_.lm.relative_tolerance = tol;
+  throwIfError(row("lm_relative_tolerance").setReal(params_, tol));
 }
 void GraphPlanner::setLmReplanRelativeTolerance(double tol) {
-  check(tol >= 0 && std::isfinite(tol), "lm_replan_relative_tolerance must be >= 0");
-  settings_.replan_relative_tolerance = tol;
+  throwIfError(row("lm_replan_relative_tolerance").setReal(params_, tol));
 }
 void GraphPlanner::setLmLambdaInitial(double l) {
-  check(l > 0 && std::isfinite(l), "lm_lambda_initial must be > 0");
-  settings_.lm.lambda_initial = l;
-  settings_.lm.lambda_min = l;  // the floor follows the start value (see LevenbergMarquardtOptions)
+  throwIfError(row("lm_lambda_initial").setReal(params_, l));
 }
 void GraphPlanner::setLinearSolver(const std::string& name) {
-  std::string valid;
-  for (const auto& n : solver::linearSolverNames()) {
-    if (n == name) {
-      settings_.lm.linear_solver = name;
-      return;
-    }
-    valid += (valid.empty() ? "" : ", ") + n;
-  }
-  throw std::invalid_argument("unknown linear_solver '" + name + "'; valid: " + valid);
+  throwIfError(row("linear_solver").set(params_, name));
 }
 void GraphPlanner::setPrediction(const std::string& name) {
-  prediction_ = parsePrediction(name);
-  // The graph's factors query their own time unless the paper's frozen view is asked for.
-  settings_.time_aware = prediction_ != Prediction::None;
+  throwIfError(row("prediction").set(params_, name));
 }
 void GraphPlanner::setSdfResolution(double cell) {
-  check(cell >= 0 && std::isfinite(cell), "sdf_resolution must be >= 0 (0 = auto)");
-  sdf_resolution_ = cell;
+  throwIfError(row("sdf_resolution").setReal(params_, cell));
 }
 void GraphPlanner::setSeedPlanner(const std::string& name) {
-  if (!name.empty() && name != "sampler") {
-    const auto names = plannerNames();
-    if (std::find(names.begin(), names.end(), name) == names.end() || name == "POSH" ||
-        name == "GPMP2" || name == "GPMPGraph") {
-      throw std::invalid_argument(
-          "seed_planner must be empty, 'sampler' or an OMPL planner name "
-          "(RRTConnect, RRTstar, ...), not '" +
-          name + "'");
-    }
-  }
-  seed_planner_ = name;
+  throwIfError(checkSeedPlanner(name));
+  throwIfError(row("seed_planner").set(params_, name));
 }
 void GraphPlanner::setSeedTime(double seconds) {
-  check(seconds > 0 && std::isfinite(seconds), "seed_time must be > 0");
-  seed_time_ = seconds;
+  throwIfError(row("seed_time").setReal(params_, seconds));
 }
 void GraphPlanner::setPathDensity(int k) {
-  check(k >= 0 && k <= 1000, "path_density must be in [0, 1000]");
-  path_density_ = k;
+  throwIfError(row("path_density").setInteger(params_, k));
 }
 
 // ---- OMPL protocol --------------------------------------------------------------------------
@@ -287,7 +279,7 @@ void GraphPlanner::setup() {
       ctx->distance = std::make_unique<ompl_bridge::ClearanceDistance>(si_);
       ctx->source_kind = "clearance";
     } else {
-      double cell = sdf_resolution_;
+      double cell = params_.sdf_resolution;
       if (cell <= 0) {
         const auto& b = rv->getBounds();
         double extent = 0;
@@ -309,11 +301,11 @@ void GraphPlanner::makeSceneDistance(Context& ctx) const {
   // constant_velocity: predicted poses from the scene's current time; none and oracle: the true
   // poses (none queries them at the current time only, see TrajectoryGraphSettings::time_aware).
   scene::SceneDistanceOptions options;
-  if (prediction_ == Prediction::ConstantVelocity) {
+  if (prediction() == Prediction::ConstantVelocity) {
     options.poses = scene::SceneDistanceOptions::Poses::Predicted;
   }
   ctx.distance = std::make_unique<scene::SceneDistance>(*ctx.scene, options);
-  ctx.prediction = prediction_;
+  ctx.prediction = prediction();
 }
 
 void GraphPlanner::clear() {
@@ -416,17 +408,17 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
     measured.head(context_->dimension) = start;
     commitStep(measured);
   } else if (!graph_ || (start - last_start_).norm() > 1e-12 || graph_->atGoal()) {
-    graph::TrajectoryGraphSettings s = settings_;
-    const double horizon = total_time_ > 0                  ? total_time_
+    graph::TrajectoryGraphSettings s = params_.graph;
+    const double horizon = params_.total_time > 0           ? params_.total_time
                            : context_->horizon_duration > 0 ? context_->horizon_duration
                                                             : 10.0;
-    s.support_states = support_states_ > 0             ? support_states_
+    s.support_states = params_.support_states > 0      ? params_.support_states
                        : context_->horizon_layers >= 2 ? context_->horizon_layers
                                                        : 20;
     s.dt = horizon / s.support_states;
     if (mode_ == GraphPlannerMode::GPMP2) s.chains = 1;
     // `prediction` changed after setup(): the distance source follows before the graph uses it.
-    if (context_->scene && context_->prediction != prediction_) {
+    if (context_->scene && context_->prediction != prediction()) {
       makeSceneDistance(*context_);
     }
     s.robot_radius = context_->robot_radius;
@@ -461,14 +453,14 @@ std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
     const VectorXd& start, const VectorXd& goal, int chains,
     const ob::PlannerTerminationCondition& ptc) {
   std::vector<std::vector<VectorXd>> seeds;
-  if (seed_planner_.empty()) return seeds;
+  if (params_.seed_planner.empty()) return seeds;
   const int d = context_->dimension;
   auto toState = [&](const VectorXd& p, ob::State* st) {
     Eigen::Vector3d q = Eigen::Vector3d::Zero();
     q.head(d) = p;
     ompl_bridge::fromPosition(q, d, st);
   };
-  if (seed_planner_ == "sampler") {
+  if (params_.seed_planner == "sampler") {
     // One valid via-point per chain: start -> via -> goal.
     auto sampler = si_->allocValidStateSampler();
     ob::State* via = si_->allocState();
@@ -482,14 +474,14 @@ std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
     toState(start, from.get());
     toState(goal, to.get());
     for (int c = 0; c < chains && !ptc; ++c) {
-      ob::PlannerPtr seeder = allocatePlanner(seed_planner_, si_);
+      ob::PlannerPtr seeder = allocatePlanner(params_.seed_planner, si_);
       auto pdef = std::make_shared<ob::ProblemDefinition>(si_);
       pdef->setStartAndGoalStates(from, to);
       seeder->setProblemDefinition(pdef);
       seeder->setup();
       const auto status = seeder->solve(ob::PlannerTerminationCondition(
-          [&ptc,
-           t_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seed_time_)] {
+          [&ptc, t_end = std::chrono::steady_clock::now() +
+                         std::chrono::duration<double>(params_.seed_time)] {
             return ptc() || std::chrono::steady_clock::now() > t_end;
           }));
       if (status != ob::PlannerStatus::EXACT_SOLUTION) continue;
@@ -504,7 +496,7 @@ std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
   }
   if (seeds.empty()) {
     OMPL_WARN("%s: seeding with %s found no path; using ellipses", getName().c_str(),
-              seed_planner_.c_str());
+              params_.seed_planner.c_str());
     return seeds;
   }
   // Adjacent chains must be spatial neighbours: order the seeds by the signed lateral offset of
@@ -625,7 +617,7 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::refine(
     const graph::GraphPath* b_or_null = g.updateBestPath(stop);
     if (!b_or_null || b_or_null->nodes.empty()) return nullptr;
     const graph::GraphPath& b = *b_or_null;
-    auto path = toOmplPath(g.densePath(b, 2 * path_density_ + 1));
+    auto path = toOmplPath(g.densePath(b, 2 * params_.path_density + 1));
     og::PathGeometric prefix(si_);
     if (validPrefix(*path, prefix, &ptc) &&
         pdef_->getGoal()->isSatisfied(path->getStates().back())) {
@@ -662,7 +654,7 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
     collapsed_ = true;
   }
   last_feasible_ = best.feasible;
-  last_states_ = graph_->densePath(best, path_density_, &last_times_);
+  last_states_ = graph_->densePath(best, params_.path_density, &last_times_);
   const bool timed_out = last_summary_.termination == solver::TerminationReason::terminated;
   if (!best.feasible && timed_out && last_summary_.iterations == 0) {
     return ob::PlannerStatus::TIMEOUT;

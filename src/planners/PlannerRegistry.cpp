@@ -84,6 +84,14 @@ void applyParameters(ob::Planner& planner, const std::map<std::string, std::stri
       throw std::invalid_argument("planner " + planner.getName() + " has no parameter '" + key +
                                   "'; its parameters: " + join(names));
     }
+    // The graph planners say why a value is rejected; OMPL's setParam only says that it was.
+    if (auto* graph_planner = dynamic_cast<GraphPlanner*>(&planner)) {
+      const std::string error = graph_planner->setParameter(key, value);
+      if (!error.empty()) {
+        throw std::invalid_argument("planner " + planner.getName() + ": " + error);
+      }
+      continue;
+    }
     if (!params.setParam(key, value)) {
       // The declared range (e.g. "none,constant_velocity,oracle") says what would be accepted.
       const std::string range = params.getParam(key)->getRangeSuggestion();

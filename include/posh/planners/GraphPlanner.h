@@ -40,6 +40,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include "posh/graph/PlannerParameters.h"
 #include "posh/graph/TrajectoryGraph.h"
 
 namespace posh::planners {
@@ -93,65 +94,76 @@ class GraphPlanner : public ompl::base::Planner {
   const std::vector<double>& lastPathTimes() const { return last_times_; }
   bool lastPathFeasible() const { return last_feasible_; }
 
-  // ---- parameters (declared for params().setParams; setters throw std::invalid_argument on
-  // out-of-range values, which OMPL reports as a failed setParam) -------------------------
+  // ---- parameters: the table in posh/graph/PlannerParameters.h is their single source (names,
+  // ranges, defaults, descriptions). Each is declared to OMPL (params().setParam works; a
+  // rejected value is logged by OMPL with its reason and setParam returns false). The typed
+  // setters throw std::invalid_argument with the reason. -------------------------------------
+
+  /// Sets a declared parameter from text, strictly parsed and range-checked.
+  /// @return "" on success, else the reason (naming the parameter and its range); nothing
+  /// changes then.
+  std::string setParameter(const std::string& name, const std::string& value);
+  /// The current value as text ("" for a parameter this planner does not declare).
+  std::string getParameter(const std::string& name) const;
+  /// Every parameter's current value.
+  const graph::PlannerSettings& settings() const { return params_; }
+
   void setChains(int n);
-  int getChains() const { return settings_.chains; }
+  int getChains() const { return params_.graph.chains; }
   void setInterconnectRatio(double r);
-  double getInterconnectRatio() const { return settings_.interconnect_ratio; }
+  double getInterconnectRatio() const { return params_.graph.interconnect_ratio; }
   void setInterconnectNoise(double q);
-  double getInterconnectNoise() const { return settings_.interconnect_noise; }
+  double getInterconnectNoise() const { return params_.graph.interconnect_noise; }
   /// N time steps; 0 = take the scene's horizon (dt, layers) when the checker has a scene.
   void setSupportStates(int n);
-  int getSupportStates() const { return support_states_; }
+  int getSupportStates() const { return params_.support_states; }
   /// Total time from start to goal [s]; 0 = the scene's horizon duration (or 10 s).
   void setTotalTime(double t);
-  double getTotalTime() const { return total_time_; }
+  double getTotalTime() const { return params_.total_time; }
   void setCheckInter(int k);
-  int getCheckInter() const { return settings_.check_inter; }
+  int getCheckInter() const { return params_.graph.check_inter; }
   void setQc(double qc);
-  double getQc() const { return settings_.qc; }
+  double getQc() const { return params_.graph.qc; }
   void setObstacleSigma(double s);
-  double getObstacleSigma() const { return settings_.obstacle_sigma; }
+  double getObstacleSigma() const { return params_.graph.obstacle_sigma; }
   void setSafetyDistance(double e);
-  double getSafetyDistance() const { return settings_.safety_distance; }
+  double getSafetyDistance() const { return params_.graph.safety_distance; }
   void setEllipseRatio(double r);
-  double getEllipseRatio() const { return settings_.ellipse_ratio; }
+  double getEllipseRatio() const { return params_.graph.ellipse_ratio; }
   void setLmMaxIterations(int n);
-  int getLmMaxIterations() const { return settings_.lm.max_iterations; }
+  int getLmMaxIterations() const { return params_.graph.lm.max_iterations; }
   void setLmRelativeTolerance(double tol);
-  double getLmRelativeTolerance() const { return settings_.lm.relative_tolerance; }
+  double getLmRelativeTolerance() const { return params_.graph.lm.relative_tolerance; }
   void setLmReplanRelativeTolerance(double tol);
-  double getLmReplanRelativeTolerance() const { return settings_.replan_relative_tolerance; }
+  double getLmReplanRelativeTolerance() const { return params_.graph.replan_relative_tolerance; }
   void setLmLambdaInitial(double l);
-  double getLmLambdaInitial() const { return settings_.lm.lambda_initial; }
+  double getLmLambdaInitial() const { return params_.graph.lm.lambda_initial; }
   void setLinearSolver(const std::string& name);
-  std::string getLinearSolver() const { return settings_.lm.linear_solver; }
+  std::string getLinearSolver() const { return params_.graph.lm.linear_solver; }
   /// "none" | "constant_velocity" | "oracle" (see Prediction); takes effect at the next graph
   /// build. The former boolean `time_aware` is rejected with a pointer here (time_aware=1 was
   /// constant_velocity).
   void setPrediction(const std::string& name);
-  std::string getPrediction() const { return toString(prediction_); }
-  Prediction prediction() const { return prediction_; }
+  std::string getPrediction() const { return toString(prediction()); }
+  Prediction prediction() const { return static_cast<Prediction>(params_.prediction); }
   /// Grid cell [m] of the distance field built from an isValid-only checker; 0 = auto
   /// (1/256 of the largest bound extent in 2D, 1/64 in 3D).
   void setSdfResolution(double cell);
-  double getSdfResolution() const { return sdf_resolution_; }
+  double getSdfResolution() const { return params_.sdf_resolution; }
   /// Chain seeding: "" (default) = half-ellipses; the name of an OMPL planner (e.g.
   /// "RRTConnect") = one path of that planner per chain; "sampler" = one via-point per chain
   /// from the space's valid-state sampler. Seeds are resampled to the layers.
   void setSeedPlanner(const std::string& name);
-  std::string getSeedPlanner() const { return seed_planner_; }
+  std::string getSeedPlanner() const { return params_.seed_planner; }
   /// Time for each seeding planner run [s].
   void setSeedTime(double seconds);
-  double getSeedTime() const { return seed_time_; }
+  double getSeedTime() const { return params_.seed_time; }
   /// Interpolated states per edge in the returned path.
   void setPathDensity(int k);
-  int getPathDensity() const { return path_density_; }
+  int getPathDensity() const { return params_.path_density; }
 
  private:
   struct Context;  // distance source and scene access, made in setup()
-  ompl::base::PlannerStatus buildAndSolve(const ompl::base::PlannerTerminationCondition& ptc);
   /// `online`: a step of a running episode, where an invalid start is accepted.
   bool readStartAndGoal(Eigen::VectorXd& start, Eigen::VectorXd& goal,
                         ompl::base::PlannerStatus& status, bool online);
@@ -175,23 +187,20 @@ class GraphPlanner : public ompl::base::Planner {
       const ompl::base::PlannerTerminationCondition& ptc) const;
   ompl::base::OptimizationObjectivePtr objective() const;
   double sceneTime() const;
-  /// Chain seeds from seed_planner_ (empty when none or when seeding found nothing).
+  /// Chain seeds from the seed_planner parameter (empty when none or when seeding found nothing).
   std::vector<std::vector<Eigen::VectorXd>> seedChains(
       const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int chains,
       const ompl::base::PlannerTerminationCondition& ptc);
   void declareParameters();
+  /// The row of `name` if this planner declares it, else nullptr.
+  const graph::ParameterSpec* parameterSpec(const std::string& name) const;
+  /// "" or why `name` cannot seed the chains (needs the planner registry, so not in the table).
+  static std::string checkSeedPlanner(const std::string& name);
 
   void makeSceneDistance(Context& ctx) const;
 
   GraphPlannerMode mode_;
-  Prediction prediction_ = Prediction::None;
-  graph::TrajectoryGraphSettings settings_;
-  int support_states_ = 0;
-  double total_time_ = 0.0;
-  int path_density_ = 5;
-  double sdf_resolution_ = 0.0;
-  std::string seed_planner_;
-  double seed_time_ = 0.05;
+  graph::PlannerSettings params_;
   std::unique_ptr<Context> context_;
   std::unique_ptr<graph::TrajectoryGraph> graph_;
   Eigen::VectorXd last_start_;  // start position the graph's root was given

@@ -1,0 +1,50 @@
+// posh params [--markdown]: the graph planners' parameters from their table
+// (posh/graph/PlannerParameters.h), as text or as the README's Markdown table.
+#include <iomanip>
+#include <iostream>
+
+#include "Commands.h"
+#include "posh/graph/PlannerParameters.h"
+
+namespace posh::apps {
+
+namespace {
+
+const char* kUsage =
+    "usage: posh params [--markdown]\n"
+    "  The parameters of the graph planners (POSH, GPMP2, GPMPGraph): name, type, default,\n"
+    "  accepted range and meaning. Set them with `--set key=value` (plan, run, bench), in\n"
+    "  config/bench.yaml, or through OMPL's params().setParam.\n"
+    "  --markdown  the README's parameter table\n";
+
+}  // namespace
+
+int paramsCommand(const Args& args) {
+  bool markdown = false;
+  for (const auto& a : args) {
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage;
+      return 0;
+    }
+    if (a == "--markdown") {
+      markdown = true;
+    } else {
+      std::cerr << "posh params: unknown option '" << a << "'\n" << kUsage;
+      return 2;
+    }
+  }
+  if (markdown) {
+    std::cout << graph::plannerParametersMarkdown();
+    return 0;
+  }
+  for (const auto& p : graph::plannerParameters()) {
+    const std::string def = p.defaultValue();
+    std::cout << std::left << std::setw(30) << p.name() << std::setw(8) << p.typeName()
+              << " default " << (def.empty() ? "(empty)" : def) << ", range " << p.rangeText()
+              << (p.multiChainOnly() ? " [POSH, GPMPGraph]" : "") << "\n    " << p.description()
+              << "\n";
+  }
+  return 0;
+}
+
+}  // namespace posh::apps

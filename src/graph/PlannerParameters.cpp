@@ -1,0 +1,486 @@
+#include "posh/graph/PlannerParameters.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <locale>
+#include <sstream>
+#include <system_error>
+
+#include "posh/solver/LinearSolver.h"
+#include "posh/util/Limits.h"
+
+namespace posh::graph {
+
+namespace {
+
+using S = PlannerSettings;
+
+// Accessor pair for a member expression of PlannerSettings (captureless, so they convert to
+// the function pointers of ParameterSpec::Field).
+#define POSH_PARAM_FIELD(member)                                                        \
+  {                                                                                     \
+    [](const S& s) { return s.member; },                                                \
+        [](S& s, std::decay_t<decltype(std::declval<S&>().member)> v) { s.member = v; } \
+  }
+
+// The table. Ranges are what the planners accept; they were chosen so that every default and
+// every value in config/bench.yaml is inside (tests/graph/test_planner_parameters.cpp) and
+// values that break the maths later (a 1e300 s horizon, a zero noise) are rejected up front.
+std::vector<ParameterSpec> makeTable() {
+  using P = ParameterSpec;
+  std::vector<ParameterSpec> t;
+  t.push_back(
+      P::integer("chains", POSH_PARAM_FIELD(graph.chains), 1, 64, "N_I: chains of the graph")
+          .multiChainOnly(true));
+  t.push_back(P::real("interconnect_ratio", POSH_PARAM_FIELD(graph.interconnect_ratio), 0.0, 1.0,
+                      "R_I: fraction of layers with cross edges between adjacent chains")
+                  .multiChainOnly(true)
+                  .step(0.25));
+  t.push_back(P::real("interconnect_noise", POSH_PARAM_FIELD(graph.interconnect_noise), 1e-3, 1e6,
+                      "Q_I: Qc scale of the cross-edge GP priors; large values let chains "
+                      "keep different sides of an obstacle")
+                  .multiChainOnly(true)
+                  .step(10.0));
+  t.push_back(P::real("ellipse_ratio", POSH_PARAM_FIELD(graph.ellipse_ratio), 0.0, 10.0,
+                      "largest minor radius of the initial half-ellipses, as a fraction of "
+                      "half the start-goal distance")
+                  .multiChainOnly(true)
+                  .step(0.1));
+  t.push_back(P::integer("support_states", POSH_PARAM_FIELD(support_states), 2,
+                         util::kMaxSupportStates,
+                         "N: time steps from start to goal; 0 = the scene's horizon layers "
+                         "(20 without a scene)")
+                  .zeroIsAuto());
+  t.push_back(P::real("total_time", POSH_PARAM_FIELD(total_time), 0.01, 3600.0,
+                      "time from start to goal [s]; 0 = the scene's horizon (10 s without a "
+                      "scene)")
+                  .zeroIsAuto()
+                  .step(1.0));
+  t.push_back(P::integer("check_inter", POSH_PARAM_FIELD(graph.check_inter), 0, 100,
+                         "interpolated obstacle checks per edge"));
+  t.push_back(P::real("qc", POSH_PARAM_FIELD(graph.qc), 1e-6, 1e6,
+                      "GP acceleration power spectral density, Qc = qc I [m^2 s^-3]")
+                  .step(0.1));
+  t.push_back(P::real("obstacle_sigma", POSH_PARAM_FIELD(graph.obstacle_sigma), 1e-4, 100.0,
+                      "sigma_obs: obstacle factor standard deviation [m]")
+                  .step(0.01));
+  t.push_back(P::real("safety_distance", POSH_PARAM_FIELD(graph.safety_distance), 0.0, 100.0,
+                      "epsilon: clearance beyond the robot radius the obstacle cost asks for "
+                      "[m]")
+                  .step(0.1));
+  t.push_back(P::integer("lm_max_iterations", POSH_PARAM_FIELD(graph.lm.max_iterations), 1, 10000,
+                         "Levenberg-Marquardt step attempts per solve"));
+  t.push_back(P::real("lm_relative_tolerance", POSH_PARAM_FIELD(graph.lm.relative_tolerance), 0.0,
+                      1.0,
+                      "LM stops when an accepted step lowers the cost by less than this "
+                      "fraction (first solve)")
+                  .step(1e-5));
+  t.push_back(P::real("lm_replan_relative_tolerance",
+                      POSH_PARAM_FIELD(graph.replan_relative_tolerance), 0.0, 1.0,
+                      "the same for every warm-started replan after the first solve")
+                  .step(1e-4));
+  // Setting the initial damping also sets its floor (see LevenbergMarquardtOptions).
+  t.push_back(P::real("lm_lambda_initial",
+                      {[](const S& s) { return s.graph.lm.lambda_initial; },
+                       [](S& s, double v) {
+                         s.graph.lm.lambda_initial = v;
+                         s.graph.lm.lambda_min = v;
+                       }},
+                      1e-12, 1e10, "initial LM damping (also its floor)")
+                  .step(1e-5));
+  t.push_back(P::enumeration(
+      "linear_solver", solver::linearSolverNames(),
+      {[](const S& s) {
+         const auto names = solver::linearSolverNames();
+         return static_cast<int>(std::find(names.begin(), names.end(), s.graph.lm.linear_solver) -
+                                 names.begin());
+       },
+       [](S& s, int i) { s.graph.lm.linear_solver = solver::linearSolverNames()[i]; }},
+      "sparse back-end of the LM normal equations"));
+  t.push_back(P::enumeration(
+      "prediction", {"none", "constant_velocity", "oracle"},
+      {[](const S& s) { return s.prediction; },
+       [](S& s, int i) {
+         s.prediction = i;
+         // The factors query their own time unless the paper's frozen view is asked for.
+         s.graph.time_aware = i != 0;
+       }},
+      "what the obstacle factors know of the obstacles' future: none (the paper: poses now), "
+      "constant_velocity (extrapolated from now), oracle (the true future; a benchmark "
+      "ceiling only)"));
+  t.push_back(P::real("sdf_resolution", POSH_PARAM_FIELD(sdf_resolution), 1e-3, 100.0,
+                      "cell of the distance field sampled from an isValid-only checker [m]; "
+                      "0 = 1/256 of the largest bound extent (1/64 in 3D)")
+                  .zeroIsAuto()
+                  .step(0.05));
+  t.push_back(P::text("seed_planner", POSH_PARAM_FIELD(seed_planner),
+                      "empty, sampler, or an OMPL planner name",
+                      "chain seeding: empty = half-ellipses; sampler = one valid via-point per "
+                      "chain; a planner name (e.g. RRTConnect) = one path of it per chain")
+                  .multiChainOnly(true));
+  t.push_back(P::real("seed_time", POSH_PARAM_FIELD(seed_time), 1e-3, 60.0,
+                      "time for each seeding planner run [s]")
+                  .step(0.01));
+  t.push_back(P::integer("path_density", POSH_PARAM_FIELD(path_density), 0, 1000,
+                         "GP-interpolated states per edge in the returned path"));
+  return t;
+}
+
+#undef POSH_PARAM_FIELD
+
+bool isWhitespace(char c) {
+  return std::isspace(static_cast<unsigned char>(c)) != 0;
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+// Whole-string parse of a real; "" or why not. from_chars is locale-independent and reports
+// overflow; nan and inf are rejected here explicitly.
+std::string parseReal(const std::string& text, double& out) {
+  if (text.empty() || isWhitespace(text.front()) || isWhitespace(text.back()))
+    return "is not a number";
+  const char* first = text.data();
+  if (*first == '+') ++first;  // from_chars does not take a leading '+'
+  const char* last = text.data() + text.size();
+  const auto [end, ec] = std::from_chars(first, last, out);
+  if (ec == std::errc::result_out_of_range) return "is out of the range of a double";
+  if (ec != std::errc() || end != last) return "is not a number";
+  if (!std::isfinite(out)) return "is not a finite number";
+  return "";
+}
+
+}  // namespace
+
+std::string formatReal(double value) {
+  // The shortest of 15 or 17 significant digits that reads back as the same double.
+  for (const int digits : {15, 17}) {
+    std::ostringstream s;
+    s.imbue(std::locale::classic());
+    s << std::setprecision(digits) << value;
+    double back = 0;
+    if (digits == 17 || (parseReal(s.str(), back).empty() && back == value)) return s.str();
+  }
+  return "";
+}
+
+// ---- building rows ----------------------------------------------------------------------------
+
+ParameterSpec ParameterSpec::integer(std::string name, IntField field, long long min, long long max,
+                                     std::string description) {
+  ParameterSpec p;
+  p.name_ = std::move(name);
+  p.type_ = ParameterType::Integer;
+  p.min_ = static_cast<double>(min);
+  p.max_ = static_cast<double>(max);
+  p.description_ = std::move(description);
+  p.field_ = field;
+  return p;
+}
+
+ParameterSpec ParameterSpec::real(std::string name, RealField field, double min, double max,
+                                  std::string description) {
+  ParameterSpec p;
+  p.name_ = std::move(name);
+  p.type_ = ParameterType::Real;
+  p.min_ = min;
+  p.max_ = max;
+  p.description_ = std::move(description);
+  p.field_ = field;
+  return p;
+}
+
+ParameterSpec ParameterSpec::boolean(std::string name, BoolField field, std::string description) {
+  ParameterSpec p;
+  p.name_ = std::move(name);
+  p.type_ = ParameterType::Boolean;
+  p.description_ = std::move(description);
+  p.field_ = field;
+  return p;
+}
+
+ParameterSpec ParameterSpec::enumeration(std::string name, std::vector<std::string> choices,
+                                         EnumField field, std::string description) {
+  ParameterSpec p;
+  p.name_ = std::move(name);
+  p.type_ = ParameterType::Enum;
+  p.choices_ = std::move(choices);
+  p.description_ = std::move(description);
+  p.field_ = field;
+  return p;
+}
+
+ParameterSpec ParameterSpec::text(std::string name, TextField field, std::string range_text,
+                                  std::string description) {
+  ParameterSpec p;
+  p.name_ = std::move(name);
+  p.type_ = ParameterType::Text;
+  p.range_text_ = std::move(range_text);
+  p.description_ = std::move(description);
+  p.field_ = field;
+  return p;
+}
+
+// ---- describing ---------------------------------------------------------------------------
+
+std::string ParameterSpec::typeName() const {
+  switch (type_) {
+    case ParameterType::Integer:
+      return "integer";
+    case ParameterType::Real:
+      return "real";
+    case ParameterType::Boolean:
+      return "bool";
+    case ParameterType::Enum:
+      return "enum";
+    case ParameterType::Text:
+      return "string";
+  }
+  return "real";
+}
+
+std::string ParameterSpec::rangeText() const {
+  switch (type_) {
+    case ParameterType::Integer:
+    case ParameterType::Real: {
+      const bool is_int = type_ == ParameterType::Integer;
+      auto num = [&](double v) {
+        return is_int ? std::to_string(static_cast<long long>(v)) : formatReal(v);
+      };
+      const std::string range = "[" + num(min_) + ", " + num(max_) + "]";
+      return zero_is_auto_ ? "0 (auto) or " + range : range;
+    }
+    case ParameterType::Boolean:
+      return "0 | 1 | true | false";
+    case ParameterType::Enum: {
+      std::string s;
+      for (const auto& c : choices_) s += (s.empty() ? "" : " | ") + c;
+      return s;
+    }
+    case ParameterType::Text:
+      return range_text_;
+  }
+  return "";
+}
+
+std::string ParameterSpec::omplRange() const {
+  switch (type_) {
+    case ParameterType::Integer:
+      return std::to_string(static_cast<long long>(zero_is_auto_ ? 0.0 : min_)) + ":" +
+             std::to_string(static_cast<long long>(max_));
+    case ParameterType::Real: {
+      const double lo = zero_is_auto_ ? 0.0 : min_;
+      const double step = step_ > 0 ? step_ : (max_ - lo) / 10.0;
+      return formatReal(lo) + ":" + formatReal(step) + ":" + formatReal(max_);
+    }
+    case ParameterType::Boolean:
+      return "0,1";
+    case ParameterType::Enum: {
+      std::string s;
+      for (const auto& c : choices_) s += (s.empty() ? "" : ",") + c;
+      return s;
+    }
+    case ParameterType::Text:
+      return "";
+  }
+  return "";
+}
+
+std::string ParameterSpec::defaultValue() const {
+  return get(PlannerSettings{});
+}
+
+// ---- reading and writing ------------------------------------------------------------------
+
+std::string ParameterSpec::get(const PlannerSettings& settings) const {
+  switch (type_) {
+    case ParameterType::Integer:
+      return std::to_string(std::get<IntField>(field_).get(settings));
+    case ParameterType::Real:
+      return formatReal(std::get<RealField>(field_).get(settings));
+    case ParameterType::Boolean:
+      return std::get<BoolField>(field_).get(settings) ? "1" : "0";
+    case ParameterType::Enum: {
+      const int i = std::get<EnumField>(field_).get(settings);
+      return i >= 0 && i < static_cast<int>(choices_.size()) ? choices_[i] : std::string();
+    }
+    case ParameterType::Text:
+      return std::get<TextField>(field_).get(settings);
+  }
+  return "";
+}
+
+std::string ParameterSpec::rangeError(const std::string& value_text, const std::string& why) const {
+  std::string what;
+  switch (type_) {
+    case ParameterType::Integer:
+      what = "an integer in " + rangeText();
+      break;
+    case ParameterType::Real:
+      what = "a real in " + rangeText();
+      break;
+    case ParameterType::Boolean:
+    case ParameterType::Enum:
+      what = "one of " + rangeText();
+      break;
+    case ParameterType::Text:
+      what = rangeText();
+      break;
+  }
+  return name_ + ": '" + value_text + "' " + (why.empty() ? "is out of range" : why) + "; " +
+         name_ + " must be " + what;
+}
+
+std::string ParameterSpec::checkNumber(double value, const std::string& value_text) const {
+  if (!std::isfinite(value)) return rangeError(value_text, "is not a finite number");
+  if (zero_is_auto_ && value == 0.0) return "";
+  if (value < min_ || value > max_) return rangeError(value_text, "");
+  return "";
+}
+
+std::string ParameterSpec::setInteger(PlannerSettings& settings, long long value) const {
+  if (type_ != ParameterType::Integer) return name_ + " is not an integer parameter";
+  const std::string error = checkNumber(static_cast<double>(value), std::to_string(value));
+  if (!error.empty()) return error;
+  std::get<IntField>(field_).set(settings, static_cast<int>(value));
+  return "";
+}
+
+std::string ParameterSpec::setReal(PlannerSettings& settings, double value) const {
+  if (type_ != ParameterType::Real) return name_ + " is not a real parameter";
+  const std::string error = checkNumber(value, formatReal(value));
+  if (!error.empty()) return error;
+  std::get<RealField>(field_).set(settings, value);
+  return "";
+}
+
+std::string ParameterSpec::setBoolean(PlannerSettings& settings, bool value) const {
+  if (type_ != ParameterType::Boolean) return name_ + " is not a bool parameter";
+  std::get<BoolField>(field_).set(settings, value);
+  return "";
+}
+
+std::string ParameterSpec::set(PlannerSettings& settings, const std::string& text) const {
+  switch (type_) {
+    case ParameterType::Integer: {
+      // Digits only; a real written for an integer ("1e3") is taken when it is integral, so
+      // that 1e9 is reported as out of range rather than as 1.
+      long long v = 0;
+      const char* first = text.data();
+      const char* last = text.data() + text.size();
+      if (first != last && *first == '+') ++first;
+      const auto [end, ec] = std::from_chars(first, last, v);
+      if (ec == std::errc() && end == last && first != last) return setInteger(settings, v);
+      double r = 0;
+      const std::string why = parseReal(text, r);
+      if (!why.empty()) return rangeError(text, why);
+      if (r != std::floor(r)) return rangeError(text, "is not an integer");
+      const std::string error = checkNumber(r, text);
+      if (!error.empty()) return error;
+      return setInteger(settings, static_cast<long long>(r));
+    }
+    case ParameterType::Real: {
+      double v = 0;
+      const std::string why = parseReal(text, v);
+      if (!why.empty()) return rangeError(text, why);
+      const std::string error = checkNumber(v, text);
+      if (!error.empty()) return error;
+      std::get<RealField>(field_).set(settings, v);
+      return "";
+    }
+    case ParameterType::Boolean: {
+      const std::string l = lower(text);
+      if (l == "1" || l == "true") return setBoolean(settings, true);
+      if (l == "0" || l == "false") return setBoolean(settings, false);
+      return rangeError(text, "is not a bool");
+    }
+    case ParameterType::Enum: {
+      const auto it = std::find(choices_.begin(), choices_.end(), text);
+      if (it == choices_.end()) return rangeError(text, "is not a valid value");
+      std::get<EnumField>(field_).set(settings, static_cast<int>(it - choices_.begin()));
+      return "";
+    }
+    case ParameterType::Text:
+      std::get<TextField>(field_).set(settings, text);
+      return "";
+  }
+  return rangeError(text, "");
+}
+
+std::string ParameterSpec::check(const PlannerSettings& settings) const {
+  switch (type_) {
+    case ParameterType::Integer: {
+      const int v = std::get<IntField>(field_).get(settings);
+      return checkNumber(v, std::to_string(v));
+    }
+    case ParameterType::Real: {
+      const double v = std::get<RealField>(field_).get(settings);
+      return checkNumber(v, formatReal(v));
+    }
+    case ParameterType::Enum:
+      return get(settings).empty() ? name_ + ": the stored value is not one of " + rangeText() : "";
+    case ParameterType::Boolean:
+    case ParameterType::Text:
+      return "";
+  }
+  return "";
+}
+
+// ---- the table ----------------------------------------------------------------------------
+
+const std::vector<ParameterSpec>& plannerParameters() {
+  static const std::vector<ParameterSpec> table = makeTable();
+  return table;
+}
+
+const ParameterSpec* findPlannerParameter(const std::string& name) {
+  for (const auto& p : plannerParameters()) {
+    if (p.name() == name) return &p;
+  }
+  return nullptr;
+}
+
+std::string setPlannerParameter(PlannerSettings& settings, const std::string& name,
+                                const std::string& value) {
+  const ParameterSpec* spec = findPlannerParameter(name);
+  if (spec == nullptr) {
+    std::string names;
+    for (const auto& p : plannerParameters()) names += (names.empty() ? "" : ", ") + p.name();
+    return "no planner parameter '" + name + "'; the parameters: " + names;
+  }
+  return spec->set(settings, value);
+}
+
+std::string checkPlannerSettings(const PlannerSettings& settings) {
+  for (const auto& p : plannerParameters()) {
+    std::string error = p.check(settings);
+    if (!error.empty()) return error;
+  }
+  return "";
+}
+
+std::string plannerParametersMarkdown() {
+  std::ostringstream md;
+  md << "| Parameter | Type | Default | Range | Description |\n";
+  md << "|---|---|---|---|---|\n";
+  for (const auto& p : plannerParameters()) {
+    std::string range = p.rangeText();
+    // A '|' inside a cell ends the cell in Markdown.
+    std::string cell;
+    for (char c : range) cell += c == '|' ? std::string("\\|") : std::string(1, c);
+    const std::string def = p.defaultValue();
+    md << "| `" << p.name() << "` | " << p.typeName() << " | "
+       << (def.empty() ? std::string("(empty)") : "`" + def + "`") << " | " << cell << " | "
+       << p.description() << (p.multiChainOnly() ? " (POSH and GPMPGraph only)" : "") << " |\n";
+  }
+  return md.str();
+}
+
+}  // namespace posh::graph
