@@ -44,15 +44,11 @@ namespace ob = ompl::base;
 
 namespace {
 
-// The position the plan reaches `dt` seconds after its start: the first path state at or after
-// dt (POSH's support states lie exactly every dt, so this is the next support state).
+// The position the plan reaches `dt` seconds after its start (the next support state).
 posh::scene::Vec3 plannedPositionAfter(const posh::planners::GraphPlanner& planner, double dt) {
-  const auto& states = planner.lastPathStates();  // [p; v] per dense path state
-  const auto& times = planner.lastPathTimes();    // their times after the root [s]
-  std::size_t k = 0;
-  while (k + 1 < times.size() && times[k] < dt - 1e-9) ++k;
+  const Eigen::VectorXd x = planner.plannedStateAt(dt);  // [p; v]
   posh::scene::Vec3 p = posh::scene::Vec3::Zero();
-  p.head(states[k].size() / 2) = states[k].head(states[k].size() / 2);
+  p.head(x.size() / 2) = x.head(x.size() / 2);
   return p;
 }
 

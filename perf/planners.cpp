@@ -150,13 +150,10 @@ struct Setup {
   // state at t = dt.
   void commitOneStep() {
     const double dt = dyn->scene().horizon.dt;
-    const auto& states = planner->lastPathStates();
-    const auto& times = planner->lastPathTimes();
-    std::size_t k = 0;
-    while (k + 1 < times.size() && times[k] < dt - 1e-9) ++k;
+    const Eigen::VectorXd planned = planner->plannedStateAt(dt);
     const int d = dyn->scene().dimension();
     ob::ScopedState<> next(si);
-    for (int a = 0; a < d; ++a) next[a] = states[k][a];
+    for (int a = 0; a < d; ++a) next[a] = planned[a];
     dyn->advance(dt);
     pdef->clearStartStates();
     pdef->addStartState(next);

@@ -1,5 +1,7 @@
 #include "posh/online/Episode.h"
 
+#include "posh/online/EpisodeSteps.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -63,7 +65,174 @@ Vector3d noise(util::Rng& rng, double sigma, int d) {
   return n;
 }
 
+// The graph's alive edges as polylines, for pictures.
+std::vector<std::vector<Vector3d>> graphEdges(const graph::TrajectoryGraph& g, int d) {
+  std::vector<std::vector<Vector3d>> edges;
+  for (const auto& edge : g.topology().edges()) {
+    if (!edge.alive) continue;
+    graph::GraphPath single;
+    single.nodes = {edge.from, edge.to};
+    std::vector<Vector3d> poly;
+    for (const auto& x : g.densePath(single, 3)) {
+      Vector3d p = Vector3d::Zero();
+      p.head(d) = x.head(d);
+      poly.push_back(p);
+    }
+    edges.push_back(std::move(poly));
+  }
+  return edges;
+}
+
+// Homotopy class of executed prefix + plan (2D). A switch is a change of the route's class with
+// respect to the obstacles as they are now: this step's full path and the previous step's are
+// both read against this instant's obstacle centres, so an obstacle merely moving past does not
+// count as a switch.
+class HomotopyTracker {
+ public:
+  explicit HomotopyTracker(std::size_t obstacles) : centres_(obstacles) {}
+
+  // Sets record.signature and record.homotopy_switch; true on a switch.
+  bool update(const scene::DynamicScene& dyn, double t, const std::vector<Vector3d>& travelled,
+              const std::vector<Vector3d>& plan, const Vector3d& goal, bool first,
+              StepRecord& record) {
+    for (std::size_t i = 0; i < centres_.size(); ++i) centres_[i] = dyn.position(i, t).head<2>();
+    std::vector<Eigen::Vector2d> full;
+    for (const auto& p : travelled) full.push_back(p.head<2>());
+    for (const auto& p : plan) full.push_back(p.head<2>());
+    full.push_back(goal.head<2>());
+    const homotopy::Word word = homotopy::signature(full, centres_);
+    record.signature = homotopy::toString(word);
+    const bool switched = !first && word != homotopy::signature(previous_, centres_);
+    record.homotopy_switch = switched;
+    previous_ = std::move(full);
+    return switched;
+  }
+
+ private:
+  std::vector<Eigen::Vector2d> centres_;
+  std::vector<Eigen::Vector2d> previous_;  // last step's executed prefix + plan
+};
+
 }  // namespace
+
+// ---- the parts of a step ----------------------------------------------------------------
+
+namespace steps {
+
+PlanOutcome planStep(ob::Planner& planner, ob::ProblemDefinition& pdef, const Vector3d& measured,
+                     int dimension, double budget_s, bool graph_planner) {
+  const ob::SpaceInformationPtr& si = pdef.getSpaceInformation();
+  ob::ScopedState<> start(si);
+  ompl_bridge::fromPosition(measured, dimension, start.get());
+  pdef.clearStartStates();
+  pdef.addStartState(start);
+  pdef.clearSolutionPaths();
+  if (!graph_planner) planner.clear();  // sampling planners replan from scratch
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanOutcome out;
+  out.status = planner.solve(ob::timedPlannerTerminationCondition(budget_s));
+  if (!graph_planner && pdef.hasSolution()) {
+    // As SimpleSetup would: shortcut the raw tree path with what is left of the budget, so a
+    // sampling planner is followed along a sensible path rather than its tree's zig-zags.
+    if (auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef.getSolutionPath())) {
+      const double used =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      og::PathSimplifier simplifier(si);
+      simplifier.simplify(*path,
+                          ob::timedPlannerTerminationCondition(std::max(0.0, budget_s - used)));
+    }
+  }
+  out.compute_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+Motion graphMotion(const planners::GraphPlanner& planner, int d, double dt,
+                   const Vector3d& position) {
+  Motion m;
+  m.kind = Motion::Kind::Hermite;
+  m.target = position;
+  if (planner.lastPathStates().empty()) return m;
+  const VectorXd x = planner.plannedStateAt(dt);
+  m.target.setZero();
+  m.target.head(d) = x.head(d);
+  m.target_velocity.head(d) = x.segment(d, d);
+  for (const auto& state : planner.lastPathStates()) {
+    Vector3d p = Vector3d::Zero();
+    p.head(d) = state.head(d);
+    m.plan.push_back(p);
+  }
+  return m;
+}
+
+Motion polylineMotion(std::vector<Vector3d> plan, const Vector3d& position,
+                      const Vector3d& measured, double max_speed, double dt) {
+  Motion m;
+  m.kind = Motion::Kind::Polyline;
+  m.plan = std::move(plan);
+  m.target = position;
+  if (m.plan.empty()) return m;
+  // Follow the path at maximum speed for one step, from where the robot really is.
+  m.target = position + (alongPolyline(m.plan, max_speed * dt) - measured);
+  m.target_velocity = (m.target - position) / dt;
+  return m;
+}
+
+Vector3d motionSample(const Motion& motion, const Vector3d& position, const Vector3d& velocity,
+                      const Vector3d& measured, const Vector3d& executed_end, double s, double dt,
+                      double max_speed) {
+  if (motion.kind == Motion::Kind::Hermite) {
+    return hermite(position, velocity, executed_end, motion.target_velocity, s, dt);
+  }
+  // Along the followed polyline, the noise blended in linearly.
+  const Vector3d along =
+      motion.plan.empty()
+          ? position
+          : Vector3d(position + (alongPolyline(motion.plan, max_speed * dt * s) - measured));
+  return along + s * (executed_end - motion.target);
+}
+
+SampleCheck checkSample(const scene::SceneDistance& truth, const scene::Scene& sc,
+                        const Vector3d& p, double time) {
+  SampleCheck c;
+  const bool inside = sc.workspace.contains(p);
+  const double clearance = truth.minDistance(p, time) - sc.robot.radius;
+  c.hit = clearance < 0.0 || !inside;
+  c.clearance = inside ? clearance : -1.0;
+  return c;
+}
+
+void SampleTally::add(const Vector3d& p, double time, const SampleCheck& check,
+                      EpisodeResult& result) {
+  min_clearance_ = std::min(min_clearance_, check.clearance);
+  collided_ += check.hit ? 1 : 0;
+  ++total_;
+  if (!result.executed.empty()) distance_ += (p - result.executed.back()).norm();
+  result.executed.push_back(p);
+  result.executed_times.push_back(time);
+  result.executed_in_collision.push_back(check.hit ? 1 : 0);
+}
+
+void SampleTally::finish(EpisodeMetrics& m) const {
+  m.min_clearance = min_clearance_;
+  m.distance = distance_;
+  m.collided = collided_ > 0;
+  m.collision_intensity = 100.0 * collided_ / std::max(1, total_);
+}
+
+void finishMetrics(EpisodeMetrics& m, const Vector3d& final_position, const Vector3d& goal,
+                   double tolerance, std::vector<double> step_ms) {
+  m.final_goal_distance = (final_position - goal).norm();
+  m.reached_goal = m.final_goal_distance <= tolerance;
+  m.success = m.reached_goal && !m.collided;
+  m.time_step_median_ms = percentile(step_ms, 0.5);
+  m.time_step_p95_ms = percentile(step_ms, 0.95);
+  m.step_times_ms = std::move(step_ms);
+}
+
+}  // namespace steps
+
+// ---- the episode ----------------------------------------------------------------------------
 
 EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOptions& options) {
   if (!sc) throw std::invalid_argument("runEpisode: no scene");
@@ -74,14 +243,14 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   const int d = sc->dimension();
   const double dt = sc->horizon.dt;
   const int steps = sc->horizon.layers();
-  const double radius = sc->robot.radius;
-  const double tolerance = options.goal_tolerance > 0 ? options.goal_tolerance : radius;
+  const double max_speed = sc->robot.max_speed;
+  const double tolerance = options.goal_tolerance > 0 ? options.goal_tolerance : sc->robot.radius;
 
   auto dyn = std::make_shared<scene::DynamicScene>(sc, options.run);
   const ob::SpaceInformationPtr si = ompl_bridge::makeSpaceInformation(dyn);
   ob::PlannerPtr planner = planners::allocatePlanner(options.planner, si);
   planners::applyParameters(*planner, options.parameters);
-  auto* graph_planner = dynamic_cast<planners::GraphPlanner*>(planner.get());
+  const auto* graph_planner = dynamic_cast<const planners::GraphPlanner*>(planner.get());
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   ob::ScopedState<> start_state(si), goal_state(si);
   ompl_bridge::fromPosition(sc->start, d, start_state.get());
@@ -100,17 +269,14 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   result.planner = options.planner;
   result.run = options.run;
   EpisodeMetrics& m = result.metrics;
-  m.min_clearance = std::numeric_limits<double>::infinity();
+  steps::SampleTally tally;
+  HomotopyTracker homotopy(sc->obstacles.size());
 
   Vector3d position = sc->start;  // true state
   Vector3d velocity = Vector3d::Zero();
   Vector3d measured = position;  // the start is known exactly
   std::vector<Vector3d> travelled{position};
   std::vector<double> step_ms;
-  std::vector<Eigen::Vector2d> centres(sc->obstacles.size());
-  std::vector<Eigen::Vector2d> previous_full;  // last step's executed prefix + plan
-  int collided_samples = 0, total_samples = 0;
-  ob::ScopedState<> start(si);
   // A planner that fails with an error (not a timeout, not an approximate answer) this many
   // steps in a row will not recover: the episode stops with that error instead of printing it
   // once per step for the rest of the horizon.
@@ -119,145 +285,68 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
 
   for (int step = 0; step < steps; ++step) {
     const double t = dyn->time();
-    // ---- plan from the measured state -------------------------------------------------
-    ompl_bridge::fromPosition(measured, d, start.get());
-    pdef->clearStartStates();
-    pdef->addStartState(start);
-    pdef->clearSolutionPaths();
-    if (!graph_planner) planner->clear();  // sampling planners replan from scratch
-    const auto t0 = std::chrono::steady_clock::now();
-    const ob::PlannerStatus status =
-        planner->solve(ob::timedPlannerTerminationCondition(options.budget));
-    const bool error = status == ob::PlannerStatus::ABORT || status == ob::PlannerStatus::CRASH;
+    const steps::PlanOutcome planned =
+        steps::planStep(*planner, *pdef, measured, d, options.budget, graph_planner != nullptr);
+    const bool error =
+        planned.status == ob::PlannerStatus::ABORT || planned.status == ob::PlannerStatus::CRASH;
     error_steps = error ? error_steps + 1 : 0;
     if (error_steps == kMaxErrorSteps) {
       throw std::runtime_error("planner " + options.planner + " failed " +
                                std::to_string(kMaxErrorSteps) + " steps in a row (status '" +
-                               status.asString() + "', last at t = " + std::to_string(t) +
+                               planned.status.asString() + "', last at t = " + std::to_string(t) +
                                " s); episode stopped");
     }
-    if (!graph_planner && pdef->hasSolution()) {
-      // As SimpleSetup would: shortcut the raw tree path with what is left of the budget, so a
-      // sampling planner is followed along a sensible path rather than its tree's zig-zags.
-      if (auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath())) {
-        const double used =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        og::PathSimplifier simplifier(si);
-        simplifier.simplify(
-            *path, ob::timedPlannerTerminationCondition(std::max(0.0, options.budget - used)));
-      }
-    }
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (step == 0)
-      m.time_first_ms = ms;
+      m.time_first_ms = planned.compute_ms;
     else
-      step_ms.push_back(ms);
+      step_ms.push_back(planned.compute_ms);
 
     StepRecord record;
     record.time = t;
     record.measured = measured;
-    record.compute_ms = ms;
-    record.plan_feasible = status == ob::PlannerStatus::EXACT_SOLUTION;
+    record.compute_ms = planned.compute_ms;
+    record.plan_feasible = planned.feasible();
     if (!record.plan_feasible) ++m.infeasible_steps;
 
-    // ---- the commanded motion over this step --------------------------------------------
-    Vector3d target = position, target_velocity = Vector3d::Zero();
-    std::vector<Vector3d> plan;
-    if (graph_planner && !graph_planner->lastPathStates().empty()) {
-      const auto& states = graph_planner->lastPathStates();
-      const auto& times = graph_planner->lastPathTimes();
-      std::size_t k = 0;
-      while (k + 1 < times.size() && times[k] < dt - 1e-9) ++k;
-      target.setZero();
-      target.head(d) = states[k].head(d);
-      target_velocity.setZero();
-      target_velocity.head(d) = states[k].segment(d, d);
-      for (const auto& x : states) {
-        Vector3d p = Vector3d::Zero();
-        p.head(d) = x.head(d);
-        plan.push_back(p);
-      }
-    } else if (!graph_planner && pdef->hasSolution()) {
-      const auto path = std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
-      if (path) {
+    steps::Motion motion;
+    if (graph_planner) {
+      motion = steps::graphMotion(*graph_planner, d, dt, position);
+    } else {
+      std::vector<Vector3d> plan;
+      if (auto path = pdef->hasSolution()
+                          ? std::dynamic_pointer_cast<og::PathGeometric>(pdef->getSolutionPath())
+                          : nullptr) {
         for (std::size_t i = 0; i < path->getStateCount(); ++i) {
           plan.push_back(ompl_bridge::toPosition(path->getState(i), d));
         }
-        // Follow the path at maximum speed for one step, from where the robot really is.
-        target = position + (alongPolyline(plan, sc->robot.max_speed * dt) - measured);
-        target_velocity = (target - position) / dt;
       }
+      motion = steps::polylineMotion(std::move(plan), position, measured, max_speed, dt);
     }
-    const Vector3d executed_end = target + noise(rng, sc->noise.execution, d);
+    const Vector3d executed_end = motion.target + noise(rng, sc->noise.execution, d);
 
-    // ---- execute and check finely in time against the true moving obstacles -------------
+    // Execute, checking finely in time against the true moving obstacles.
     for (int i = 0; i < options.samples_per_step; ++i) {
       const double s = static_cast<double>(i) / options.samples_per_step;
-      Vector3d p;
-      if (graph_planner) {
-        p = hermite(position, velocity, executed_end, target_velocity, s, dt);
-      } else {
-        // Sampling planners: along the followed polyline, the noise blended in linearly.
-        const Vector3d along =
-            plan.empty() ? position
-                         : Vector3d(position +
-                                    (alongPolyline(plan, sc->robot.max_speed * dt * s) - measured));
-        p = along + s * (executed_end - target);
-      }
-      const double clearance = truth.minDistance(p, t + s * dt) - radius;
-      const bool hit = clearance < 0.0 || !sc->workspace.contains(p);
-      m.min_clearance = std::min(m.min_clearance, sc->workspace.contains(p) ? clearance : -1.0);
-      collided_samples += hit ? 1 : 0;
-      ++total_samples;
-      if (!result.executed.empty()) m.distance += (p - result.executed.back()).norm();
-      result.executed.push_back(p);
-      result.executed_times.push_back(t + s * dt);
-      result.executed_in_collision.push_back(hit ? 1 : 0);
+      const Vector3d p =
+          steps::motionSample(motion, position, velocity, measured, executed_end, s, dt, max_speed);
+      tally.add(p, t + s * dt, steps::checkSample(truth, *sc, p, t + s * dt), result);
     }
 
-    // ---- homotopy class of executed prefix + plan (2D) ----------------------------------
-    // A switch is a change of the route's class with respect to the obstacles as they are now:
-    // this step's full path and the previous step's are both read against this instant's
-    // obstacle centres, so an obstacle merely moving past does not count as a switch.
-    if (d == 2) {
-      for (std::size_t i = 0; i < centres.size(); ++i) centres[i] = dyn->position(i, t).head<2>();
-      std::vector<Eigen::Vector2d> full;
-      for (const auto& p : travelled) full.push_back(p.head<2>());
-      for (const auto& p : plan) full.push_back(p.head<2>());
-      full.push_back(sc->goal.head<2>());
-      const homotopy::Word word = homotopy::signature(full, centres);
-      record.signature = homotopy::toString(word);
-      if (step > 0 && word != homotopy::signature(previous_full, centres)) {
-        record.homotopy_switch = true;
-        ++m.homotopy_switches;
-      }
-      previous_full = std::move(full);
+    if (d == 2 && homotopy.update(*dyn, t, travelled, motion.plan, sc->goal, step == 0, record)) {
+      ++m.homotopy_switches;
     }
     if (options.record) {
-      record.plan = plan;
+      record.plan = motion.plan;
       if (graph_planner && graph_planner->trajectoryGraph()) {
-        const auto& g = *graph_planner->trajectoryGraph();
-        for (const auto& edge : g.topology().edges()) {
-          if (!edge.alive) continue;
-          graph::GraphPath single;
-          single.nodes = {edge.from, edge.to};
-          std::vector<Vector3d> poly;
-          for (const auto& x : g.densePath(single, 3)) {
-            Vector3d p = Vector3d::Zero();
-            p.head(d) = x.head(d);
-            poly.push_back(p);
-          }
-          record.graph_edges.push_back(std::move(poly));
-        }
+        record.graph_edges = graphEdges(*graph_planner->trajectoryGraph(), d);
       }
       result.steps.push_back(std::move(record));
     }
 
-    // ---- the world moves on --------------------------------------------------------------
+    // The world moves on.
     dyn->advance(dt);
     position = executed_end;
-    velocity = target_velocity;
+    velocity = motion.target_velocity;
     travelled.push_back(position);
     measured = position + noise(rng, sc->noise.localization, d);
     ++m.steps;
@@ -265,26 +354,10 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
       m.time_to_goal = dyn->time();
     }
   }
-  // The final point, checked at the horizon.
-  {
-    const double clearance = truth.minDistance(position, dyn->time()) - radius;
-    const bool hit = clearance < 0.0 || !sc->workspace.contains(position);
-    m.min_clearance = std::min(m.min_clearance, clearance);
-    collided_samples += hit ? 1 : 0;
-    ++total_samples;
-    if (!result.executed.empty()) m.distance += (position - result.executed.back()).norm();
-    result.executed.push_back(position);
-    result.executed_times.push_back(dyn->time());
-    result.executed_in_collision.push_back(hit ? 1 : 0);
-  }
-  m.collided = collided_samples > 0;
-  m.collision_intensity = 100.0 * collided_samples / std::max(1, total_samples);
-  m.final_goal_distance = (position - sc->goal).norm();
-  m.reached_goal = m.final_goal_distance <= tolerance;
-  m.success = m.reached_goal && !m.collided;
-  m.time_step_median_ms = percentile(step_ms, 0.5);
-  m.time_step_p95_ms = percentile(step_ms, 0.95);
-  m.step_times_ms = std::move(step_ms);
+  // The final point, checked at the horizon like every other sample.
+  tally.add(position, dyn->time(), steps::checkSample(truth, *sc, position, dyn->time()), result);
+  tally.finish(m);
+  steps::finishMetrics(m, position, sc->goal, tolerance, std::move(step_ms));
   return result;
 }
 

@@ -630,6 +630,15 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::refine(
   return nullptr;
 }
 
+VectorXd GraphPlanner::plannedStateAt(double t) const {
+  if (last_states_.empty() || last_times_.size() != last_states_.size()) {
+    throw std::logic_error(getName() + "::plannedStateAt: no planned path yet");
+  }
+  std::size_t k = 0;
+  while (k + 1 < last_times_.size() && last_times_[k] < t - 1e-9) ++k;
+  return last_states_[k];
+}
+
 ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCondition& ptc,
                                                   const VectorXd& goal, bool online) {
   graph_->setTime(sceneTime());

@@ -49,13 +49,10 @@ PlannerFixture makeFixture(const std::string& scene, const std::string& planner_
 // planned state at t = dt becomes the new start. Returns that state.
 ob::ScopedState<> executeOneStep(PlannerFixture& s) {
   const double dt = s.dyn->scene().horizon.dt;
-  const auto& states = s.planner->lastPathStates();
-  const auto& times = s.planner->lastPathTimes();
-  std::size_t k = 0;
-  while (k + 1 < times.size() && times[k] < dt - 1e-9) ++k;
+  const Eigen::VectorXd planned = s.planner->plannedStateAt(dt);
   ob::ScopedState<> next(s.si);
-  next[0] = states[k][0];
-  next[1] = states[k][1];
+  next[0] = planned[0];
+  next[1] = planned[1];
   s.dyn->advance(dt);
   s.pdef->clearStartStates();
   s.pdef->addStartState(next);
@@ -170,9 +167,14 @@ TEST(POSH, AnAlwaysTerminatedConditionStopsBeforeTheFirstIteration) {
     EXPECT_EQ(s.planner->trajectoryGraph(), nullptr) << name;
     EXPECT_EQ(status, ob::PlannerStatus::TIMEOUT) << name << ": " << status.asString();
     EXPECT_FALSE(s.pdef->hasSolution()) << name;
-    // A tiny budget returns too, with some answer.
+    // A tiny budget returns too: either a timeout without a path or an answer with one.
     s.planner->clear();
-    (void)s.planner->solve(0.001);
+    s.pdef->clearSolutionPaths();
+    const ob::PlannerStatus tiny = s.planner->solve(0.001);
+    EXPECT_TRUE(tiny == ob::PlannerStatus::TIMEOUT || tiny == ob::PlannerStatus::EXACT_SOLUTION ||
+                tiny == ob::PlannerStatus::APPROXIMATE_SOLUTION)
+        << name << ": " << tiny.asString();
+    EXPECT_EQ(s.pdef->hasSolution(), tiny != ob::PlannerStatus::TIMEOUT) << name;
   }
 }
 

@@ -79,6 +79,13 @@ class GraphPlanner : public ompl::base::Planner {
   /// @throws std::logic_error if there is no graph or no best path yet.
   void commitStep(const Eigen::VectorXd& measured_state);
 
+  /// The online step's target: the planned state [p; v] (2 * dimension entries) `t` seconds
+  /// after the root along the last best path, i.e. the first state of lastPathStates() at or
+  /// after t (1e-9 s tolerance), the last one when t is past the end. The support states lie
+  /// every dt, so at t = dt this is the next support state, the one commitStep() re-roots at.
+  /// @throws std::logic_error before the first solve that produced a path.
+  Eigen::VectorXd plannedStateAt(double t) const;
+
   /// Where the graph reads distances (nullptr before setup()): with our scene checker a
   /// SceneDistance over true or predicted poses, as `prediction` says.
   const distance::DistanceSource* distanceSource() const;

@@ -1,0 +1,96 @@
+#pragma once
+/// @file
+/// The parts of one online episode step (runEpisode in Episode.h is their loop), each testable
+/// alone: the planner call, the motion it commands, the executed samples of that motion, their
+/// check against the true scene, and the episode's metrics.
+
+#include <Eigen/Core>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include <ompl/base/Planner.h>
+#include <ompl/base/ProblemDefinition.h>
+
+#include "posh/online/Episode.h"
+#include "posh/scene/Scene.h"
+#include "posh/scene/SceneDistance.h"
+
+namespace posh::planners {
+class GraphPlanner;
+}
+
+namespace posh::online::steps {
+
+/// One planner call from `measured` (a full replan for sampling planners, which are cleared
+/// first and their path then shortcut with what is left of the budget; a committed step for
+/// the graph planners).
+struct PlanOutcome {
+  ompl::base::PlannerStatus status;
+  double compute_ms = 0.0;  ///< wall time of the call, shortcutting included
+  bool feasible() const { return status == ompl::base::PlannerStatus::EXACT_SOLUTION; }
+};
+PlanOutcome planStep(ompl::base::Planner& planner, ompl::base::ProblemDefinition& pdef,
+                     const Eigen::Vector3d& measured, int dimension, double budget_s,
+                     bool graph_planner);
+
+/// The motion commanded over one step of dt seconds.
+struct Motion {
+  enum class Kind {
+    /// Graph planners: a cubic Hermite from the true state to the planned state at dt.
+    Hermite,
+    /// Sampling planners: along the planned polyline at maximum speed, from where the robot
+    /// really is (the plan starts at the measured position).
+    Polyline,
+  };
+  Kind kind = Kind::Hermite;
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();           ///< planned end of the step
+  Eigen::Vector3d target_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
+  std::vector<Eigen::Vector3d> plan;  ///< the whole planned path (for records and homotopy)
+};
+
+/// A graph planner's motion: to its plannedStateAt(dt) (stay at `position` without a plan).
+Motion graphMotion(const planners::GraphPlanner& planner, int dimension, double dt,
+                   const Eigen::Vector3d& position);
+/// A sampling planner's motion along `plan` (empty: stay at `position`).
+Motion polylineMotion(std::vector<Eigen::Vector3d> plan, const Eigen::Vector3d& position,
+                      const Eigen::Vector3d& measured, double max_speed, double dt);
+
+/// The executed position at fraction s in [0, 1] of the step: the commanded motion from the
+/// true state (position, velocity) ending at `executed_end` (the target plus execution noise).
+Eigen::Vector3d motionSample(const Motion& motion, const Eigen::Vector3d& position,
+                             const Eigen::Vector3d& velocity, const Eigen::Vector3d& measured,
+                             const Eigen::Vector3d& executed_end, double s, double dt,
+                             double max_speed);
+
+/// One executed sample against the true scene: clearance = signed distance to the nearest
+/// obstacle at `time` minus the robot radius [m], and -1 outside the workspace (leaving the
+/// workspace counts as a collision, as deep as the metric needs to show it).
+struct SampleCheck {
+  double clearance = 0.0;
+  bool hit = false;  ///< clearance < 0 or outside the workspace
+};
+SampleCheck checkSample(const scene::SceneDistance& truth, const scene::Scene& scene,
+                        const Eigen::Vector3d& p, double time);
+
+/// The sample-based metrics of an episode, accumulated as the robot moves.
+class SampleTally {
+ public:
+  /// Records one executed sample (and its distance from the previous one) in `result`.
+  void add(const Eigen::Vector3d& p, double time, const SampleCheck& check, EpisodeResult& result);
+  /// Writes collided, collision_intensity, min_clearance and distance into `m`.
+  void finish(EpisodeMetrics& m) const;
+  int samples() const { return total_; }
+
+ private:
+  int collided_ = 0;
+  int total_ = 0;
+  double distance_ = 0.0;
+  double min_clearance_ = std::numeric_limits<double>::infinity();
+};
+
+/// The end-of-episode metrics from the final position and the planner call times.
+void finishMetrics(EpisodeMetrics& m, const Eigen::Vector3d& final_position,
+                   const Eigen::Vector3d& goal, double tolerance, std::vector<double> step_ms);
+
+}  // namespace posh::online::steps
