@@ -66,6 +66,8 @@ TEST(Online, PoshDoesAtLeastAsWellAsRRTXstaticInTheNarrowPassage) {
     expectMetricsComputed(rrtx);
     rrtx_successes += rrtx.metrics.success ? 1 : 0;
   }
+  // POSH must succeed at all (0 >= 0 would pass with both failing) and not trail RRTXstatic.
+  EXPECT_GE(posh_successes, 1);
   EXPECT_GE(posh_successes, rrtx_successes);
 }
 
