@@ -171,7 +171,7 @@ BenchResult runBenchmark(const BenchOptions& options) {
       throw BenchError("two scenes are named '" + sc->name + "' (" + sc->source_file + ")");
     }
     result.scenes.push_back(sc->name);
-    result.scene_data.push_back(sc.get());
+    result.scene_data.push_back(sc);
   }
   result.planners = resolvePlanners(options);
   result.runs = options.runs;

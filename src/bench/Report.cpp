@@ -281,7 +281,7 @@ std::vector<Aggregate> sceneSetAggregates(const BenchResult& result, const Scene
 }
 
 std::string toOmplLog(const BenchResult& result, std::size_t scene) {
-  const scene::Scene* sc = result.scene_data.at(scene);
+  const scene::Scene* sc = result.scene_data.at(scene).get();
   const int layers = sc ? sc->horizon.layers() : 0;
   std::ostringstream log;
   log << "OMPL version " << OMPL_MAJOR_VERSION << "." << OMPL_MINOR_VERSION << "."

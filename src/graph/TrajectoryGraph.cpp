@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "posh/factors/GpPriorFactor.h"
 #include "posh/factors/PriorFactor.h"
@@ -23,6 +24,14 @@ constexpr double kRetiredFraction = 0.25;
 using Eigen::VectorXd;
 
 namespace {
+
+// Calls f(std::integral_constant<int, D>) with D = dimension (2 or 3), so dimension-templated
+// code is written once: forDimension(dim_, [&](auto d) { constexpr int D = decltype(d)::value; });
+template <class F>
+decltype(auto) forDimension(int dimension, F&& f) {
+  if (dimension == 2) return f(std::integral_constant<int, 2>{});
+  return f(std::integral_constant<int, 3>{});
+}
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("TrajectoryGraph: " + what);
@@ -71,26 +80,19 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
   query_->safety_distance = s.safety_distance;
   query_->sigma = s.obstacle_sigma;
   query_->time_aware = s.time_aware;
-  interpolators2_.reserve(dimension == 2 ? static_cast<std::size_t>(s.check_inter) : 0);
-  interpolators3_.reserve(dimension == 3 ? static_cast<std::size_t>(s.check_inter) : 0);
-  for (int k = 1; k <= s.check_inter; ++k) {
-    const double tau = k * s.dt / (s.check_inter + 1);
-    if (dimension == 2)
-      interpolators2_.push_back(std::make_shared<const gp::GpInterpolator<2>>(tau, s.dt));
-    else
-      interpolators3_.push_back(std::make_shared<const gp::GpInterpolator<3>>(tau, s.dt));
-  }
-  if (dimension == 2) {
-    const gp::SpaceMatrix<2> qc = s.qc * gp::SpaceMatrix<2>::Identity();
-    gp_chain_prototype_ = std::make_shared<factors::GpPriorFactor<2>>(0, 1, s.dt, qc, 1.0);
+  forDimension(dimension, [&](auto d) {
+    constexpr int D = decltype(d)::value;
+    auto& interpolators = interpolatorsOf<D>();
+    interpolators.reserve(static_cast<std::size_t>(s.check_inter));
+    for (int k = 1; k <= s.check_inter; ++k) {
+      const double tau = k * s.dt / (s.check_inter + 1);
+      interpolators.push_back(std::make_shared<const gp::GpInterpolator<D>>(tau, s.dt));
+    }
+    const gp::SpaceMatrix<D> qc = s.qc * gp::SpaceMatrix<D>::Identity();
+    gp_chain_prototype_ = std::make_shared<factors::GpPriorFactor<D>>(0, 1, s.dt, qc, 1.0);
     gp_cross_prototype_ =
-        std::make_shared<factors::GpPriorFactor<2>>(0, 1, s.dt, qc, s.interconnect_noise);
-  } else {
-    const gp::SpaceMatrix<3> qc = s.qc * gp::SpaceMatrix<3>::Identity();
-    gp_chain_prototype_ = std::make_shared<factors::GpPriorFactor<3>>(0, 1, s.dt, qc, 1.0);
-    gp_cross_prototype_ =
-        std::make_shared<factors::GpPriorFactor<3>>(0, 1, s.dt, qc, s.interconnect_noise);
-  }
+        std::make_shared<factors::GpPriorFactor<D>>(0, 1, s.dt, qc, s.interconnect_noise);
+  });
   lm_ = std::make_unique<solver::LevenbergMarquardt>(s.lm);
 }
 
@@ -204,26 +206,21 @@ void TrajectoryGraph::addNodeFactors(int node) {
   const int root = topology_->root();
   if (node == root) return;  // the start prior pins it; see build() and commit()
   const double offset = (topology_->node(node).layer - rootLayer()) * settings_.dt;
-  std::shared_ptr<factors::ObstacleFactorBase> f;
-  if (dim_ == 2) {
-    f = std::make_shared<factors::ObstacleFactor<2>>(node, query_, offset, settings_.max_obstacles);
-  } else {
-    f = std::make_shared<factors::ObstacleFactor<3>>(node, query_, offset, settings_.max_obstacles);
-  }
+  const std::shared_ptr<factors::ObstacleFactorBase> f =
+      forDimension(dim_, [&](auto d) -> std::shared_ptr<factors::ObstacleFactorBase> {
+        return std::make_shared<factors::ObstacleFactor<decltype(d)::value>>(
+            node, query_, offset, settings_.max_obstacles);
+      });
   node_obstacle_[node] = f;
   node_factors_[node].obstacle = problem_->addFactor(f);
   if (node != topology_->goal() && (settings_.lower.head(dim_).array() > -1e299).all() &&
       (settings_.upper.head(dim_).array() < 1e299).all()) {
     const double margin = settings_.robot_radius + settings_.safety_distance;
-    if (dim_ == 2) {
-      node_factors_[node].bounds =
-          problem_->addFactor(std::make_shared<factors::WorkspaceBoundsFactor<2>>(
-              node, settings_.lower, settings_.upper, margin, settings_.obstacle_sigma));
-    } else {
-      node_factors_[node].bounds =
-          problem_->addFactor(std::make_shared<factors::WorkspaceBoundsFactor<3>>(
-              node, settings_.lower, settings_.upper, margin, settings_.obstacle_sigma));
-    }
+    node_factors_[node].bounds = problem_->addFactor(
+        forDimension(dim_, [&](auto d) -> std::shared_ptr<const solver::Factor> {
+          return std::make_shared<factors::WorkspaceBoundsFactor<decltype(d)::value>>(
+              node, settings_.lower, settings_.upper, margin, settings_.obstacle_sigma);
+        }));
   }
   if (node == topology_->goal()) {
     VectorXd goal_state(2 * dim_);
@@ -239,13 +236,11 @@ void TrajectoryGraph::addEdgeFactors(int edge) {
   const double offset = (topology_->node(e.from).layer - rootLayer()) * dt;
   EdgeFactors& ef = edge_factors_[edge];
   const solver::Factor& prototype = e.cross ? *gp_cross_prototype_ : *gp_chain_prototype_;
-  if (dim_ == 2) {
-    ef.gp_factor = std::make_shared<factors::GpPriorFactor<2>>(
-        e.from, e.to, static_cast<const factors::GpPriorFactor<2>&>(prototype));
-  } else {
-    ef.gp_factor = std::make_shared<factors::GpPriorFactor<3>>(
-        e.from, e.to, static_cast<const factors::GpPriorFactor<3>&>(prototype));
-  }
+  ef.gp_factor = forDimension(dim_, [&](auto d) -> std::shared_ptr<const solver::Factor> {
+    constexpr int D = decltype(d)::value;
+    return std::make_shared<factors::GpPriorFactor<D>>(
+        e.from, e.to, static_cast<const factors::GpPriorFactor<D>&>(prototype));
+  });
   ef.gp = problem_->addFactor(ef.gp_factor);
   edge_obstacle_[edge].reserve(static_cast<std::size_t>(settings_.check_inter));
   ef.interpolated.reserve(static_cast<std::size_t>(settings_.check_inter));
@@ -253,14 +248,12 @@ void TrajectoryGraph::addEdgeFactors(int edge) {
     // Lambda and Psi depend only on tau and dt (a scale of Qc cancels), so every edge shares
     // the check_inter interpolators made in the constructor.
     const std::size_t i = static_cast<std::size_t>(k - 1);
-    std::shared_ptr<factors::ObstacleFactorBase> f;
-    if (dim_ == 2) {
-      f = std::make_shared<factors::InterpolatedObstacleFactor<2>>(
-          e.from, e.to, query_, interpolators2_[i], offset, settings_.max_obstacles);
-    } else {
-      f = std::make_shared<factors::InterpolatedObstacleFactor<3>>(
-          e.from, e.to, query_, interpolators3_[i], offset, settings_.max_obstacles);
-    }
+    const std::shared_ptr<factors::ObstacleFactorBase> f =
+        forDimension(dim_, [&](auto d) -> std::shared_ptr<factors::ObstacleFactorBase> {
+          constexpr int D = decltype(d)::value;
+          return std::make_shared<factors::InterpolatedObstacleFactor<D>>(
+              e.from, e.to, query_, interpolatorsOf<D>()[i], offset, settings_.max_obstacles);
+        });
     edge_obstacle_[edge].push_back(f);
     ef.interpolated.push_back(problem_->addFactor(f));
   }
@@ -504,10 +497,9 @@ std::vector<VectorXd> TrajectoryGraph::densePath(const GraphPath& path, int per_
   const std::size_t count = (path.nodes.size() - 1) * static_cast<std::size_t>(per_edge + 1) + 1;
   out.reserve(count);
   if (times) times->reserve(count);
-  if (dim_ == 2)
-    appendDensePath<2>(*problem_, path, per_edge, settings_.dt, out, times);
-  else
-    appendDensePath<3>(*problem_, path, per_edge, settings_.dt, out, times);
+  forDimension(dim_, [&](auto d) {
+    appendDensePath<decltype(d)::value>(*problem_, path, per_edge, settings_.dt, out, times);
+  });
   return out;
 }
 

@@ -70,7 +70,11 @@ Prediction parsePrediction(const std::string& name) {
 
 struct GraphPlanner::Context {
   int dimension = 2;
-  const scene::DynamicScene* scene = nullptr;  // null for checkers that are not ours
+  // The validity checker setup() read. Held so that what `scene` and `distance` point into
+  // (the checker and the DynamicScene it shares) lives as long as this context, even if the
+  // app gives the space information another checker before calling setup() again.
+  ob::StateValidityCheckerPtr checker;
+  const scene::DynamicScene* scene = nullptr;  // owned by `checker`; null for others' checkers
   Prediction prediction = Prediction::None;    // what `distance` was made for (our scene only)
   std::unique_ptr<distance::DistanceSource> distance;
   const char* source_kind = "scene";
@@ -260,6 +264,7 @@ void GraphPlanner::setup() {
   }
   auto ctx = std::make_unique<Context>();
   ctx->dimension = static_cast<int>(rv->getDimension());
+  ctx->checker = base_checker;
   if (const auto* checker =
           dynamic_cast<const ompl_bridge::SceneValidityChecker*>(base_checker.get())) {
     // Our scene: exact FCL distances and gradients, obstacles at the scene's time.

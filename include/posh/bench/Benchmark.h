@@ -66,7 +66,9 @@ struct BenchResult {
   int runs = 0;
   std::uint64_t first_run = 0;      ///< run index of the first run (BenchOptions::first_run)
   std::vector<std::string> scenes;  ///< scene names, in input order
-  std::vector<const scene::Scene*> scene_data;  ///< valid while the options' scenes live
+  /// The scenes themselves (shared with BenchOptions::scenes, so a result outlives its options;
+  /// null entries are allowed for results built in code).
+  std::vector<std::shared_ptr<const scene::Scene>> scene_data;
   std::vector<PlannerSpec> planners;
   /// Index (scene * planners + planner) * runs + run.
   std::vector<EpisodeOutcome> episodes;

@@ -160,6 +160,13 @@ class TrajectoryGraph {
   // dimension; only the graph's own is filled).
   std::vector<std::shared_ptr<const gp::GpInterpolator<2>>> interpolators2_;
   std::vector<std::shared_ptr<const gp::GpInterpolator<3>>> interpolators3_;
+  template <int D>
+  std::vector<std::shared_ptr<const gp::GpInterpolator<D>>>& interpolatorsOf() {
+    if constexpr (D == 2)
+      return interpolators2_;
+    else
+      return interpolators3_;
+  }
   // The GP priors of chain edges and of cross edges (noise scaled by Q_I), keys 0 -> 1: every
   // edge's prior copies one of them instead of recomputing Q(dt)^-1 and its square root.
   std::shared_ptr<const solver::Factor> gp_chain_prototype_;

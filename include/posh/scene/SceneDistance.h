@@ -31,8 +31,8 @@ struct SceneDistanceOptions {
   /// Use a uniform cell grid over the obstacles' bounding balls (rebuilt lazily when the poses
   /// change, see broadphase_refresh_after) for distances() with a finite cut-off; it takes
   /// precedence over the AABB tree. A query then tests only its cell's obstacles (exact: results
-  /// are identical to the scan). perf_distance, static, one run: forest_01 (25 obstacles)
-  /// 28 ns per query against 73 (scan) and 156 (tree); 200 obstacles 31 against 484 and 275.
+  /// are identical to the scan). The grid is the fastest of the three on the forest scenes and
+  /// at 200 obstacles; measure with `build/perf_distance --benchmark_filter=distances/`.
   bool use_grid = true;
   /// With use_grid, use the grid only for scenes with at least this many obstacles.
   int grid_min_obstacles = 8;
@@ -40,10 +40,10 @@ struct SceneDistanceOptions {
   bool use_broadphase = true;
   /// With use_broadphase, build and use the tree only for scenes with at least this many
   /// obstacles; below it every obstacle is tested (exact either way: results are identical).
-  /// A tree query costs ~1 us of traversal overhead while the brute-force scan costs ~13 ns per
-  /// obstacle (bounding-ball rejection + exact routine), so the scan wins below ~100 obstacles
-  /// (perf/distance.cpp, distances/*/static: 25 obstacles 0.46 vs 1.17 us, 200 obstacles 2.8 vs
-  /// 2.0 us). 0: always use the tree when use_broadphase is set.
+  /// A tree query has a fixed traversal overhead while the brute-force scan costs a bounding-ball
+  /// rejection per obstacle, so the scan wins for small scenes; where they cross depends on the
+  /// machine (perf/distance.cpp, distances/*/static, compares them). 0: always use the tree
+  /// when use_broadphase is set.
   int broadphase_min_obstacles = 128;
   /// Obstacle poses: the true motion at the queried time (default, what a simulator knows), or
   /// the constant-velocity prediction from the scene's current time (what a planner may know).

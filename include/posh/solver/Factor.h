@@ -52,8 +52,15 @@ class Factor {
   /// @return `rows`, the number of error rows of this evaluation, 0 <= rows <= maxRows(). It may
   ///         change between evaluations (e.g. one hinge row per obstacle within a cut-off).
   ///
-  /// Must not allocate in steady state (it is called every iteration) and must be safe to call
-  /// concurrently on the same object (no mutable state), so a caller may parallelise later.
+  /// Must not allocate in steady state (it is called every iteration).
+  ///
+  /// Thread-safety: evaluate() is const, but a const call is safe to make concurrently on the
+  /// same object only for factors whose evaluation is pure arithmetic on x and their own
+  /// immutable data (PriorFactor, GpPriorFactor, WorkspaceBoundsFactor; tested in
+  /// tests/factors/test_factor_threads.cpp). Factors that read an external source inherit its
+  /// thread-safety: the obstacle factors query a distance::DistanceSource, and SceneDistance
+  /// (which refits its broadphase lazily) must be used by one thread at a time. The solver
+  /// evaluates factors from one thread.
   virtual int evaluate(const double* const* x, int block_dim, double* error,
                        double* const* jacobians) const = 0;
 
