@@ -55,10 +55,40 @@ std::string LevenbergMarquardtSummary::report() const {
   return os.str();
 }
 
+void validate(const LevenbergMarquardtOptions& o) {
+  auto require = [](bool ok, const char* field, const char* rule, double value) {
+    if (ok) return;
+    std::ostringstream s;
+    s << "LevenbergMarquardtOptions." << field << " must be " << rule << " (got " << value << ")";
+    throw std::invalid_argument(s.str());
+  };
+  auto finite = [](double v) { return std::isfinite(v); };
+  require(o.lambda_initial > 0 && finite(o.lambda_initial), "lambda_initial", "finite and > 0",
+          o.lambda_initial);
+  require(o.lambda_up > 1 && finite(o.lambda_up), "lambda_up", "finite and > 1", o.lambda_up);
+  require(o.lambda_down > 0 && o.lambda_down <= 1, "lambda_down", "in (0, 1]", o.lambda_down);
+  require(o.lambda_min >= 0 && finite(o.lambda_min), "lambda_min", "finite and >= 0", o.lambda_min);
+  require(o.lambda_max > o.lambda_min, "lambda_max", "> lambda_min", o.lambda_max);
+  require(o.min_diagonal >= 0 && finite(o.min_diagonal), "min_diagonal", "finite and >= 0",
+          o.min_diagonal);
+  require(o.max_diagonal >= o.min_diagonal, "max_diagonal", ">= min_diagonal", o.max_diagonal);
+  require(o.max_iterations >= 0, "max_iterations", ">= 0", o.max_iterations);
+  require(o.relative_tolerance >= 0 && finite(o.relative_tolerance), "relative_tolerance",
+          "finite and >= 0", o.relative_tolerance);
+  require(o.absolute_tolerance >= 0 && finite(o.absolute_tolerance), "absolute_tolerance",
+          "finite and >= 0", o.absolute_tolerance);
+  require(o.gradient_tolerance >= 0 && finite(o.gradient_tolerance), "gradient_tolerance",
+          "finite and >= 0", o.gradient_tolerance);
+  require(o.step_tolerance >= 0 && finite(o.step_tolerance), "step_tolerance", "finite and >= 0",
+          o.step_tolerance);
+}
+
 LevenbergMarquardt::LevenbergMarquardt(LevenbergMarquardtOptions options)
-    : options_(std::move(options)), linear_solver_(makeLinearSolver(options_.linear_solver)) {}
+    : options_((validate(options), std::move(options))),
+      linear_solver_(makeLinearSolver(options_.linear_solver)) {}
 
 void LevenbergMarquardt::setOptions(LevenbergMarquardtOptions options) {
+  validate(options);
   if (options.linear_solver != options_.linear_solver) {
     linear_solver_ = makeLinearSolver(options.linear_solver);
     analyzed_pattern_ = 0;
@@ -121,7 +151,11 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
     s.time_total = secondsSince(t_start);
     return s;
   }
-  if (o.record_history) s.cost_history.push_back(cost);
+  if (o.record_history) {
+    // One allocation per call: every accepted step then records without allocating.
+    s.cost_history.reserve(static_cast<std::size_t>(o.max_iterations) + 1);
+    s.cost_history.push_back(cost);
+  }
   if (stopRequested()) return s;
 
   if (ne.patternId() != analyzed_pattern_) {

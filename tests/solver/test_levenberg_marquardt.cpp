@@ -359,3 +359,44 @@ TEST(LevenbergMarquardt, EmptyProblemAndUnknownBackEnd) {
 }
 
 }  // namespace
+
+// Invalid options are refused when the optimiser is made (or given them), naming the field.
+TEST(LevenbergMarquardtOptionsValidation, NamesTheField) {
+  using posh::solver::LevenbergMarquardt;
+  using posh::solver::LevenbergMarquardtOptions;
+  EXPECT_NO_THROW(LevenbergMarquardt{LevenbergMarquardtOptions{}});
+  struct Case {
+    const char* field;
+    void (*spoil)(LevenbergMarquardtOptions&);
+  };
+  const Case cases[] = {
+      {"lambda_initial", [](LevenbergMarquardtOptions& o) { o.lambda_initial = 0.0; }},
+      {"lambda_initial", [](LevenbergMarquardtOptions& o) { o.lambda_initial = std::nan(""); }},
+      {"lambda_up", [](LevenbergMarquardtOptions& o) { o.lambda_up = 0.5; }},
+      {"lambda_down", [](LevenbergMarquardtOptions& o) { o.lambda_down = 2.0; }},
+      {"lambda_min", [](LevenbergMarquardtOptions& o) { o.lambda_min = -1.0; }},
+      {"lambda_max", [](LevenbergMarquardtOptions& o) { o.lambda_max = 1e-9; }},
+      {"min_diagonal", [](LevenbergMarquardtOptions& o) { o.min_diagonal = -1.0; }},
+      {"max_diagonal", [](LevenbergMarquardtOptions& o) { o.max_diagonal = 1e-9; }},
+      {"max_iterations", [](LevenbergMarquardtOptions& o) { o.max_iterations = -1; }},
+      {"relative_tolerance",
+       [](LevenbergMarquardtOptions& o) { o.relative_tolerance = std::nan(""); }},
+      {"absolute_tolerance", [](LevenbergMarquardtOptions& o) { o.absolute_tolerance = -1.0; }},
+      {"gradient_tolerance", [](LevenbergMarquardtOptions& o) { o.gradient_tolerance = HUGE_VAL; }},
+      {"step_tolerance", [](LevenbergMarquardtOptions& o) { o.step_tolerance = -1e-3; }},
+  };
+  for (const auto& c : cases) {
+    LevenbergMarquardtOptions o;
+    c.spoil(o);
+    try {
+      LevenbergMarquardt lm(o);
+      ADD_FAILURE() << c.field << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("LevenbergMarquardtOptions.") + c.field),
+                std::string::npos)
+          << e.what();
+    }
+    LevenbergMarquardt lm;
+    EXPECT_THROW(lm.setOptions(o), std::invalid_argument) << c.field;
+  }
+}

@@ -79,6 +79,10 @@ struct LevenbergMarquardtOptions {
   bool record_history = true;  ///< fill Summary::cost_history
 };
 
+/// Checks every numeric field. @throws std::invalid_argument naming the field, its rule and
+/// the value (the linear solver name is checked by makeLinearSolver()).
+void validate(const LevenbergMarquardtOptions& options);
+
 /// What optimize() did. Times are wall-clock seconds.
 struct LevenbergMarquardtSummary {
   int iterations = 0;             ///< step attempts (each one linear solve attempt)
@@ -120,11 +124,13 @@ struct LevenbergMarquardtSummary {
 /// instance per thread (different instances on different Problems are independent).
 class LevenbergMarquardt {
  public:
-  /// @throws std::invalid_argument for an unknown options.linear_solver.
+  /// @throws std::invalid_argument for invalid options (validate()) or an unknown
+  /// options.linear_solver.
   explicit LevenbergMarquardt(LevenbergMarquardtOptions options = {});
 
   const LevenbergMarquardtOptions& options() const { return options_; }
   /// Replace the options (re-creates the back-end if its name changed).
+  /// @throws std::invalid_argument as the constructor.
   void setOptions(LevenbergMarquardtOptions options);
 
   /// Optimise `problem` in place.
