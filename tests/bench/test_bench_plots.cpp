@@ -1,7 +1,9 @@
 // The benchmark's SVG bar charts (posh bench --plots DIR).
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
 #include <unistd.h>
+#include <regex>
 
 #include <cmath>
 #include <cstdlib>
@@ -146,7 +148,12 @@ TEST(BenchPlots, ChartsShowTheTableValues) {
   const std::string step = viz::benchChartSvg(columns, viz::BenchMetric::TimeStep, "forest");
   EXPECT_EQ(count(step, "class=\"whisker\""), 3u);
   EXPECT_NE(step.find(">p95 40.0</text>"), std::string::npos);
-  EXPECT_NE(step.find("10.0"), std::string::npos);
+  // The median is the bar's bold label: exactly "10.0" (a bare find("10.0") would also match
+  // "100.0" or an axis tick).
+  EXPECT_TRUE(std::regex_search(
+      step,
+      std::regex("font-weight=\"bold\" fill=\"[^\"]*\"[^>]*>10\\.0( \\(p95 40\\.0\\))?</text>")))
+      << step;
 
   const std::string first = viz::benchChartSvg(columns, viz::BenchMetric::TimeFirst, "forest");
   for (const char* v : {">100.0</text>", ">200.0</text>", ">300.0</text>"}) {

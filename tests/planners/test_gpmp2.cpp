@@ -7,6 +7,7 @@
 #include "PlannerTestUtil.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
+#include "posh/solver/LinearSolver.h"
 
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
@@ -95,11 +96,14 @@ TEST(GPMP2, GoesAroundAnObstacleOnTheStraightLine) {
 TEST(GPMP2, LinearBackEndsAgree) {
   const auto s = loadCommittedScene("multi_obstacle");
   std::vector<std::shared_ptr<og::PathGeometric>> paths;
-  for (const std::string solver : {"cholmod", "eigen_ldlt", "cholmod_supernodal"}) {
+  // Every back-end, the default block_cholesky first (the reference).
+  for (const std::string& solver : posh::solver::linearSolverNames()) {
     const PlanRun r = runGpmp2(s, {{"linear_solver", solver}});
     ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION) << solver;
     paths.push_back(r.path);
   }
+  ASSERT_EQ(posh::solver::linearSolverNames().front(), posh::solver::defaultLinearSolverName());
+  ASSERT_EQ(paths.size(), 4u);
   for (std::size_t k = 1; k < paths.size(); ++k) {
     ASSERT_EQ(paths[k]->getStateCount(), paths[0]->getStateCount());
     for (std::size_t i = 0; i < paths[0]->getStateCount(); ++i) {
