@@ -500,7 +500,7 @@ TEST(BenchConfig, ErrorsNameFileAndLine) {
   expectError([] { bench::parseBenchConfig("shared: {chains: 2}\n", "b.yaml"); },
               {"b.yaml:1:", "GPMP2", "chains"});  // GPMP2 has no chains
   expectError([] { bench::parseBenchConfig("POSH: {chains: 100}\n", "b.yaml"); },
-              {"b.yaml:1:", "rejected"});
+              {"b.yaml:1:", "chains: '100' is out of range", "[1, 64]"});
   expectError([] { bench::parseBenchConfig("POSH: [1, 2\n", "b.yaml"); }, {"b.yaml:"});
   expectError([] { bench::loadBenchConfig("/nonexistent/bench.yaml"); },
               {"/nonexistent/bench.yaml:0:"});
