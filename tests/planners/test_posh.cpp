@@ -384,7 +384,7 @@ TEST(Prediction, TheFormerTimeAwareParameterIsRejectedWithAPointer) {
     posh::planners::applyParameters(*planner, {{"prediction", "psychic"}});
     FAIL() << "a bad prediction was accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("none,constant_velocity,oracle"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("none | constant_velocity | oracle"), std::string::npos)
         << e.what();
   }
 }
