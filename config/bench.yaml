@@ -24,7 +24,7 @@ shared:
 
 # N_I, R_I and Q_I were tuned per algorithm, as the paper does, on runs the reported tables do
 # not use: `posh bench --scenes scenes/forest_*.yaml --first-run 100 --runs 10`, then the best
-# candidates on `--first-run 200 --runs 20` (390 forest episodes per setting; README, Benchmark).
+# candidates on `--first-run 200 --runs 20` (390 forest episodes per setting; docs/benchmarks.md).
 # Held-out forest success, POSH: (N_I, R_I, Q_I) = (4, 0.5, 100) 28.2 %, (4, 0.75, 1000)
 # 37.2 %, (6, 0.75, 1000) 40.8 %, (8, 0.75, 1000) 42.3 % (at twice the compute of 6);
 # GPMPGraph: (4, 0.5, 100) 17.7 %, (4, 1.0, 1000) 23.8 %, (6, 1.0, 1000) 26.7 %, (8, 1.0, 1000)

@@ -56,7 +56,7 @@ struct TrajectoryGraphSettings {
   /// replan leaves of its slow tail the next one starts from, so the online loop keeps
   /// converging; measured on the forest benchmark (520 episodes), 1e-4 instead of 1e-5 left
   /// every planner's success rate within 1.4 points and cut the replan's LM iterations from 19
-  /// to 11 (README, Performance).
+  /// to 11 (docs/performance.md).
   double replan_relative_tolerance = 1e-4;
 };
 
