@@ -114,8 +114,8 @@ TEST(CliScenes, ObstaclesBeyondTheDoubleRangeDoNotHangPlan) {
 
 TEST(CliScenes, PlanAcrossTheWholeRangeReportsInBoundedTime) {
   // A 2.5e6 m path used to be checked every 1 cm after planning (2.5e8 distance queries, minutes).
-  const TempScene s(scene("{dimension: 2, lower: [-1e6, -1e6], upper: [1e6, 1e6]}",
-                          "[-9e5, -9e5]", "[9e5, 9e5]", "{duration: 1000, dt: 100}",
+  const TempScene s(scene("{dimension: 2, lower: [-1e6, -1e6], upper: [1e6, 1e6]}", "[-9e5, -9e5]",
+                          "[9e5, 9e5]", "{duration: 1000, dt: 100}",
                           "  - {shape: circle, radius: 1e5, center: [0, 0]}\n"));
   const Result r = runPosh("plan " + s.path() + " --planner RRTConnect --time-limit 0.5");
   EXPECT_EQ(r.exit_code, 0) << r.output;
