@@ -461,6 +461,22 @@ Eigen::Matrix3d rotationRpy(const Vec3& rpy) {
       .toRotationMatrix();
 }
 
+// The `points` list of a waypoints or track motion, each point with its own line.
+std::vector<Vec3> readPoints(Reader& r, const MapView& v, const std::string& field, int dim) {
+  const Entry& pts = r.require(v, "points");
+  const std::string pf = field + ".points";
+  r.sequence(pts.value, pf, pts.line, loader::kMaxWaypoints, "points");
+  std::vector<Vec3> points;
+  for (std::size_t k = 0; k < pts.value.size(); ++k) {
+    const YAML::Node p = pts.value[k];
+    const std::string ef = pf + "[" + std::to_string(k) + "]";
+    const int line = lineOf(p) ? lineOf(p) : pts.line;
+    r.record(ef, line);
+    points.push_back(r.vector(p, ef, line, dim));
+  }
+  return points;
+}
+
 MotionSpec readMotion(Reader& r, const Entry& entry, const std::string& field, int dim) {
   if (!entry.value.IsMap()) {
     r.fail(entry.line, field, "expected a map, got " + describeNode(entry.value));
@@ -498,16 +514,7 @@ MotionSpec readMotion(Reader& r, const Entry& entry, const std::string& field, i
   } else if (type == "waypoints") {
     const MapView v = r.map(entry.value, field, entry.line, {"type", "points", "speed"});
     m.kind = MotionKind::Waypoints;
-    const Entry& pts = r.require(v, "points");
-    const std::string pf = field + ".points";
-    r.sequence(pts.value, pf, pts.line, loader::kMaxWaypoints, "points");
-    for (std::size_t k = 0; k < pts.value.size(); ++k) {
-      const YAML::Node p = pts.value[k];
-      const std::string ef = pf + "[" + std::to_string(k) + "]";
-      const int line = lineOf(p) ? lineOf(p) : pts.line;
-      r.record(ef, line);
-      m.points.push_back(r.vector(p, ef, line, dim));
-    }
+    m.points = readPoints(r, v, field, dim);
     m.speed = r.number(v, "speed");
   } else if (type == "track") {
     const MapView v = r.map(entry.value, field, entry.line, {"type", "times", "points", "present"});
@@ -521,16 +528,7 @@ MotionSpec readMotion(Reader& r, const Entry& entry, const std::string& field, i
       r.record(ef, line);
       m.times.push_back(r.number(t, ef, line));
     }
-    const Entry& pts = r.require(v, "points");
-    const std::string pf = field + ".points";
-    r.sequence(pts.value, pf, pts.line, loader::kMaxWaypoints, "points");
-    for (std::size_t k = 0; k < pts.value.size(); ++k) {
-      const YAML::Node p = pts.value[k];
-      const std::string ef = pf + "[" + std::to_string(k) + "]";
-      const int line = lineOf(p) ? lineOf(p) : pts.line;
-      r.record(ef, line);
-      m.points.push_back(r.vector(p, ef, line, dim));
-    }
+    m.points = readPoints(r, v, field, dim);
     if (!m.times.empty()) {
       m.present_from = m.times.front();
       m.present_until = m.times.back();
