@@ -8,7 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "planner_params.h"
+#include "PlannerParams.h"
 #include "posh/planners/PlannerRegistry.h"
 
 namespace posh::bench {

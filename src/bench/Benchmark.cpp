@@ -14,7 +14,7 @@
 #include <sstream>
 #include <thread>
 
-#include "planner_params.h"
+#include "PlannerParams.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/TrackImport.h"
 

@@ -13,8 +13,8 @@
 #include <system_error>
 #include <vector>
 
-#include "loader_rules.h"
-#include "map_loader.h"
+#include "LoaderRules.h"
+#include "MapLoader.h"
 #include "posh/scene/SceneLoader.h"
 
 namespace posh::scene::loader {

@@ -6,7 +6,7 @@
 //  - FCL's signed distance (libccd GJK/EPA) is inexact (0.14 m errors at the default tolerance)
 //    and slow when penetrating; GST_INDEP aborts the process for several penetrating pairs. The
 //    robot is a sphere, so d(p) is a point-to-shape distance, which has exact closed forms for all
-//    our shapes (distance_geometry.h). They are also the fastest option we measured.
+//    our shapes (DistanceGeometry.h). They are also the fastest option we measured.
 //  - FCL's broadphase signed-distance query stops at the first penetrating pair (FCL issue 403),
 //    so we only use the tree's AABB-overlap traversal (collide with a query object) and gather
 //    every overlapping obstacle in our own callback; the exact routine then filters by cut-off.
@@ -40,8 +40,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "cell_grid.h"
-#include "distance_geometry.h"
+#include "CellGrid.h"
+#include "DistanceGeometry.h"
 #include "posh/scene/OccupancyMap.h"
 
 namespace posh::scene {

@@ -14,8 +14,8 @@
 #include <utility>
 #include <vector>
 
-#include "loader_rules.h"
-#include "map_loader.h"
+#include "LoaderRules.h"
+#include "MapLoader.h"
 
 namespace posh::scene {
 

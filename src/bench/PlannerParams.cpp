@@ -1,4 +1,4 @@
-#include "planner_params.h"
+#include "PlannerParams.h"
 
 #include <algorithm>
 

@@ -1,4 +1,4 @@
-#include "loader_rules.h"
+#include "LoaderRules.h"
 
 #include <charconv>
 #include <cmath>
