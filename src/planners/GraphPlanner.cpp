@@ -669,7 +669,7 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   }
   last_feasible_ = best.feasible;
   last_states_ = graph_->densePath(best, params_.path_density, &last_times_);
-  const bool timed_out = last_summary_.termination == solver::TerminationReason::terminated;
+  const bool timed_out = last_summary_.termination == solver::TerminationReason::Terminated;
   if (!best.feasible && timed_out && last_summary_.iterations == 0) {
     return ob::PlannerStatus::TIMEOUT;
   }

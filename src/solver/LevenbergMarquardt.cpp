@@ -16,33 +16,33 @@ double secondsSince(Clock::time_point t0) {
 
 std::string toString(TerminationReason reason) {
   switch (reason) {
-    case TerminationReason::converged_relative:
+    case TerminationReason::ConvergedRelative:
       return "converged_relative";
-    case TerminationReason::converged_absolute:
+    case TerminationReason::ConvergedAbsolute:
       return "converged_absolute";
-    case TerminationReason::converged_gradient:
+    case TerminationReason::ConvergedGradient:
       return "converged_gradient";
-    case TerminationReason::converged_step:
+    case TerminationReason::ConvergedStep:
       return "converged_step";
-    case TerminationReason::max_iterations:
+    case TerminationReason::MaxIterations:
       return "max_iterations";
-    case TerminationReason::terminated:
+    case TerminationReason::Terminated:
       return "terminated";
-    case TerminationReason::lambda_overflow:
+    case TerminationReason::LambdaOverflow:
       return "lambda_overflow";
-    case TerminationReason::invalid_initial:
+    case TerminationReason::InvalidInitial:
       return "invalid_initial";
-    case TerminationReason::no_variables:
+    case TerminationReason::NoVariables:
       return "no_variables";
   }
   return "unknown";
 }
 
 bool LevenbergMarquardtSummary::converged() const {
-  return termination == TerminationReason::converged_relative ||
-         termination == TerminationReason::converged_absolute ||
-         termination == TerminationReason::converged_gradient ||
-         termination == TerminationReason::converged_step;
+  return termination == TerminationReason::ConvergedRelative ||
+         termination == TerminationReason::ConvergedAbsolute ||
+         termination == TerminationReason::ConvergedGradient ||
+         termination == TerminationReason::ConvergedStep;
 }
 
 std::string LevenbergMarquardtSummary::report() const {
@@ -106,7 +106,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   // than a short time limit allows.
   auto stopRequested = [&] {
     if (!o.should_stop || !o.should_stop()) return false;
-    s.termination = TerminationReason::terminated;
+    s.termination = TerminationReason::Terminated;
     s.time_total = secondsSince(t_start);
     return true;
   };
@@ -120,7 +120,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   const int n = ne.dimension();
   if (n == 0) {
     s.initial_cost = s.final_cost = problem.cost();
-    s.termination = TerminationReason::no_variables;
+    s.termination = TerminationReason::NoVariables;
     s.time_total = secondsSince(t_start);
     return s;
   }
@@ -147,7 +147,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   if (std::isinf(cost) && stopRequested()) return s;
   s.initial_cost = s.final_cost = cost;
   if (!std::isfinite(cost)) {
-    s.termination = TerminationReason::invalid_initial;
+    s.termination = TerminationReason::InvalidInitial;
     s.time_total = secondsSince(t_start);
     return s;
   }
@@ -170,11 +170,11 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   // Convergence tests that depend only on the current linearisation point.
   auto convergedHere = [&](double c) {
     if (c <= o.absolute_tolerance) {
-      s.termination = TerminationReason::converged_absolute;
+      s.termination = TerminationReason::ConvergedAbsolute;
       return true;
     }
     if (ne.gradient().lpNorm<Eigen::Infinity>() <= o.gradient_tolerance) {
-      s.termination = TerminationReason::converged_gradient;
+      s.termination = TerminationReason::ConvergedGradient;
       return true;
     }
     return false;
@@ -191,7 +191,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
       lambda *= o.lambda_up;
     }
     if (!(lambda <= o.lambda_max)) {
-      s.termination = TerminationReason::lambda_overflow;
+      s.termination = TerminationReason::LambdaOverflow;
       return false;
     }
     return true;
@@ -200,11 +200,11 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   bool done = convergedHere(cost);
   while (!done) {
     if (s.iterations >= o.max_iterations) {
-      s.termination = TerminationReason::max_iterations;
+      s.termination = TerminationReason::MaxIterations;
       break;
     }
     if (o.should_stop && o.should_stop()) {
-      s.termination = TerminationReason::terminated;
+      s.termination = TerminationReason::Terminated;
       break;
     }
     ++s.iterations;
@@ -236,7 +236,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
     }
 
     if (step_.norm() <= o.step_tolerance * (x.norm() + o.step_tolerance)) {
-      s.termination = TerminationReason::converged_step;
+      s.termination = TerminationReason::ConvergedStep;
       break;
     }
 
@@ -270,7 +270,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
       cost = trial_cost;
       if (o.record_history) s.cost_history.push_back(cost);
       if (relative_decrease < o.relative_tolerance) {
-        s.termination = TerminationReason::converged_relative;
+        s.termination = TerminationReason::ConvergedRelative;
         break;
       }
       done = convergedHere(cost);
@@ -279,7 +279,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
       // is what ends a problem that is already at its optimum up to rounding).
       if (std::isfinite(trial_cost) && std::abs(cost - trial_cost) <= o.relative_tolerance * cost &&
           predicted <= o.relative_tolerance * cost) {
-        s.termination = TerminationReason::converged_relative;
+        s.termination = TerminationReason::ConvergedRelative;
         break;
       }
       if (!raiseLambda()) break;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <utility>
 
 #include "SolverTestFactors.h"
 #include "posh/solver/LevenbergMarquardt.h"
@@ -206,7 +207,7 @@ TEST(LevenbergMarquardt, NanFactorsNeverLeakIntoValues) {
   p.addFactor(std::make_shared<NanFactor>(0, 2));
   LevenbergMarquardt lm;
   const auto s = lm.optimize(p);
-  EXPECT_EQ(s.termination, TerminationReason::invalid_initial);
+  EXPECT_EQ(s.termination, TerminationReason::InvalidInitial);
   EXPECT_EQ(p.value(0), Eigen::Vector2d(1.0, 2.0));
   EXPECT_EQ(s.iterations, 0);
 }
@@ -241,7 +242,7 @@ TEST(LevenbergMarquardt, ShouldStopIsHonouredBetweenIterations) {
   o.should_stop = [&calls] { return ++calls >= 6; };
   LevenbergMarquardt lm(o);
   const auto s = lm.optimize(p);
-  EXPECT_EQ(s.termination, TerminationReason::terminated);
+  EXPECT_EQ(s.termination, TerminationReason::Terminated);
   EXPECT_EQ(s.iterations, 2);
   EXPECT_EQ(calls, 6);
   EXPECT_LE(s.final_cost, s.initial_cost);
@@ -258,7 +259,7 @@ TEST(LevenbergMarquardt, ShouldStopIsHonouredBeforeTheFirstLinearisation) {
     o.should_stop = [&calls, stop_at] { return ++calls >= stop_at; };
     LevenbergMarquardt lm(o);
     const auto s = lm.optimize(p);
-    EXPECT_EQ(s.termination, TerminationReason::terminated) << stop_at;
+    EXPECT_EQ(s.termination, TerminationReason::Terminated) << stop_at;
     EXPECT_EQ(s.iterations, 0) << stop_at;
     // Stopped before the analysis (and, at the first two polls, before any linearisation).
     EXPECT_FALSE(s.analyzed) << stop_at;
@@ -282,7 +283,7 @@ TEST(LevenbergMarquardt, ShouldStopInterruptsALongLinearisation) {
   o.should_stop = [&calls] { return ++calls >= 3; };
   LevenbergMarquardt lm(o);
   const auto s = lm.optimize(p);
-  EXPECT_EQ(s.termination, TerminationReason::terminated);
+  EXPECT_EQ(s.termination, TerminationReason::Terminated);
   EXPECT_EQ(s.iterations, 0);
   EXPECT_FALSE(s.analyzed);
   EXPECT_EQ(calls, 4);  // the interrupted linearisation's poll, then LM's own confirmation
@@ -346,7 +347,7 @@ TEST(LevenbergMarquardt, RemoveAndAddVariablesResolvesAndRebuildsPatternOnlyThen
 TEST(LevenbergMarquardt, EmptyProblemAndUnknownBackEnd) {
   Problem p(4);
   LevenbergMarquardt lm;
-  EXPECT_EQ(lm.optimize(p).termination, TerminationReason::no_variables);
+  EXPECT_EQ(lm.optimize(p).termination, TerminationReason::NoVariables);
   LevenbergMarquardtOptions o;
   o.linear_solver = "umfpack";
   try {
@@ -399,4 +400,21 @@ TEST(LevenbergMarquardtOptionsValidation, NamesTheField) {
     LevenbergMarquardt lm;
     EXPECT_THROW(lm.setOptions(o), std::invalid_argument) << c.field;
   }
+}
+
+// The names are user-visible (LM summaries, `posh plan`): they stay lowercase whatever the
+// enumerators are called.
+TEST(LevenbergMarquardt, TerminationReasonNamesAreStable) {
+  const std::pair<TerminationReason, const char*> names[] = {
+      {TerminationReason::ConvergedRelative, "converged_relative"},
+      {TerminationReason::ConvergedAbsolute, "converged_absolute"},
+      {TerminationReason::ConvergedGradient, "converged_gradient"},
+      {TerminationReason::ConvergedStep, "converged_step"},
+      {TerminationReason::MaxIterations, "max_iterations"},
+      {TerminationReason::Terminated, "terminated"},
+      {TerminationReason::LambdaOverflow, "lambda_overflow"},
+      {TerminationReason::InvalidInitial, "invalid_initial"},
+      {TerminationReason::NoVariables, "no_variables"},
+  };
+  for (const auto& [reason, name] : names) EXPECT_EQ(toString(reason), name);
 }

@@ -37,18 +37,19 @@ enum class LambdaPolicy {
 
 /// Why optimize() stopped.
 enum class TerminationReason {
-  converged_relative,  ///< an accepted step decreased the cost by less than relative_tolerance
-  converged_absolute,  ///< cost <= absolute_tolerance
-  converged_gradient,  ///< max |J^T e| <= gradient_tolerance
-  converged_step,      ///< step norm <= step_tolerance * (|x| + step_tolerance)
-  max_iterations,      ///< max_iterations step attempts made
-  terminated,          ///< should_stop returned true
-  lambda_overflow,     ///< lambda exceeded lambda_max without finding a decreasing step
-  invalid_initial,     ///< the initial cost is not finite; values left unchanged
-  no_variables,        ///< the problem has nothing to optimise
+  ConvergedRelative,  ///< an accepted step decreased the cost by less than relative_tolerance
+  ConvergedAbsolute,  ///< cost <= absolute_tolerance
+  ConvergedGradient,  ///< max |J^T e| <= gradient_tolerance
+  ConvergedStep,      ///< step norm <= step_tolerance * (|x| + step_tolerance)
+  MaxIterations,      ///< max_iterations step attempts made
+  Terminated,         ///< should_stop returned true
+  LambdaOverflow,     ///< lambda exceeded lambda_max without finding a decreasing step
+  InvalidInitial,     ///< the initial cost is not finite; values left unchanged
+  NoVariables,        ///< the problem has nothing to optimise
 };
 
-/// Stable lowercase name, e.g. "converged_relative".
+/// Stable lowercase name (user-visible in reports), e.g. "converged_relative" for
+/// ConvergedRelative.
 std::string toString(TerminationReason reason);
 
 /// Options with the defaults used by the planners. Plain struct, copyable.
@@ -63,7 +64,7 @@ struct LevenbergMarquardtOptions {
   /// decayed to 1e-12 then needed a streak of 7-9 rejected steps to climb back (GPMP2 on
   /// multi_obstacle: 85 iterations with a 1e-12 floor, 58 with this one, same optimum).
   double lambda_min = 1e-5;
-  double lambda_max = 1e10;           ///< exceeding it ends with lambda_overflow
+  double lambda_max = 1e10;           ///< exceeding it ends with LambdaOverflow
   double min_diagonal = 1e-6;         ///< Marquardt: lower clamp of diag(J^T J) (makes H + D PD)
   double max_diagonal = 1e32;         ///< Marquardt: upper clamp of diag(J^T J)
   int max_iterations = 100;           ///< step attempts (accepted or rejected), >= 0
@@ -105,7 +106,7 @@ struct LevenbergMarquardtSummary {
   double time_total = 0.0;
   bool pattern_rebuilt = false;  ///< the normal-equation pattern was (re)built by this call
   bool analyzed = false;         ///< the symbolic analysis was (re)done by this call
-  TerminationReason termination = TerminationReason::max_iterations;
+  TerminationReason termination = TerminationReason::MaxIterations;
   /// Cost at the start and after every accepted step (non-increasing by construction).
   std::vector<double> cost_history;
 
