@@ -1,5 +1,5 @@
 #pragma once
-// Small helpers shared by the posh subcommands: option parsing and JSON output.
+// Small helpers shared by the posh subcommands: option parsing and file output.
 
 #include <cmath>
 #include <cstdint>
@@ -30,30 +30,6 @@ const std::string& optionValue(const std::vector<std::string>& args, std::size_t
 /// Splits "key=value"; throws UsageError if there is no '=' or the key is empty.
 std::pair<std::string, std::string> parseAssignment(const std::string& option,
                                                     const std::string& text);
-
-/// Minimal streaming JSON writer (objects, arrays, numbers, strings, booleans).
-class JsonWriter {
- public:
-  JsonWriter& beginObject();
-  JsonWriter& endObject();
-  JsonWriter& beginArray();
-  JsonWriter& endArray();
-  JsonWriter& key(const std::string& k);
-  JsonWriter& value(double v);  ///< non-finite numbers become null
-  JsonWriter& value(std::int64_t v);
-  JsonWriter& value(int v) { return value(static_cast<std::int64_t>(v)); }
-  JsonWriter& value(std::size_t v) { return value(static_cast<std::int64_t>(v)); }
-  JsonWriter& value(bool v);
-  JsonWriter& value(const std::string& v);
-  JsonWriter& value(const char* v) { return value(std::string(v)); }
-  std::string str() const { return out_.str(); }
-
- private:
-  void separator();
-  std::ostringstream out_;
-  std::vector<bool> first_;  // per open container: no element written yet
-  bool after_key_ = false;
-};
 
 /// Writes text to a file; throws std::runtime_error if it cannot.
 void writeFile(const std::string& path, const std::string& text);

@@ -19,6 +19,7 @@
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneLoader.h"
+#include "posh/util/JsonWriter.h"
 #include "posh/viz/SceneDrawing.h"
 
 namespace posh::apps {
@@ -229,7 +230,7 @@ int planCommand(const Args& args) {
               << " m\n";
 
   if (!o.json.empty()) {
-    JsonWriter j;
+    util::JsonWriter j;
     j.beginObject();
     j.key("scene").value(sc->name);
     j.key("planner").value(planner->getName());

@@ -8,6 +8,7 @@
 #include "Commands.h"
 #include "posh/online/Episode.h"
 #include "posh/scene/SceneLoader.h"
+#include "posh/util/JsonWriter.h"
 #include "posh/viz/EpisodeAnimation.h"
 
 namespace posh::apps {
@@ -24,7 +25,7 @@ const char* kRunUsage =
 
 void writeJson(const std::string& file, const online::EpisodeResult& r) {
   const auto& m = r.metrics;
-  JsonWriter j;
+  util::JsonWriter j;
   j.beginObject();
   j.key("scene").value(r.scene);
   j.key("planner").value(r.planner);

@@ -11,19 +11,13 @@
 #include <ompl/tools/benchmark/MachineSpecs.h>
 
 #include "posh/scene/Scene.h"
+#include "posh/util/JsonWriter.h"
 
 namespace posh::bench {
 
 namespace {
 
 // ---- formatting -------------------------------------------------------------------------------
-
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.10g", v);
-  return buffer;
-}
 
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return "-";
@@ -33,53 +27,31 @@ std::string fixed(double v, int digits) {
   return buffer;
 }
 
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buffer[8];
-          std::snprintf(buffer, sizeof buffer, "\\u%04x", static_cast<unsigned>(c));
-          out += buffer;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
+// Ten significant digits: the metrics are means over runs, far coarser than that.
+constexpr int kJsonDigits = 10;
 
-void jsonEntry(std::ostringstream& j, const Aggregate& a) {
-  j << "{\"planner\": " << jsonString(a.planner) << ", \"scene\": " << jsonString(a.scene)
-    << ", \"runs\": " << a.runs << ", \"success_rate\": " << number(a.success_rate)
-    << ", \"collision_intensity\": " << number(a.collision_intensity)
-    << ", \"distance\": " << number(a.distance)
-    << ", \"homotopy_switches\": " << number(a.homotopy_switches)
-    << ", \"time_first_ms\": " << number(a.time_first_ms)
-    << ", \"time_step_ms\": " << number(a.time_step_ms)
-    << ", \"time_step_p95_ms\": " << number(a.time_step_p95_ms) << ", \"extra\": {"
-    << "\"successes\": " << a.successes << ", \"collided_runs\": " << a.collided_runs
-    << ", \"collision_intensity_all_runs\": " << number(a.collision_intensity_all)
-    << ", \"time_to_goal\": " << number(a.time_to_goal)
-    << ", \"min_clearance\": " << number(a.min_clearance)
-    << ", \"infeasible_steps\": " << number(a.infeasible_steps)
-    << ", \"steps\": " << number(a.steps) << "}}";
+void jsonEntry(util::JsonWriter& j, const Aggregate& a) {
+  j.beginObject();
+  j.key("planner").value(a.planner);
+  j.key("scene").value(a.scene);
+  j.key("runs").value(a.runs);
+  j.key("success_rate").value(a.success_rate, kJsonDigits);
+  j.key("collision_intensity").value(a.collision_intensity, kJsonDigits);
+  j.key("distance").value(a.distance, kJsonDigits);
+  j.key("homotopy_switches").value(a.homotopy_switches, kJsonDigits);
+  j.key("time_first_ms").value(a.time_first_ms, kJsonDigits);
+  j.key("time_step_ms").value(a.time_step_ms, kJsonDigits);
+  j.key("time_step_p95_ms").value(a.time_step_p95_ms, kJsonDigits);
+  j.key("extra").beginObject();
+  j.key("successes").value(a.successes);
+  j.key("collided_runs").value(a.collided_runs);
+  j.key("collision_intensity_all_runs").value(a.collision_intensity_all, kJsonDigits);
+  j.key("time_to_goal").value(a.time_to_goal, kJsonDigits);
+  j.key("min_clearance").value(a.min_clearance, kJsonDigits);
+  j.key("infeasible_steps").value(a.infeasible_steps, kJsonDigits);
+  j.key("steps").value(a.steps, kJsonDigits);
+  j.endObject();
+  j.endObject();
 }
 
 // ---- Markdown ---------------------------------------------------------------------------------
@@ -181,21 +153,19 @@ std::string oneLine(std::string s) {
 }  // namespace
 
 std::string toJson(const BenchResult& result) {
-  std::ostringstream j;
-  j << "{\"runs_per_scene\": " << result.runs << ",\n \"results\": [";
-  const auto scenes = perScene(result);
-  for (std::size_t i = 0; i < scenes.size(); ++i) {
-    j << (i ? ",\n  " : "\n  ");
-    jsonEntry(j, scenes[i]);
-  }
-  j << "\n ],\n \"totals\": [";
-  const auto all = totals(result);
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    j << (i ? ",\n  " : "\n  ");
-    jsonEntry(j, all[i]);
-  }
-  j << "\n ]}\n";
-  return j.str();
+  // One aggregate per line, so the file diffs well between runs.
+  util::JsonWriter j(util::JsonWriter::Style::Spaced);
+  j.beginObject();
+  j.key("runs_per_scene").value(result.runs);
+  const auto list = [&j](const char* name, const std::vector<Aggregate>& aggregates) {
+    j.lineBreak(1).key(name).beginArray();
+    for (const auto& a : aggregates) jsonEntry(j.lineBreak(2), a);
+    j.lineBreak(1).endArray();
+  };
+  list("results", perScene(result));
+  list("totals", totals(result));
+  j.endObject();
+  return j.str() + "\n";
 }
 
 std::string toMarkdown(const BenchResult& result) {
