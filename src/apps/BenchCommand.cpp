@@ -132,90 +132,85 @@ int benchCommand(const Args& args) {
   bool no_config = false, quiet = false, verbose = false;
   double window_length = 0.0, window_step = 0.0;
   try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (a == "--quiet") {
-        quiet = true;
-        continue;
-      }
-      if (a == "--verbose") {
-        verbose = true;
-        continue;
-      }
-      if (a == "--no-config") {
-        no_config = true;
-        continue;
-      }
-      if (a == "--scenes") {
-        const std::size_t first = i + 1;
-        while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0) {
-          scene_files.push_back(args[++i]);
-        }
-        if (i + 1 == first) throw UsageError("--scenes needs at least one FILE");
-        continue;
-      }
-      if (a.rfind("--", 0) != 0) throw UsageError("unexpected argument '" + a + "'");
-      const std::string& v =
-          optionValue(args, i,
-                      {"--planners", "--runs", "--first-run", "--threads", "--budget", "--set",
-                       "--config", "--json", "--markdown", "--ompl-log", "--plots"});
-      if (a == "--planners") {
-        options.planners = split(v, ',');
-        if (options.planners.empty()) throw UsageError("--planners needs at least one name");
-      } else if (a == "--runs") {
-        const auto n = parseCount(a, v);
-        if (n < 1 || n > 100000) throw UsageError("--runs must be in [1, 100000]");
-        options.runs = static_cast<int>(n);
-      } else if (a == "--family") {
-        for (const auto& f : split(v, ',')) {
-          const auto valid = scene::sceneFamilies();
-          if (std::find(valid.begin(), valid.end(), f) == valid.end()) {
-            throw UsageError("unknown --family '" + f + "'; valid: forest, passage, crossing");
-          }
-          families.push_back(f);
-        }
-        if (families.empty()) throw UsageError("--family needs at least one name");
-      } else if (a == "--seeds") {
-        const auto colon = v.find(':');
-        if (colon == std::string::npos) throw UsageError("--seeds must be A:B, got '" + v + "'");
-        seed_first = parseCount(a, v.substr(0, colon));
-        seed_last = parseCount(a, v.substr(colon + 1));
-        if (seed_last < seed_first || seed_last - seed_first >= 10000) {
-          throw UsageError("--seeds A:B needs A <= B and at most 10000 seeds");
-        }
-      } else if (a == "--first-run") {
-        const auto n = parseCount(a, v);
-        if (n > 1000000000) throw UsageError("--first-run must be at most 1000000000");
-        options.first_run = static_cast<std::uint64_t>(n);
-      } else if (a == "--threads") {
-        const auto n = parseCount(a, v);
-        if (n < 1 || n > 1024) throw UsageError("--threads must be in [1, 1024]");
-        options.threads = static_cast<unsigned>(n);
-      } else if (a == "--budget") {
-        options.budget = parseNumber(a, v);
-        if (!(options.budget > 0)) throw UsageError("--budget must be > 0");
-      } else if (a == "--set") {
-        options.parameters.push_back(parseAssignment(a, v));
-      } else if (a == "--config") {
-        config_file = v;
-      } else if (a == "--json") {
-        json = v;
-      } else if (a == "--markdown") {
-        markdown = v;
-      } else if (a == "--ompl-log") {
-        ompl_log = v;
-      } else if (a == "--plots") {
-        plots = v;
-      } else if (a == "--windows") {
-        window_length = parseNumber(a, v);
-        if (!(window_length > 0)) throw UsageError("--windows must be > 0");
-      } else if (a == "--window-step") {
-        window_step = parseNumber(a, v);
-        if (!(window_step > 0)) throw UsageError("--window-step must be > 0");
-      } else {
-        throw UsageError("unknown option " + a);
-      }
-    }
+    ArgParser()
+        .flag("--quiet", quiet)
+        .flag("--verbose", verbose)
+        .flag("--no-config", no_config)
+        .list("--scenes", "FILE", [&](const std::string& f) { scene_files.push_back(f); })
+        .option("--planners",
+                [&](const std::string& v) {
+                  options.planners = split(v, ',');
+                  if (options.planners.empty()) {
+                    throw UsageError("--planners needs at least one name");
+                  }
+                })
+        .option("--runs",
+                [&](const std::string& v) {
+                  const auto n = parseCount("--runs", v);
+                  if (n < 1 || n > 100000) throw UsageError("--runs must be in [1, 100000]");
+                  options.runs = static_cast<int>(n);
+                })
+        .option("--family",
+                [&](const std::string& v) {
+                  for (const auto& f : split(v, ',')) {
+                    const auto valid = scene::sceneFamilies();
+                    if (std::find(valid.begin(), valid.end(), f) == valid.end()) {
+                      throw UsageError("unknown --family '" + f +
+                                       "'; valid: forest, passage, crossing");
+                    }
+                    families.push_back(f);
+                  }
+                  if (families.empty()) throw UsageError("--family needs at least one name");
+                })
+        .option("--seeds",
+                [&](const std::string& v) {
+                  const auto colon = v.find(':');
+                  if (colon == std::string::npos) {
+                    throw UsageError("--seeds must be A:B, got '" + v + "'");
+                  }
+                  seed_first = parseCount("--seeds", v.substr(0, colon));
+                  seed_last = parseCount("--seeds", v.substr(colon + 1));
+                  if (seed_last < seed_first || seed_last - seed_first >= 10000) {
+                    throw UsageError("--seeds A:B needs A <= B and at most 10000 seeds");
+                  }
+                })
+        .option("--first-run",
+                [&](const std::string& v) {
+                  const auto n = parseCount("--first-run", v);
+                  if (n > 1000000000) throw UsageError("--first-run must be at most 1000000000");
+                  options.first_run = static_cast<std::uint64_t>(n);
+                })
+        .option("--threads",
+                [&](const std::string& v) {
+                  const auto n = parseCount("--threads", v);
+                  if (n < 1 || n > 1024) throw UsageError("--threads must be in [1, 1024]");
+                  options.threads = static_cast<unsigned>(n);
+                })
+        .option("--budget",
+                [&](const std::string& v) {
+                  options.budget = parseNumber("--budget", v);
+                  if (!(options.budget > 0)) throw UsageError("--budget must be > 0");
+                })
+        .option("--set",
+                [&](const std::string& v) {
+                  options.parameters.push_back(parseAssignment("--set", v));
+                })
+        .option("--config", config_file)
+        .option("--json", json)
+        .option("--markdown", markdown)
+        .option("--ompl-log", ompl_log)
+        .option("--plots", plots)
+        .option("--windows",
+                [&](const std::string& v) {
+                  window_length = parseNumber("--windows", v);
+                  if (!(window_length > 0)) throw UsageError("--windows must be > 0");
+                })
+        .option("--window-step",
+                [&](const std::string& v) {
+                  window_step = parseNumber("--window-step", v);
+                  if (!(window_step > 0)) throw UsageError("--window-step must be > 0");
+                })
+        .parse(args);
     if (no_config && !config_file.empty()) {
       throw UsageError("--config and --no-config exclude each other");
     }

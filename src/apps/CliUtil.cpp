@@ -1,8 +1,8 @@
 #include "CliUtil.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
-#include <iomanip>
-#include <limits>
 
 namespace posh::apps {
 
@@ -28,16 +28,6 @@ std::uint64_t parseCount(const std::string& option, const std::string& text) {
   return std::stoull(text);
 }
 
-const std::string& optionValue(const std::vector<std::string>& args, std::size_t& i,
-                               std::initializer_list<const char*> known) {
-  const std::string& option = args.at(i);
-  bool found = false;
-  for (const char* k : known) found = found || option == k;
-  if (!found) throw UsageError("unknown option " + option);
-  if (i + 1 >= args.size()) throw UsageError("option " + option + " needs a value");
-  return args[++i];
-}
-
 std::pair<std::string, std::string> parseAssignment(const std::string& option,
                                                     const std::string& text) {
   const auto eq = text.find('=');
@@ -45,6 +35,84 @@ std::pair<std::string, std::string> parseAssignment(const std::string& option,
     throw UsageError(option + " expects key=value, got '" + text + "'");
   }
   return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+ArgParser& ArgParser::add(Option option) {
+  for (const auto& o : options_) {
+    if (o.name == option.name) throw std::logic_error("option " + option.name + " declared twice");
+  }
+  options_.push_back(std::move(option));
+  return *this;
+}
+
+ArgParser& ArgParser::flag(const std::string& name, std::function<void()> on) {
+  return add({name, 0, "", [on](const std::vector<std::string>&) { on(); }});
+}
+
+ArgParser& ArgParser::flag(const std::string& name, bool& target) {
+  return flag(name, [&target] { target = true; });
+}
+
+ArgParser& ArgParser::option(const std::string& name, ValueHandler on) {
+  return add({name, 1, "", [on](const std::vector<std::string>& v) { on(v[0]); }});
+}
+
+ArgParser& ArgParser::option(const std::string& name, std::string& target) {
+  return option(name, [&target](const std::string& v) { target = v; });
+}
+
+ArgParser& ArgParser::option(const std::string& name, double& target) {
+  return option(name, [&target, name](const std::string& v) { target = parseNumber(name, v); });
+}
+
+ArgParser& ArgParser::option(const std::string& name, std::uint64_t& target) {
+  return option(name, [&target, name](const std::string& v) { target = parseCount(name, v); });
+}
+
+ArgParser& ArgParser::values(const std::string& name, int count, ValuesHandler on) {
+  if (count < 1) throw std::logic_error("option " + name + " needs a positive value count");
+  return add({name, count, "", std::move(on)});
+}
+
+ArgParser& ArgParser::list(const std::string& name, const std::string& what, ValueHandler on) {
+  return add({name, -1, what, [on](const std::vector<std::string>& v) {
+                for (const auto& item : v) on(item);
+              }});
+}
+
+ArgParser& ArgParser::positional(ValueHandler on) {
+  positional_ = std::move(on);
+  return *this;
+}
+
+void ArgParser::parse(const std::vector<std::string>& args) const {
+  const auto isOption = [](const std::string& a) { return a.rfind("--", 0) == 0; };
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (!isOption(a)) {
+      if (!positional_) throw UsageError("unexpected argument '" + a + "'");
+      positional_(a);
+      continue;
+    }
+    const auto o = std::find_if(options_.begin(), options_.end(),
+                                [&a](const Option& option) { return option.name == a; });
+    if (o == options_.end()) throw UsageError("unknown option " + a);
+    std::vector<std::string> values;
+    if (o->count < 0) {
+      while (i + 1 < args.size() && !isOption(args[i + 1])) values.push_back(args[++i]);
+      if (values.empty()) throw UsageError(a + " needs at least one " + o->what);
+    } else {
+      const auto count = static_cast<std::size_t>(o->count);
+      if (args.size() - 1 - i < count) {
+        throw UsageError("option " + a + " needs " +
+                         (count == 1 ? std::string("a value") : std::to_string(count) + " values"));
+      }
+      values.assign(args.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                    args.begin() + static_cast<std::ptrdiff_t>(i + count) + 1);
+      i += count;
+    }
+    o->on(values);
+  }
 }
 
 void writeFile(const std::string& path, const std::string& text) {

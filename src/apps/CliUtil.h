@@ -1,13 +1,11 @@
 #pragma once
 // Small helpers shared by the posh subcommands: option parsing and file output.
 
-#include <cmath>
 #include <cstdint>
-#include <initializer_list>
-#include <map>
-#include <sstream>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace posh::apps {
@@ -18,18 +16,73 @@ class UsageError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+/// Thrown by a --help handler to stop parsing; the command prints its usage and exits 0.
+struct HelpRequested {};
+
 /// Parses a whole string as a finite number; throws UsageError naming the option.
 double parseNumber(const std::string& option, const std::string& text);
 /// Parses a whole string as a non-negative integer; throws UsageError naming the option.
 std::uint64_t parseCount(const std::string& option, const std::string& text);
-/// The value of the option args[i], advancing i to it. Throws UsageError "unknown option X" when
-/// X is not one of `known` (checked first, so an unknown last argument is named as unknown) and
-/// "option X needs a value" when X is the last argument.
-const std::string& optionValue(const std::vector<std::string>& args, std::size_t& i,
-                               std::initializer_list<const char*> known);
 /// Splits "key=value"; throws UsageError if there is no '=' or the key is empty.
 std::pair<std::string, std::string> parseAssignment(const std::string& option,
                                                     const std::string& text);
+
+/// The one command-line parser of the subcommands, declared option by option:
+///
+///   std::string json;
+///   ArgParser()
+///       .flag("--verbose", verbose)
+///       .option("--json", json)
+///       .option("--set", [&](const std::string& v) { sets.push_back(parseAssignment("--set", v));
+///       }) .values("--start", 2, [&](const std::vector<std::string>& xy) { ... })
+///       .list("--scenes", "FILE", [&](const std::string& file) { ... })
+///       .positional([&](const std::string& a) { ... })
+///       .parse(args);
+///
+/// An argument starting with "--" is an option; every other argument is positional. Handlers
+/// run in command-line order, so an option given twice runs its handler twice (repeated --set
+/// collects; a repeated --json keeps the last). A value is the next argument whatever it looks
+/// like (`--json --verbose` writes to a file named --verbose). Errors, as UsageError:
+///   "unknown option X"                 X is not declared (checked first, also for a last X)
+///   "option X needs a value"           X is declared with one value and is the last argument
+///   "option X needs N values"          fewer than N arguments follow X
+///   "X needs at least one WHAT"        a list option followed by no value
+///   "unexpected argument 'A'"          A positional argument and no positional handler
+/// and whatever a handler throws.
+class ArgParser {
+ public:
+  using ValueHandler = std::function<void(const std::string&)>;
+  using ValuesHandler = std::function<void(const std::vector<std::string>&)>;
+
+  ArgParser& flag(const std::string& name, std::function<void()> on);
+  ArgParser& flag(const std::string& name, bool& target);
+  /// One value, given to `on` each time the option appears.
+  ArgParser& option(const std::string& name, ValueHandler on);
+  ArgParser& option(const std::string& name, std::string& target);
+  /// parseNumber: a finite number.
+  ArgParser& option(const std::string& name, double& target);
+  /// parseCount: a non-negative integer.
+  ArgParser& option(const std::string& name, std::uint64_t& target);
+  /// Exactly `count` values (--start X Y).
+  ArgParser& values(const std::string& name, int count, ValuesHandler on);
+  /// One or more values, up to the next argument starting with "--" (--scenes FILE...);
+  /// `what` names a value in the error for none.
+  ArgParser& list(const std::string& name, const std::string& what, ValueHandler on);
+  ArgParser& positional(ValueHandler on);
+
+  void parse(const std::vector<std::string>& args) const;
+
+ private:
+  struct Option {
+    std::string name;
+    int count = 0;  // values; 0: a flag; -1: a list of one or more
+    std::string what;
+    ValuesHandler on;
+  };
+  ArgParser& add(Option option);
+  std::vector<Option> options_;
+  ValueHandler positional_;
+};
 
 /// Writes text to a file; throws std::runtime_error if it cannot.
 void writeFile(const std::string& path, const std::string& text);

@@ -45,76 +45,67 @@ int importTracksCommand(const Args& args) {
   double t0 = 0.0, t1 = 0.0;
   Point2 start, goal;
   try {
-    auto need = [&](std::size_t i, std::size_t n, const std::string& a) {
-      if (i + n >= args.size()) {
-        throw UsageError(a + " needs " + std::to_string(n) + " value" + (n > 1 ? "s" : ""));
+    const auto positive = [](const std::string& option, const std::string& v, double& target,
+                             bool name_value) {
+      target = parseNumber(option, v);
+      if (!(target > 0)) {
+        throw UsageError(option + " must be > 0" + (name_value ? ", got " + v : std::string()));
       }
     };
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (a == "--help" || a == "-h") {
-        std::cout << kImportUsage;
-        return 0;
-      }
-      if (a.rfind("--", 0) != 0) {
-        if (!file.empty()) throw UsageError("import-tracks takes one FILE");
-        file = a;
-        continue;
-      }
-      if (a == "--window") {
-        need(i, 2, a);
-        t0 = parseNumber(a, args[++i]);
-        t1 = parseNumber(a, args[++i]);
-        have_window = true;
-      } else if (a == "--start" || a == "--goal") {
-        need(i, 2, a);
-        Point2& p = a == "--start" ? start : goal;
-        p.x = parseNumber(a, args[++i]);
-        p.y = parseNumber(a, args[++i]);
-        (a == "--start" ? have_start : have_goal) = true;
-      } else if (a == "--transform") {
-        need(i, 4, a);
-        read.scale = parseNumber(a, args[++i]);
-        read.rotation = parseNumber(a, args[++i]);
-        read.translation.x() = parseNumber(a, args[++i]);
-        read.translation.y() = parseNumber(a, args[++i]);
-        if (!(read.scale > 0)) throw UsageError("--transform: SCALE must be > 0");
-      } else {
-        need(i, 1, a);
-        const std::string& v = args[++i];
-        if (a == "--fps") {
-          read.fps = parseNumber(a, v);
-          if (!(read.fps > 0)) throw UsageError("--fps must be > 0, got " + v);
-          have_fps = true;
-        } else if (a == "--radius") {
-          radius = parseNumber(a, v);
-          if (!(radius > 0)) throw UsageError("--radius must be > 0, got " + v);
-        } else if (a == "--map") {
-          map_path = v;
-        } else if (a == "--output") {
-          output = v;
-        } else if (a == "--name") {
-          name = v;
-        } else if (a == "--robot-radius") {
-          robot_radius = parseNumber(a, v);
-          if (!(robot_radius > 0)) throw UsageError("--robot-radius must be > 0");
-        } else if (a == "--robot-speed") {
-          robot_speed = parseNumber(a, v);
-          if (!(robot_speed > 0)) throw UsageError("--robot-speed must be > 0");
-        } else if (a == "--dt") {
-          dt = parseNumber(a, v);
-          if (!(dt > 0)) throw UsageError("--dt must be > 0");
-        } else {
-          throw UsageError("unknown option " + a);
-        }
-      }
-    }
+    const auto point = [&](const std::string& option, Point2& p, bool& have) {
+      return [option, target = &p, given = &have](const std::vector<std::string>& v) {
+        target->x = parseNumber(option, v[0]);
+        target->y = parseNumber(option, v[1]);
+        *given = true;
+      };
+    };
+    ArgParser()
+        .flag("--help", [] { throw HelpRequested{}; })  // anywhere, as -h
+        .positional([&file](const std::string& a) {
+          if (a == "-h") throw HelpRequested{};
+          if (!file.empty()) throw UsageError("import-tracks takes one FILE");
+          file = a;
+        })
+        .values("--window", 2,
+                [&](const std::vector<std::string>& v) {
+                  t0 = parseNumber("--window", v[0]);
+                  t1 = parseNumber("--window", v[1]);
+                  have_window = true;
+                })
+        .values("--start", 2, point("--start", start, have_start))
+        .values("--goal", 2, point("--goal", goal, have_goal))
+        .values("--transform", 4,
+                [&](const std::vector<std::string>& v) {
+                  read.scale = parseNumber("--transform", v[0]);
+                  read.rotation = parseNumber("--transform", v[1]);
+                  read.translation.x() = parseNumber("--transform", v[2]);
+                  read.translation.y() = parseNumber("--transform", v[3]);
+                  if (!(read.scale > 0)) throw UsageError("--transform: SCALE must be > 0");
+                })
+        .option("--fps",
+                [&](const std::string& v) {
+                  positive("--fps", v, read.fps, true);
+                  have_fps = true;
+                })
+        .option("--radius", [&](const std::string& v) { positive("--radius", v, radius, true); })
+        .option("--map", map_path)
+        .option("--output", output)
+        .option("--name", name)
+        .option("--robot-radius",
+                [&](const std::string& v) { positive("--robot-radius", v, robot_radius, false); })
+        .option("--robot-speed",
+                [&](const std::string& v) { positive("--robot-speed", v, robot_speed, false); })
+        .option("--dt", [&](const std::string& v) { positive("--dt", v, dt, false); })
+        .parse(args);
     if (file.empty()) throw UsageError("import-tracks needs a track FILE");
     if (!have_fps) throw UsageError("import-tracks needs --fps F");
     if (radius <= 0) throw UsageError("import-tracks needs --radius R");
     if (!have_start || !have_goal)
       throw UsageError("import-tracks needs --start X Y and --goal X Y");
     if (have_window && !(t1 > t0)) throw UsageError("--window needs T0 < T1");
+  } catch (const HelpRequested&) {
+    std::cout << kImportUsage;
+    return 0;
   } catch (const UsageError& e) {
     std::cerr << "posh scene import-tracks: " << e.what() << "\n" << kImportUsage;
     return 2;

@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <iostream>
 
+#include "CliUtil.h"
 #include "Commands.h"
 #include "posh/graph/PlannerParameters.h"
 
@@ -21,17 +22,21 @@ const char* kUsage =
 
 int paramsCommand(const Args& args) {
   bool markdown = false;
-  for (const auto& a : args) {
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (a == "--markdown") {
-      markdown = true;
-    } else {
-      std::cerr << "posh params: unknown option '" << a << "'\n" << kUsage;
-      return 2;
-    }
+  try {
+    ArgParser()
+        .flag("--help", [] { throw HelpRequested{}; })
+        .flag("--markdown", markdown)
+        .positional([](const std::string& a) {
+          if (a == "-h") throw HelpRequested{};
+          throw UsageError("unexpected argument '" + a + "'");
+        })
+        .parse(args);
+  } catch (const HelpRequested&) {
+    std::cout << kUsage;
+    return 0;
+  } catch (const UsageError& e) {
+    std::cerr << "posh params: " << e.what() << "\n" << kUsage;
+    return 2;
   }
   if (markdown) {
     std::cout << graph::plannerParametersMarkdown();

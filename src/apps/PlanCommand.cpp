@@ -48,34 +48,20 @@ struct PlanOptions {
 
 PlanOptions parse(const Args& args) {
   PlanOptions o;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a == "--verbose") {
-      o.verbose = true;
-      continue;
-    }
-    if (a.rfind("--", 0) != 0) {
-      if (!o.scene.empty()) throw UsageError("plan takes one SCENE");
-      o.scene = a;
-      continue;
-    }
-    const std::string& v =
-        optionValue(args, i, {"--planner", "--set", "--time-limit", "--seed", "--json", "--svg"});
-    if (a == "--planner")
-      o.planner = v;
-    else if (a == "--set")
-      o.parameters.insert(parseAssignment(a, v));
-    else if (a == "--time-limit")
-      o.time_limit = parseNumber(a, v);
-    else if (a == "--seed")
-      o.seed = parseCount(a, v);
-    else if (a == "--json")
-      o.json = v;
-    else if (a == "--svg")
-      o.svg = v;
-    else
-      throw UsageError("unknown option " + a);
-  }
+  ArgParser()
+      .flag("--verbose", o.verbose)
+      .positional([&o](const std::string& a) {
+        if (!o.scene.empty()) throw UsageError("plan takes one SCENE");
+        o.scene = a;
+      })
+      .option("--planner", o.planner)
+      .option("--set",
+              [&o](const std::string& v) { o.parameters.insert(parseAssignment("--set", v)); })
+      .option("--time-limit", o.time_limit)
+      .option("--seed", o.seed)
+      .option("--json", o.json)
+      .option("--svg", o.svg)
+      .parse(args);
   if (o.scene.empty()) throw UsageError("plan needs a SCENE file");
   if (!(o.time_limit > 0)) throw UsageError("--time-limit must be > 0");
   return o;

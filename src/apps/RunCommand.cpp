@@ -77,36 +77,23 @@ int runCommand(const Args& args) {
   bool verbose = false;
   online::EpisodeOptions options;
   try {
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (a == "--verbose") {
-        verbose = true;
-        continue;
-      }
-      if (a.rfind("--", 0) != 0) {
-        if (!scene_file.empty()) throw UsageError("run takes one SCENE");
-        scene_file = a;
-        continue;
-      }
-      const std::string& v = optionValue(
-          args, i, {"--planner", "--seed", "--set", "--budget", "--json", "--svg", "--frames"});
-      if (a == "--planner")
-        options.planner = v;
-      else if (a == "--seed")
-        options.run = parseCount(a, v);
-      else if (a == "--set")
-        options.parameters.insert(parseAssignment(a, v));
-      else if (a == "--budget")
-        options.budget = parseNumber(a, v);
-      else if (a == "--json")
-        json = v;
-      else if (a == "--svg")
-        svg = v;
-      else if (a == "--frames")
-        frames = v;
-      else
-        throw UsageError("unknown option " + a);
-    }
+    ArgParser()
+        .flag("--verbose", verbose)
+        .positional([&scene_file](const std::string& a) {
+          if (!scene_file.empty()) throw UsageError("run takes one SCENE");
+          scene_file = a;
+        })
+        .option("--planner", options.planner)
+        .option("--seed", options.run)
+        .option("--set",
+                [&options](const std::string& v) {
+                  options.parameters.insert(parseAssignment("--set", v));
+                })
+        .option("--budget", options.budget)
+        .option("--json", json)
+        .option("--svg", svg)
+        .option("--frames", frames)
+        .parse(args);
     if (scene_file.empty()) throw UsageError("run needs a SCENE file");
     if (!(options.budget > 0)) throw UsageError("--budget must be > 0");
   } catch (const UsageError& e) {

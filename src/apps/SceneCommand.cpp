@@ -58,21 +58,19 @@ int forest(const Args& args) {
   scene::ForestOptions options;
   std::string output;
   bool have_seed = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    const std::string& v = optionValue(args, i, {"--seed", "--obstacles", "--output"});
-    if (a == "--seed") {
-      options.seed = parseCount(a, v);
-      have_seed = true;
-    } else if (a == "--obstacles") {
-      options.obstacles = static_cast<int>(parseCount(a, v));
-      if (options.obstacles < 1) throw std::invalid_argument("--obstacles must be >= 1");
-    } else if (a == "--output") {
-      output = v;
-    } else {
-      return usageError("unknown option " + a);
-    }
-  }
+  ArgParser()
+      .option("--seed",
+              [&](const std::string& v) {
+                options.seed = parseCount("--seed", v);
+                have_seed = true;
+              })
+      .option("--obstacles",
+              [&](const std::string& v) {
+                options.obstacles = static_cast<int>(parseCount("--obstacles", v));
+                if (options.obstacles < 1) throw UsageError("--obstacles must be >= 1");
+              })
+      .option("--output", output)
+      .parse(args);
   if (!have_seed) return usageError("forest needs --seed S");
   const scene::Scene s = scene::generateForest(options);
   scene::validateScene(s);
@@ -95,19 +93,14 @@ int family(const std::string& name, const Args& args) {
   std::string output;
   std::uint64_t seed = 0;
   bool have_seed = false;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (i + 1 >= args.size()) return usageError("option " + a + " needs a value");
-    const std::string& v = args[++i];
-    if (a == "--seed") {
-      seed = parseCount(a, v);
-      have_seed = true;
-    } else if (a == "--output") {
-      output = v;
-    } else {
-      return usageError("unknown option " + a);
-    }
-  }
+  ArgParser()
+      .option("--seed",
+              [&](const std::string& v) {
+                seed = parseCount("--seed", v);
+                have_seed = true;
+              })
+      .option("--output", output)
+      .parse(args);
   if (!have_seed) return usageError(name + " needs --seed S");
   const scene::Scene s = scene::generateFamilyScene(name, seed);
   scene::validateScene(s);
@@ -126,23 +119,15 @@ int draw(const Args& args) {
   std::string file, svg;
   double t = 0.0;
   std::uint64_t run = 0;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& a = args[i];
-    if (a.rfind("--", 0) != 0) {
-      if (!file.empty()) return usageError("draw takes one FILE");
-      file = a;
-      continue;
-    }
-    const std::string& v = optionValue(args, i, {"--svg", "--time", "--run"});
-    if (a == "--svg")
-      svg = v;
-    else if (a == "--time")
-      t = parseNumber(a, v);
-    else if (a == "--run")
-      run = parseCount(a, v);
-    else
-      return usageError("unknown option " + a);
-  }
+  ArgParser()
+      .positional([&file](const std::string& a) {
+        if (!file.empty()) throw UsageError("draw takes one FILE");
+        file = a;
+      })
+      .option("--svg", svg)
+      .option("--time", t)
+      .option("--run", run)
+      .parse(args);
   if (file.empty() || svg.empty()) return usageError("draw needs FILE and --svg OUT");
   if (t < 0) return usageError("--time must be >= 0");
   std::shared_ptr<const scene::Scene> s;

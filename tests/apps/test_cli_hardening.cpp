@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -73,7 +74,10 @@ TEST(CliOptions, UnknownLastOptionIsNamedUnknown) {
         std::string("run scenes/narrow_passage.yaml --frobnicate"),
         std::string("bench --scenes scenes/narrow_passage.yaml --frobnicate"),
         std::string("scene draw scenes/narrow_passage.yaml --frobnicate"),
-        std::string("scene forest --seed 1 --frobnicate")}) {
+        std::string("scene forest --seed 1 --frobnicate"),
+        std::string("scene passage --seed 1 --frobnicate"),
+        std::string("scene import-tracks tracks.txt --frobnicate"),
+        std::string("params --frobnicate")}) {
     SCOPED_TRACE(args);
     const Result r = runPosh(args);
     EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -84,6 +88,31 @@ TEST(CliOptions, UnknownLastOptionIsNamedUnknown) {
   const Result r = runPosh("plan scenes/narrow_passage.yaml --planner");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.output, HasSubstr("option --planner needs a value"));
+  const Result start = runPosh("scene import-tracks tracks.txt --fps 10 --start 1");
+  EXPECT_EQ(start.exit_code, 2);
+  EXPECT_THAT(start.output, HasSubstr("option --start needs 2 values"));
+}
+
+// Every option `posh bench --help` lists is accepted (a hand-written list of the options that
+// take a value once left out --family, --seeds, --windows and --window-step). The values are
+// invalid, so each command stops at its own message before any episode runs.
+TEST(CliOptions, BenchAcceptsEveryOptionItLists) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"--family nope", "unknown --family 'nope'"},
+      {"--seeds 5", "--seeds must be A:B, got '5'"},
+      {"--windows 0", "--windows must be > 0"},
+      {"--window-step 0", "--window-step must be > 0"},
+      {"--runs 0", "--runs must be in [1, 100000]"},
+      {"--scenes", "--scenes needs at least one FILE"},
+      {"stray", "unexpected argument 'stray'"},
+  };
+  for (const auto& [args, message] : cases) {
+    SCOPED_TRACE(args);
+    const Result r = runPosh("bench " + args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("posh bench: " + message));
+    EXPECT_THAT(r.output, Not(HasSubstr("unknown option")));
+  }
 }
 
 TEST(CliScenes, HugeWorkspaceIsRejectedInsteadOfANanPath) {
