@@ -7,7 +7,8 @@
 //   static  - every query at t = 0 (obstacle poses cached),
 //   moving  - the query time cycles through the 60 layer times of a 30 s horizon, so every query
 //             re-places the moving obstacles and refits the tree (the worst case for predicted
-//             poses, where each factor layer has its own time).
+//             poses, where each factor layer has its own time); moving/broadphase_refit
+//             refits the tree after every move (broadphase_refresh_after = 0).
 // Plus per-shape point-to-obstacle costs (one obstacle, no broadphase).
 //
 // Run: build/perf_distance [--benchmark_filter=...]
@@ -66,6 +67,9 @@ void benchDistances(benchmark::State& state, std::shared_ptr<Fixture> f, SceneDi
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["obstacles"] = static_cast<double>(f->scene->obstacles.size());
+  state.counters["moving"] =
+      static_cast<double>(std::count_if(f->scene->obstacles.begin(), f->scene->obstacles.end(),
+                                        [](const Obstacle& o) { return o.isMoving(); }));
   state.counters["hits/query"] =
       benchmark::Counter(static_cast<double>(hits), benchmark::Counter::kAvgIterations);
 }
@@ -95,6 +99,14 @@ void registerScene(const std::string& name, const std::shared_ptr<Fixture>& f) {
       }
     }
   }
+  // The tree refitted after every move (broadphase_refresh_after = 0): minus
+  // moving/brute/exact, the cost of the refit the default refresh delay avoids.
+  SceneDistanceOptions refit;
+  refit.broadphase_min_obstacles = 0;
+  refit.use_grid = false;
+  refit.broadphase_refresh_after = 0;
+  benchmark::RegisterBenchmark(("distances/" + name + "/moving/broadphase_refit/exact").c_str(),
+                               benchDistances, f, refit, true);
   for (const bool broadphase : {true, false}) {
     SceneDistanceOptions o;
     o.use_broadphase = broadphase;

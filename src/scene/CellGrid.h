@@ -3,13 +3,15 @@
 // ascending order, every box that overlaps it. SceneDistance builds one over the obstacles'
 // inflated bounding balls at the poses of one time (its single-time cache) and one per group of
 // prepared query times over the balls swept through the group (prepareTimes), so a query tests
-// only its cell's obstacles. Exact by construction: a point inside a box maps into the box's
+// only its cell's obstacles: the one implementation of the grid and of its cell-sizing rule.
+// Exact by construction: a point inside a box maps into the box's
 // cell range, because the cell coordinate is monotone in the point.
 
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -25,32 +27,51 @@ class CellGrid {
 
   /// Builds the grid over boxes [lo[i], hi[i]], i < n, in `dim` (2 or 3) axes (z ignored in 2D),
   /// with cells of at least `min_edge` [m]: the finest cells within both budgets. Reuses its
-  /// buffers, so rebuilding a grid of the same size does not allocate.
-  void build(int dim, const Eigen::Vector3d* lo, const Eigen::Vector3d* hi, std::size_t n,
+  /// buffers, so rebuilding a grid of the same size does not allocate. Returns false, and
+  /// leaves the grid invalid (valid() false: the caller scans instead), when the boxes' extent
+  /// is not finite in double precision, e.g. a scene built in code with obstacles near +-1e308
+  /// (the loader's range, SceneLimits.h, keeps loaded scenes far from that). The cell count is
+  /// computed in double and compared before any conversion, so it never overflows an int, and
+  /// the coarsening loop is bounded.
+  bool build(int dim, const Eigen::Vector3d* lo, const Eigen::Vector3d* hi, std::size_t n,
              double min_edge) {
     dim_ = dim;
-    Eigen::Vector3d all_lo = Eigen::Vector3d::Constant(1e300), all_hi = -all_lo;
+    valid_ = false;
+    Eigen::Vector3d all_lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d all_hi = -all_lo;
     for (std::size_t i = 0; i < n; ++i) {
       all_lo = all_lo.cwiseMin(lo[i]);
       all_hi = all_hi.cwiseMax(hi[i]);
     }
     if (n == 0) all_lo = all_hi = Eigen::Vector3d::Zero();
     if (dim == 2) all_lo.z() = all_hi.z() = 0.0;
+    for (int a = 0; a < dim; ++a) {
+      if (!std::isfinite(all_lo[a]) || !std::isfinite(all_hi[a]) ||
+          !std::isfinite(all_hi[a] - all_lo[a])) {
+        return false;
+      }
+    }
     origin_ = all_lo;
     size_[0] = size_[1] = size_[2] = 1;
     auto range = [&](std::size_t i, int a, long& first, long& last) {
       first = std::max(0L, coordinate(a, lo[i][a]));
       last = std::min(static_cast<long>(size_[a]) - 1, coordinate(a, hi[i][a]));
     };
+    // Each pass grows the edge by 1.5; 2000 passes grow it by 1e352, past any finite extent,
+    // so the last pass always has a single cell.
     std::size_t cells = 0;
-    for (double edge = std::max(min_edge, kMinCell);; edge *= 1.5) {
+    double edge = std::max(min_edge, kMinCell);
+    for (int pass = 0;; ++pass, edge *= 1.5) {
+      if (pass == 2000 || !std::isfinite(edge)) return false;
       inv_cell_ = 1.0 / edge;
+      double count = 1.0;
+      for (int a = 0; a < dim; ++a) count *= std::floor((all_hi[a] - all_lo[a]) / edge) + 1.0;
+      if (!(count <= static_cast<double>(kMaxCells))) continue;
       cells = 1;
       for (int a = 0; a < dim; ++a) {
         size_[a] = static_cast<int>(std::floor((all_hi[a] - all_lo[a]) / edge)) + 1;
         cells *= static_cast<std::size_t>(size_[a]);
       }
-      if (cells > kMaxCells) continue;
       std::size_t items = 0;
       for (std::size_t i = 0; i < n; ++i) {
         std::size_t spanned = 1;
@@ -87,7 +108,12 @@ class CellGrid {
         cell_start_[0] = 0;
       }
     }
+    valid_ = true;
+    return true;
   }
+
+  /// Whether the last build() succeeded; cell() may only be called on a valid grid.
+  bool valid() const { return valid_; }
 
   /// The boxes of p's cell, or an empty range when p lies outside the grid (then it is inside
   /// no box).
@@ -113,6 +139,7 @@ class CellGrid {
     return i - (static_cast<double>(i) > v ? 1 : 0);
   }
 
+  bool valid_ = false;
   int dim_ = 2;
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   double inv_cell_ = 1.0;

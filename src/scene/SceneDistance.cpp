@@ -68,12 +68,8 @@ constexpr double kAabbHalfHeight2D = 1.0;
 // an obstacle whose exact distance is just below the cut-off.
 constexpr double kQueryMargin = 1.0e-6;
 
-// The cell grid: smallest cell edge [m], most cells, and the largest cut-off it is built for [m]
-// (a larger cut-off, e.g. infinity, scans every obstacle instead).
-constexpr double kGridMinCell = 0.25;
-constexpr std::size_t kGridMaxCells = std::size_t{1} << 16;
-// Most (cell, obstacle) entries, so that huge obstacles cannot make the grid huge (8 MB).
-constexpr std::size_t kGridMaxItems = std::size_t{1} << 20;
+// The largest cut-off the cell grids are built for [m] (a larger cut-off, e.g. infinity, scans
+// every obstacle instead). Cell sizes and budgets: CellGrid.h.
 constexpr double kGridMaxCutoff = 50.0;
 
 // First query radius of minDistance's growing-radius broadphase search [m]; grows x4.
@@ -151,11 +147,8 @@ struct SceneDistance::Impl {
     bool valid = false;    // built for the current poses
     int queries_since_move = 0;
     double cutoff = 0.0;  // built for query cut-offs up to this [m]
-    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-    double inv_cell = 1.0;  // 1 / cell edge [1/m]
-    int size[3] = {0, 0, 0};
-    std::vector<int> cell_start;  // CSR over cells, size cells + 1
-    std::vector<std::size_t> items;
+    detail::CellGrid cells;
+    std::vector<Eigen::Vector3d> lo, hi;  // the inflated balls' boxes (scratch of buildGrid)
   } grid;
 
   // Prepared query times (prepareTimes): every obstacle's centre at each time (rotations never
@@ -491,13 +484,16 @@ struct SceneDistance::Impl {
         frames.cutoff = cutoff;
         for (int g = 0; g < frames.groups; ++g) buildGroupGrid(g, frames.cutoff);
       }
-      const auto [first, last] = frames.grids[static_cast<std::size_t>(frames.group[f])].cell(q);
-      for (const std::size_t* it = first; it != last; ++it) {
-        if (absent[*it] || beyondAt(*it, q, cutoff, centers[*it])) continue;
-        evaluateAt(*it, q, centers[*it], od);
-        if (od.distance < cutoff) out.push_back(od);
+      const detail::CellGrid& cells = frames.grids[static_cast<std::size_t>(frames.group[f])];
+      if (cells.valid()) {  // else no grid at this extent: scan
+        const auto [first, last] = cells.cell(q);
+        for (const std::size_t* it = first; it != last; ++it) {
+          if (absent[*it] || beyondAt(*it, q, cutoff, centers[*it])) continue;
+          evaluateAt(*it, q, centers[*it], od);
+          if (od.distance < cutoff) out.push_back(od);
+        }
+        return;
       }
-      return;
     }
     for (std::size_t i = 0; i < n; ++i) {
       if (absent[i] || beyondAt(i, q, cutoff, centers[i])) continue;
@@ -546,100 +542,20 @@ struct SceneDistance::Impl {
     grid.queries_since_move = 0;
   }
 
-  // Cell coordinate of x along axis a (may lie outside [0, size[a])). Monotone in x, so a point
-  // inside an obstacle's inflated box maps into the box's cell range.
-  long cellCoordinate(int a, double x) const {
-    // Clamped first, so a far-away, infinite or NaN point cannot overflow the conversion (NaN
-    // lands outside the grid: no obstacle, as the scan also reports none).
-    double v = (x - grid.origin[a]) * grid.inv_cell;
-    v = v > -1e9 ? std::min(v, 1e9) : -1e9;
-    const long i = static_cast<long>(v);  // truncates towards zero: floor for v < 0 below
-    return i - (static_cast<double>(i) > v ? 1 : 0);
-  }
-
   // Builds the cell grid for queries up to `cutoff`; false (grid left invalid) when the
-  // obstacles' extent is not finite in double precision, e.g. a scene built in code with
-  // obstacles near +-1e308 (the loader's range, SceneLimits.h, keeps loaded scenes far from
-  // that). The cell count is computed in double and compared before any conversion, so it can
-  // never overflow an int, and the coarsening loop is bounded.
+  // obstacles' extent is not finite in double precision (CellGrid::build).
   bool buildGrid(double cutoff) {
-    const int axes = dim;
     const double c = std::max(cutoff, 0.0) + kQueryMargin;
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector3d hi = -lo;
-    for (const Body& b : bodies) {
-      lo = lo.cwiseMin(b.center - Eigen::Vector3d::Constant(b.bound + c));
-      hi = hi.cwiseMax(b.center + Eigen::Vector3d::Constant(b.bound + c));
+    const std::size_t n = bodies.size();
+    grid.lo.resize(n);
+    grid.hi.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(bodies[i].bound + c);
+      grid.lo[i] = bodies[i].center - r;
+      grid.hi[i] = bodies[i].center + r;
     }
-    if (axes == 2) lo.z() = hi.z() = 0.0;
-    for (int a = 0; a < axes; ++a) {
-      if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || !std::isfinite(hi[a] - lo[a])) {
-        return false;
-      }
-    }
-    grid.origin = lo;
-    grid.size[2] = 1;
-    // Cell range of body i along axis a, clamped to the grid.
-    auto range = [&](std::size_t i, int a, long& first, long& last) {
-      const double r = bodies[i].bound + c;
-      first = std::max(0L, cellCoordinate(a, bodies[i].center[a] - r));
-      last =
-          std::min(static_cast<long>(grid.size[a]) - 1, cellCoordinate(a, bodies[i].center[a] + r));
-    };
-    // The finest cells within both budgets (large obstacles span many cells).
-    // Each pass grows the edge by 1.5; 2000 passes grow it by 1e352, past any finite extent,
-    // so the last pass always has a single cell.
-    std::size_t cells = 0;
-    double edge = std::max(c, kGridMinCell);
-    for (int pass = 0;; ++pass, edge *= 1.5) {
-      if (pass == 2000 || !std::isfinite(edge)) return false;
-      grid.inv_cell = 1.0 / edge;
-      double count = 1.0;
-      for (int a = 0; a < axes; ++a) count *= std::floor((hi[a] - lo[a]) / edge) + 1.0;
-      if (!(count <= static_cast<double>(kGridMaxCells))) continue;
-      cells = 1;
-      for (int a = 0; a < axes; ++a) {
-        grid.size[a] = static_cast<int>(std::floor((hi[a] - lo[a]) / edge)) + 1;
-        cells *= static_cast<std::size_t>(grid.size[a]);
-      }
-      std::size_t items = 0;
-      for (std::size_t i = 0; i < bodies.size(); ++i) {
-        std::size_t spanned = 1;
-        for (int a = 0; a < axes; ++a) {
-          long first = 0, last = 0;
-          range(i, a, first, last);
-          spanned *= static_cast<std::size_t>(last - first + 1);
-        }
-        items += spanned;
-      }
-      if (items <= std::max(kGridMaxItems, bodies.size()) || cells == 1) break;
-    }
+    if (!grid.cells.build(dim, grid.lo.data(), grid.hi.data(), n, c)) return false;
     grid.cutoff = cutoff;
-    // Two passes (count, then fill) in obstacle order, so every cell's list is ascending.
-    grid.cell_start.assign(cells + 1, 0);
-    for (int pass = 0; pass < 2; ++pass) {
-      for (std::size_t i = 0; i < bodies.size(); ++i) {
-        long first[3] = {0, 0, 0}, last[3] = {0, 0, 0};
-        for (int a = 0; a < axes; ++a) range(i, a, first[a], last[a]);
-        for (long z = first[2]; z <= last[2]; ++z)
-          for (long y = first[1]; y <= last[1]; ++y)
-            for (long x = first[0]; x <= last[0]; ++x) {
-              const std::size_t k =
-                  static_cast<std::size_t>((z * grid.size[1] + y) * grid.size[0] + x);
-              if (pass == 0)
-                ++grid.cell_start[k + 1];
-              else
-                grid.items[static_cast<std::size_t>(grid.cell_start[k]++)] = i;
-            }
-      }
-      if (pass == 0) {
-        for (std::size_t k = 0; k < cells; ++k) grid.cell_start[k + 1] += grid.cell_start[k];
-        grid.items.resize(static_cast<std::size_t>(grid.cell_start[cells]));
-      } else {  // the fill advanced every start to the next cell's: shift back
-        for (std::size_t k = cells; k > 0; --k) grid.cell_start[k] = grid.cell_start[k - 1];
-        grid.cell_start[0] = 0;
-      }
-    }
     grid.valid = true;
     return true;
   }
@@ -657,20 +573,6 @@ struct SceneDistance::Impl {
       return false;
     }
     return true;
-  }
-
-  // The grid cell's obstacles for p, or an empty range when p lies outside the grid (then every
-  // obstacle is farther than the cut-off).
-  std::pair<const std::size_t*, const std::size_t*> gridCell(const Eigen::Vector3d& p) const {
-    long k = 0;
-    for (int a = dim - 1; a >= 0; --a) {
-      const long x = cellCoordinate(a, p[a]);
-      if (x < 0 || x >= grid.size[a]) return {nullptr, nullptr};
-      k = k * grid.size[a] + x;
-    }
-    const std::size_t* items = grid.items.data();
-    return {items + grid.cell_start[static_cast<std::size_t>(k)],
-            items + grid.cell_start[static_cast<std::size_t>(k) + 1]};
   }
 
   // Whether this query may use the tree; refits it once enough queries were made at this time.
@@ -825,6 +727,10 @@ SceneDistance::SceneDistance(const DynamicScene& scene, SceneDistanceOptions opt
   if (m.map && m.dim != 2) throw std::invalid_argument("SceneDistance: a map needs a 2D scene");
   m.grid.enabled = m.options.use_grid &&
                    n >= static_cast<std::size_t>(std::max(0, m.options.grid_min_obstacles));
+  if (m.grid.enabled) {  // buildGrid's scratch, so that a query never allocates it
+    m.grid.lo.resize(n);
+    m.grid.hi.resize(n);
+  }
   m.query = std::make_unique<BroadphaseObject>(std::make_shared<fcl::Sphered>(1.0));
   m.probe = std::make_shared<fcl::Sphered>(kProbeRadius);
   // Below broadphase_min_obstacles the tree is never built: useTree() then always scans.
@@ -873,7 +779,7 @@ void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
   }
   m.ensurePoses(scene_, t);
   if (m.useGrid(cutoff)) {
-    const auto [first, last] = m.gridCell(q);
+    const auto [first, last] = m.grid.cells.cell(q);
     for (const std::size_t* it = first; it != last; ++it) {
       if (m.beyond(*it, q, cutoff)) continue;
       m.evaluate(*it, q, od);

@@ -395,6 +395,46 @@ TEST(Broadphase, GridWithHugeObstaclesEqualsBruteForce) {
   }
 }
 
+// Obstacles near +-1.6e308 (a scene built in code; the loader's range keeps loaded scenes far
+// from that): the grid's extent overflows, so neither the single-time grid nor the prepared
+// times' grids can be built; both fall back to the scan, and answer as it does.
+TEST(Broadphase, GridOverAnInfiniteExtentFallsBackToTheScan) {
+  std::mt19937_64 rng(23);
+  std::vector<Obstacle> obstacles = randomScene(2, 12, 1.0, rng);
+  obstacles.push_back(testing::circleObstacle({1.6e308, 0.0}, 1.0));
+  obstacles.push_back(testing::circleObstacle({-1.6e308, 0.0}, 1.0));
+  World w = makeWorld(2, obstacles);
+  Options grid_options, brute_options;
+  grid_options.grid_min_obstacles = 0;
+  grid_options.broadphase_refresh_after = 0;
+  brute_options.use_grid = false;
+  brute_options.use_broadphase = false;
+  const SceneDistance grid(*w.dynamic, grid_options), prepared(*w.dynamic, grid_options),
+      brute(*w.dynamic, brute_options);
+  const std::vector<double> times = {0.0, 0.5, 1.0};
+  prepared.prepareTimes(times, 3.0);
+  std::uniform_real_distribution<double> pos(-45.0, 45.0);
+  std::vector<ObstacleDistance> a, b, c;
+  std::size_t reported = 0;
+  for (int j = 0; j < 300; ++j) {
+    const double t = times[static_cast<std::size_t>(j) % times.size()];
+    const Vec3 p(pos(rng), pos(rng), 0.0);
+    grid.distances(p, 3.0, t, a);
+    prepared.distances(p, 3.0, t, b);
+    brute.distances(p, 3.0, t, c);
+    ASSERT_EQ(a.size(), c.size());
+    ASSERT_EQ(b.size(), c.size());
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      ASSERT_EQ(a[k].obstacle, c[k].obstacle);
+      ASSERT_EQ(b[k].obstacle, c[k].obstacle);
+      ASSERT_EQ(a[k].distance, c[k].distance);
+      ASSERT_EQ(b[k].distance, c[k].distance);
+    }
+    reported += c.size();
+  }
+  EXPECT_GT(reported, 20u);
+}
+
 TEST(Broadphase, EqualsBruteForce3DWithMovingObstacles) {
   checkBroadphaseAgainstBruteForce(3, 30, 4);
   checkBroadphaseAgainstBruteForce(3, 200, 5);

@@ -57,9 +57,12 @@ struct SceneDistanceOptions {
   /// With moving obstacles: after the query time changes, the broadphase tree is refitted (and
   /// the grid rebuilt) only once this many queries have been made at the new time; until then
   /// those queries test every obstacle (exact either way: results are identical). Refitting costs
-  /// ~0.2 us per moving obstacle, as much as tens of brute-force queries, so alternating query
-  /// times (predicted poses, one time per factor layer) would otherwise pay it on every query. 0:
-  /// refit at once.
+  /// about 0.5 us of CPU per moving obstacle, as much as a hundred brute-force queries
+  /// (perf_distance: distances/synthetic_forest_200/moving/broadphase_refit/exact minus
+  /// .../moving/brute/exact, 114 us per refit of 200 obstacles, against 0.95 us per
+  /// .../static/brute/exact query; Release build, 2 shared cores), so alternating query times
+  /// (predicted poses, one time per factor layer) would otherwise pay it on every query. 0: refit
+  /// at once.
   int broadphase_refresh_after = 64;
   /// prepareTimes(): consecutive prepared times within this span [s] share one broadphase grid
   /// over the obstacles swept through them. Longer spans build fewer grids but list more
