@@ -234,12 +234,16 @@ std::vector<SceneSetGroup> sceneSets(const BenchResult& result) {
 }
 
 std::string sceneSetRunsText(const BenchResult& result, const SceneSetGroup& set) {
+  // A set of scenes counts episodes (scenes x runs), one scene its runs.
   const std::size_t n = set.scenes.size();
+  const auto runs = static_cast<std::size_t>(result.runs);
+  const std::string runs_text = std::to_string(runs) + (runs == 1 ? " run" : " runs");
   if (n > 1 || (n == 1 && set.name != result.scenes.at(set.scenes[0]))) {
-    return "(" + std::to_string(n) + " scene" + (n == 1 ? "" : "s") + ", " +
-           std::to_string(n * static_cast<std::size_t>(result.runs)) + " runs per planner)";
+    return "(" + std::to_string(n) + (n == 1 ? " scene" : " scenes") + " \u00d7 " + runs_text +
+           " = " + std::to_string(n * runs) + (n * runs == 1 ? " episode" : " episodes") +
+           " per planner)";
   }
-  return "(" + std::to_string(result.runs) + " runs per planner)";
+  return "(" + runs_text + " per planner)";
 }
 
 std::vector<Aggregate> sceneSetAggregates(const BenchResult& result, const SceneSetGroup& set) {

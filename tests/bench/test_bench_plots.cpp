@@ -108,8 +108,9 @@ TEST(BenchPlots, WritesOneChartPerSceneSetAndMetricAndAnIndex) {
         EXPECT_GE(count(svg, std::string(">") + planner + "</text>"), 2u);
       }
       // The title names the set and its runs, as the Markdown headings do.
-      const std::string runs =
-          set == "forest" ? "forest (2 scenes, 4 runs per planner)" : set + " (2 runs per planner)";
+      const std::string runs = set == "forest"
+                                   ? "forest (2 scenes \u00d7 2 runs = 4 episodes per planner)"
+                                   : set + " (2 runs per planner)";
       EXPECT_NE(svg.find(runs), std::string::npos);
       EXPECT_NE(svg.find("class=\"legend\""), std::string::npos);
       // Relative links only.
@@ -196,7 +197,7 @@ TEST(BenchPlotsCli, ChecksTheFolderBeforeRunning) {
   // Cannot be created: fails before any episode runs.
   EXPECT_EQ(runBench("--runs 1 --plots /proc/posh_plots_test", &out), 2);
   EXPECT_NE(out.find("/proc/posh_plots_test"), std::string::npos) << out;
-  EXPECT_EQ(out.find("runs per planner"), std::string::npos) << out;
+  EXPECT_EQ(out.find("per planner)"), std::string::npos) << out;
   // A file, not a folder.
   const fs::path file = tempDir("file");
   std::ofstream(file) << "x";

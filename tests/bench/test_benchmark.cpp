@@ -434,7 +434,9 @@ TEST(Aggregate, FollowsThePaperDefinitions) {
 
   // Both forest scenes make one "forest" table.
   const std::string md = bench::toMarkdown(r);
-  EXPECT_NE(md.find("## forest (2 scenes, 8 runs per planner)"), std::string::npos) << md;
+  EXPECT_NE(md.find("## forest (2 scenes \u00d7 4 runs = 8 episodes per planner)"),
+            std::string::npos)
+      << md;
   EXPECT_EQ(bench::sceneSet("forest_13"), "forest");
   EXPECT_EQ(bench::sceneSet("narrow_passage"), "narrow_passage");
 }

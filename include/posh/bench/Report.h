@@ -31,8 +31,9 @@ struct SceneSetGroup {
 /// report (and one set of --plots charts) each.
 std::vector<SceneSetGroup> sceneSets(const BenchResult& result);
 
-/// What a set's heading says after its name: "(2 scenes, 8 runs per planner)" for a set of
-/// several scenes or one named differently from its scene, else "(4 runs per planner)".
+/// What a set's heading says after its name: what each planner's figures pool, as
+/// "(2 scenes × 4 runs = 8 episodes per planner)" for a set of several scenes or one named
+/// differently from its scene, else "(4 runs per planner)".
 std::string sceneSetRunsText(const BenchResult& result, const SceneSetGroup& set);
 
 /// One aggregate per planner (in column order) over the scenes of `set`, labelled set.name.
