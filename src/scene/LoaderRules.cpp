@@ -31,10 +31,7 @@ std::string formatNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
-namespace {
-
-// formatNumber's text with a plain exponent as in SceneLimits.h: "1e6", "1e-4", "-1.6e308"
-// instead of to_chars' "1e+06", "1e-04".
+// "-1.6e308" instead of to_chars' "-1.6e+308".
 std::string numberText(double value) {
   std::string text = formatNumber(value);
   const std::size_t e = text.find('e');
@@ -45,8 +42,6 @@ std::string numberText(double value) {
   while (digits + 1 < text.size() && text[digits] == '0') ++digits;
   return text.substr(0, e + 1) + (negative ? "-" : "") + text.substr(digits);
 }
-
-}  // namespace
 
 std::string coordinateProblem(int component, double value) {
   if (!std::isfinite(value)) {
@@ -387,6 +382,24 @@ void Checker::motion(const std::string& at, const Obstacle& o) {
       std::string field;
       const std::string problem = trackProblem(m, &field);
       if (!problem.empty()) fail(at + field, problem);
+      if (m.times.size() > kMaxWaypoints) {
+        fail(at + ".times", "too many samples (limit " + std::to_string(kMaxWaypoints) + ")");
+      }
+      for (std::size_t k = 0; k < m.times.size(); ++k) {
+        const std::string index = "[" + std::to_string(k) + "]";
+        within(at + ".times" + index, m.times[k], -limits::kMaxTrackTime, false,
+               limits::kMaxTrackTime, "s");
+        position(at + ".points" + index, m.points[k]);
+        if (k == 0) continue;
+        // Finite and bounded, as every other speed: prediction extrapolates these velocities.
+        const double v =
+            (m.points[k] - m.points[k - 1]).head(dim_).norm() / (m.times[k] - m.times[k - 1]);
+        if (!(v <= limits::kMaxSpeed)) {
+          fail(at + ".points" + index, "speed " + numberText(v) + " m/s from points[" +
+                                           std::to_string(k - 1) + "] exceeds the scene limit " +
+                                           numberText(limits::kMaxSpeed) + " m/s");
+        }
+      }
       return;
     }
   }

@@ -34,6 +34,9 @@ double signedArea(const std::vector<Eigen::Vector2d>& vertices);
 /// True for a name matching [A-Za-z0-9_-]+.
 bool isValidName(const std::string& name);
 
+/// formatNumber's text with a plain exponent as SceneLimits.h writes it: "1e6", "1e-4".
+std::string numberText(double value);
+
 /// Why a coordinate is outside the scene range (SceneLimits.h), or "" if it is inside.
 std::string coordinateProblem(int component, double value);
 

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <system_error>
+#include <utility>
 #include <vector>
 
 #include "LoaderRules.h"
@@ -188,8 +189,15 @@ std::shared_ptr<const OccupancyMap> readMap(const YAML::Node& node, const std::s
 
   spec.resolution = keys.number("resolution", 0.0, true);
   keys.find("resolution", &at);
+  const int resolution_line = at;
   if (!(spec.resolution > 0.0)) {
     keys.fail(at, "resolution", "must be > 0 [m per cell], got " + formatNumber(spec.resolution));
+  }
+  if (spec.resolution < limits::kMinMapResolution || spec.resolution > limits::kMaxMapResolution) {
+    keys.fail(at, "resolution",
+              "must be in [" + numberText(limits::kMinMapResolution) + ", " +
+                  numberText(limits::kMaxMapResolution) + "] m per cell, got " +
+                  numberText(spec.resolution));
   }
   const YAML::Node* origin = keys.find("origin", &at);
   if (!origin) keys.fail(keys.line, "origin", "missing required key");
@@ -200,6 +208,11 @@ std::shared_ptr<const OccupancyMap> readMap(const YAML::Node& node, const std::s
     spec.origin[static_cast<int>(d)] =
         keys.numberOf((*origin)[d], "origin[" + std::to_string(d) + "]", at);
   }
+  for (int d = 0; d < 2; ++d) {
+    const std::string problem = coordinateProblem(d, spec.origin[d]);
+    if (!problem.empty()) keys.fail(at, "origin", problem);
+  }
+  const int origin_line = at;
   for (int d = 0; d < 2; ++d) {
     if (spec.origin[d] < workspace.lower[d] || spec.origin[d] > workspace.upper[d]) {
       keys.fail(at, "origin",
@@ -246,6 +259,23 @@ std::shared_ptr<const OccupancyMap> readMap(const YAML::Node& node, const std::s
     }
   }
   const PgmImage image = readPgm(spec.image_path);
+  // The origin is in range; the far corners depend on the size and the resolution too (checked
+  // before the distance field is built).
+  const double c = std::cos(spec.origin.z()), s = std::sin(spec.origin.z());
+  const double w = image.width * spec.resolution, h = image.height * spec.resolution;
+  for (const auto& [u, v] : {std::pair{w, 0.0}, std::pair{w, h}, std::pair{0.0, h}}) {
+    const Eigen::Vector2d corner(spec.origin.x() + c * u - s * v, spec.origin.y() + s * u + c * v);
+    for (int d = 0; d < 2; ++d) {
+      if (coordinateProblem(d, corner[d]).empty()) continue;
+      keys.fail(resolution_line, "resolution",
+                std::to_string(image.width) + " x " + std::to_string(image.height) + " cells of " +
+                    numberText(spec.resolution) + " m from the origin (line " +
+                    std::to_string(origin_line) + ") reach (" + numberText(corner.x()) + ", " +
+                    numberText(corner.y()) + "), outside the scene range [-" +
+                    numberText(limits::kMaxCoordinate) + ", " + numberText(limits::kMaxCoordinate) +
+                    "] m");
+    }
+  }
   return OccupancyMap::fromImage(image, std::move(spec));
 }
 

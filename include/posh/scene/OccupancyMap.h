@@ -17,12 +17,14 @@
 #include <string>
 #include <vector>
 
+#include "posh/scene/SceneLimits.h"
+
 namespace posh::scene {
 
-/// Limits that protect the loader from hostile or mistaken inputs.
+/// Limits that protect the loader from hostile or mistaken inputs (sizes: SceneLimits.h).
 constexpr std::size_t kMaxMapFileBytes = std::size_t{32} << 20;  ///< image file size [bytes]
-constexpr std::size_t kMaxMapCells = std::size_t{1} << 22;       ///< width * height (4 Mi cells)
-constexpr int kMaxMapSide = 1 << 15;                             ///< width or height [cells]
+constexpr std::size_t kMaxMapCells = limits::kMaxMapCells;       ///< width * height (4 Mi cells)
+constexpr int kMaxMapSide = limits::kMaxMapSide;                 ///< width or height [cells]
 
 /// A grey-level image as read from a PGM file: rows top first, values in [0, maxval].
 struct PgmImage {

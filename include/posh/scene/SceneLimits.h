@@ -14,7 +14,13 @@
 //   acceleration [0, 1e6] m/s^2        random_acceleration max_acceleration
 //   time         horizon.dt in [1e-3, 1e4] s, horizon.duration <= 1e6 s
 //   layers       duration / dt in [1, util::kMaxSupportStates] (10000), a whole number
-//   counts       at most 100000 obstacles, 100000 polygon vertices, 100000 waypoints
+//   counts       at most 100000 obstacles, 100000 polygon vertices, 100000 waypoints or track
+//                samples
+//   maps         resolution in [1e-4, 1e6] m per cell, at most 32768 cells a side and 4194304
+//                (2^22) cells; the origin (x, y) and every corner of the map within the
+//                coordinate range
+//   tracks       sample times in [-1e6, 1e6] s, points within the coordinate range, speed
+//                between consecutive samples <= 1e4 m/s
 //
 // Angles (angle, rpy) only need to be finite: they are stored as a rotation matrix.
 
@@ -34,6 +40,11 @@ constexpr double kMaxDuration = 1e6;      ///< horizon.duration [s]
 constexpr int kMaxLayers = util::kMaxSupportStates;
 constexpr std::size_t kMaxObstacles = 100000;
 constexpr std::size_t kMaxVertices = 100000;
-constexpr std::size_t kMaxWaypoints = 100000;
+constexpr std::size_t kMaxWaypoints = 100000;               ///< also track samples
+constexpr double kMinMapResolution = 1e-4;                  ///< occupancy-map cell edge [m]
+constexpr double kMaxMapResolution = kMaxSize;              ///< occupancy-map cell edge [m]
+constexpr int kMaxMapSide = 1 << 15;                        ///< map width or height [cells]
+constexpr std::size_t kMaxMapCells = std::size_t{1} << 22;  ///< map width * height [cells]
+constexpr double kMaxTrackTime = kMaxDuration;              ///< |track sample time| [s]
 
 }  // namespace posh::scene::limits
