@@ -146,9 +146,7 @@ int benchCommand(const Args& args) {
                 })
         .option("--runs",
                 [&](const std::string& v) {
-                  const auto n = parseCount("--runs", v);
-                  if (n < 1 || n > 100000) throw UsageError("--runs must be in [1, 100000]");
-                  options.runs = static_cast<int>(n);
+                  options.runs = static_cast<int>(parseCountIn("--runs", v, 1, 100000));
                 })
         .option("--family",
                 [&](const std::string& v) {
@@ -182,15 +180,10 @@ int benchCommand(const Args& args) {
                 })
         .option("--threads",
                 [&](const std::string& v) {
-                  const auto n = parseCount("--threads", v);
-                  if (n < 1 || n > 1024) throw UsageError("--threads must be in [1, 1024]");
-                  options.threads = static_cast<unsigned>(n);
+                  options.threads = static_cast<unsigned>(parseCountIn("--threads", v, 1, 1024));
                 })
         .option("--budget",
-                [&](const std::string& v) {
-                  options.budget = parseNumber("--budget", v);
-                  if (!(options.budget > 0)) throw UsageError("--budget must be > 0");
-                })
+                [&](const std::string& v) { options.budget = parsePositive("--budget", v); })
         .option("--set",
                 [&](const std::string& v) {
                   options.parameters.push_back(parseAssignment("--set", v));
@@ -201,15 +194,9 @@ int benchCommand(const Args& args) {
         .option("--ompl-log", ompl_log)
         .option("--plots", plots)
         .option("--windows",
-                [&](const std::string& v) {
-                  window_length = parseNumber("--windows", v);
-                  if (!(window_length > 0)) throw UsageError("--windows must be > 0");
-                })
+                [&](const std::string& v) { window_length = parsePositive("--windows", v); })
         .option("--window-step",
-                [&](const std::string& v) {
-                  window_step = parseNumber("--window-step", v);
-                  if (!(window_step > 0)) throw UsageError("--window-step must be > 0");
-                })
+                [&](const std::string& v) { window_step = parsePositive("--window-step", v); })
         .parse(args);
     if (no_config && !config_file.empty()) {
       throw UsageError("--config and --no-config exclude each other");

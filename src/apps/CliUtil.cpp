@@ -28,6 +28,22 @@ std::uint64_t parseCount(const std::string& option, const std::string& text) {
   return std::stoull(text);
 }
 
+std::uint64_t parseCountIn(const std::string& option, const std::string& text, std::uint64_t lo,
+                           std::uint64_t hi) {
+  const std::uint64_t n = parseCount(option, text);
+  if (n < lo || n > hi) {
+    throw UsageError(option + " must be in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                     "]");
+  }
+  return n;
+}
+
+double parsePositive(const std::string& option, const std::string& text) {
+  const double v = parseNumber(option, text);
+  if (!(v > 0)) throw UsageError(option + " must be > 0");
+  return v;
+}
+
 std::pair<std::string, std::string> parseAssignment(const std::string& option,
                                                     const std::string& text) {
   const auto eq = text.find('=');

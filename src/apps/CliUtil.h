@@ -23,6 +23,11 @@ struct HelpRequested {};
 double parseNumber(const std::string& option, const std::string& text);
 /// Parses a whole string as a non-negative integer; throws UsageError naming the option.
 std::uint64_t parseCount(const std::string& option, const std::string& text);
+/// parseCount within [lo, hi]; throws UsageError "X must be in [lo, hi]".
+std::uint64_t parseCountIn(const std::string& option, const std::string& text, std::uint64_t lo,
+                           std::uint64_t hi);
+/// parseNumber, > 0; throws UsageError "X must be > 0".
+double parsePositive(const std::string& option, const std::string& text);
 /// Splits "key=value"; throws UsageError if there is no '=' or the key is empty.
 std::pair<std::string, std::string> parseAssignment(const std::string& option,
                                                     const std::string& text);

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <initializer_list>
 #include <numeric>
 #include <sstream>
+#include <utility>
 
 #include <ompl/config.h>
 #include <ompl/tools/benchmark/MachineSpecs.h>
@@ -31,25 +33,29 @@ std::string fixed(double v, int digits) {
 constexpr int kJsonDigits = 10;
 
 void jsonEntry(util::JsonWriter& j, const Aggregate& a) {
+  using Metric = std::pair<const char*, double Aggregate::*>;
+  const auto metrics = [&](std::initializer_list<Metric> list) {
+    for (const auto& [key, member] : list) j.key(key).value(a.*member, kJsonDigits);
+  };
   j.beginObject();
   j.key("planner").value(a.planner);
   j.key("scene").value(a.scene);
   j.key("runs").value(a.runs);
-  j.key("success_rate").value(a.success_rate, kJsonDigits);
-  j.key("collision_intensity").value(a.collision_intensity, kJsonDigits);
-  j.key("distance").value(a.distance, kJsonDigits);
-  j.key("homotopy_switches").value(a.homotopy_switches, kJsonDigits);
-  j.key("time_first_ms").value(a.time_first_ms, kJsonDigits);
-  j.key("time_step_ms").value(a.time_step_ms, kJsonDigits);
-  j.key("time_step_p95_ms").value(a.time_step_p95_ms, kJsonDigits);
+  metrics({{"success_rate", &Aggregate::success_rate},
+           {"collision_intensity", &Aggregate::collision_intensity},
+           {"distance", &Aggregate::distance},
+           {"homotopy_switches", &Aggregate::homotopy_switches},
+           {"time_first_ms", &Aggregate::time_first_ms},
+           {"time_step_ms", &Aggregate::time_step_ms},
+           {"time_step_p95_ms", &Aggregate::time_step_p95_ms}});
   j.key("extra").beginObject();
   j.key("successes").value(a.successes);
   j.key("collided_runs").value(a.collided_runs);
-  j.key("collision_intensity_all_runs").value(a.collision_intensity_all, kJsonDigits);
-  j.key("time_to_goal").value(a.time_to_goal, kJsonDigits);
-  j.key("min_clearance").value(a.min_clearance, kJsonDigits);
-  j.key("infeasible_steps").value(a.infeasible_steps, kJsonDigits);
-  j.key("steps").value(a.steps, kJsonDigits);
+  metrics({{"collision_intensity_all_runs", &Aggregate::collision_intensity_all},
+           {"time_to_goal", &Aggregate::time_to_goal},
+           {"min_clearance", &Aggregate::min_clearance},
+           {"infeasible_steps", &Aggregate::infeasible_steps},
+           {"steps", &Aggregate::steps}});
   j.endObject();
   j.endObject();
 }

@@ -77,32 +77,31 @@ void JsonWriter::separator() {
   pendingBreak();
 }
 
+JsonWriter& JsonWriter::open(char bracket) {
+  separator();
+  out_ += bracket;
+  first_.push_back(true);
+  return *this;
+}
+
+JsonWriter& JsonWriter::close(char bracket) {
+  pendingBreak();
+  out_ += bracket;
+  first_.pop_back();
+  return *this;
+}
+
 JsonWriter& JsonWriter::beginObject() {
-  separator();
-  out_ += '{';
-  first_.push_back(true);
-  return *this;
+  return open('{');
 }
-
 JsonWriter& JsonWriter::endObject() {
-  pendingBreak();
-  out_ += '}';
-  first_.pop_back();
-  return *this;
+  return close('}');
 }
-
 JsonWriter& JsonWriter::beginArray() {
-  separator();
-  out_ += '[';
-  first_.push_back(true);
-  return *this;
+  return open('[');
 }
-
 JsonWriter& JsonWriter::endArray() {
-  pendingBreak();
-  out_ += ']';
-  first_.pop_back();
-  return *this;
+  return close(']');
 }
 
 JsonWriter& JsonWriter::key(const std::string& k) {
