@@ -59,6 +59,9 @@ void writeJson(const std::string& file, const online::EpisodeResult& r) {
     j.key("plan_feasible").value(s.plan_feasible);
     j.key("signature").value(s.signature);
     j.key("homotopy_switch").value(s.homotopy_switch);
+    j.key("classes").value(s.classes);
+    j.key("classes_available").value(s.classes_available);
+    j.key("chains_grown").value(s.chains_grown);
     j.endObject();
   }
   j.endArray();
@@ -108,7 +111,7 @@ int runCommand(const Args& args) {
     return 2;
   }
   ompl::msg::setLogLevel(verbose ? ompl::msg::LOG_INFO : ompl::msg::LOG_ERROR);
-  options.record = !svg.empty() || !frames.empty();
+  options.record = !svg.empty() || !frames.empty() || !json.empty();
   online::EpisodeResult r;
   try {
     r = online::runEpisode(sc, options);

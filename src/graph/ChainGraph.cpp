@@ -9,7 +9,7 @@
 namespace posh::graph {
 
 ChainGraph::ChainGraph(int chains, int layers, double interconnect_ratio)
-    : chains_(chains), layers_(layers) {
+    : chains_(chains), layers_(layers), interconnect_ratio_(interconnect_ratio) {
   if (chains < 1) throw std::invalid_argument("ChainGraph: chains must be >= 1");
   if (layers < 2) throw std::invalid_argument("ChainGraph: layers must be >= 2");
   if (!(interconnect_ratio >= 0.0 && interconnect_ratio <= 1.0)) {
@@ -37,14 +37,104 @@ ChainGraph::ChainGraph(int chains, int layers, double interconnect_ratio)
   // Cross edges at the layers j where floor(j * R_I) steps up: R_I = 1 every layer, 0.5 every
   // other one, 0 none. Both ends must be chain nodes: 1 <= j and j + 1 <= N - 1.
   for (int j = 1; j + 1 <= inner; ++j) {
-    if (std::floor(j * interconnect_ratio + 1e-9) <=
-        std::floor((j - 1) * interconnect_ratio + 1e-9)) {
-      continue;
-    }
+    if (!crossLayer(j)) continue;
     for (int c = 0; c + 1 < chains; ++c) {
       addEdge(chainNode(c, j), chainNode(c + 1, j + 1), true);
       addEdge(chainNode(c + 1, j), chainNode(c, j + 1), true);
     }
+  }
+}
+
+bool ChainGraph::crossLayer(int j) const {
+  return std::floor(j * interconnect_ratio_ + 1e-9) >
+         std::floor((j - 1) * interconnect_ratio_ + 1e-9);
+}
+
+ChainGraph::Added ChainGraph::addChain(const std::vector<int>& neighbours) {
+  const int inner = layers_ - 1;
+  const int first = nodes_[root_].layer + 1;
+  if (first > inner) {
+    throw std::invalid_argument(
+        "ChainGraph::addChain: no layer left between the root and the goal");
+  }
+  for (int b : neighbours) {
+    if (b < 0 || b >= chains_) {
+      throw std::invalid_argument("ChainGraph::addChain: neighbour " + std::to_string(b) +
+                                  " is not a chain");
+    }
+  }
+  Added added;
+  added.chain = chains_++;
+  chain_nodes_.resize(static_cast<std::size_t>(chains_) * inner, -1);
+  for (int j = first; j <= inner; ++j) {
+    const int n = static_cast<int>(nodes_.size());
+    chain_nodes_[added.chain * inner + (j - 1)] = n;
+    nodes_.push_back({j, added.chain, true, {}, {}});
+    added.nodes.push_back(n);
+  }
+  added.edges.push_back(addEdge(root_, added.nodes.front(), false));
+  for (std::size_t i = 0; i + 1 < added.nodes.size(); ++i) {
+    added.edges.push_back(addEdge(added.nodes[i], added.nodes[i + 1], false));
+  }
+  added.edges.push_back(addEdge(added.nodes.back(), goal_, false));
+  auto alive = [this](int n) { return n >= 0 && nodes_[n].alive; };
+  for (int j = first; j + 1 <= inner; ++j) {
+    if (!crossLayer(j)) continue;
+    const int mine = chainNode(added.chain, j);
+    const int mine_next = chainNode(added.chain, j + 1);
+    for (int b : neighbours) {
+      if (alive(chainNode(b, j + 1)))
+        added.edges.push_back(addEdge(mine, chainNode(b, j + 1), true));
+      if (alive(chainNode(b, j))) added.edges.push_back(addEdge(chainNode(b, j), mine_next, true));
+    }
+  }
+  return added;
+}
+
+std::vector<char> ChainGraph::reachableMask(int without) const {
+  std::vector<char> seen(nodes_.size(), 0);
+  std::vector<int> stack{root_};
+  seen[root_] = 1;
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    for (int e : nodes_[n].out_edges) {
+      const GraphEdge& edge = edges_[e];
+      const GraphNode& to = nodes_[edge.to];
+      if (!edge.alive || !to.alive || seen[edge.to]) continue;
+      if (without >= 0 && to.chain == without && edge.to != root_) continue;
+      seen[edge.to] = 1;
+      stack.push_back(edge.to);
+    }
+  }
+  return seen;
+}
+
+bool ChainGraph::chainRemovable(int chain) const {
+  if (chain < 0 || chain >= chains_) return false;
+  const std::vector<char> seen = reachableMask(chain);
+  for (std::size_t n = 0; n < nodes_.size(); ++n) {
+    if (nodes_[n].alive && nodes_[n].chain != chain && !seen[n]) return false;
+  }
+  return true;
+}
+
+ChainGraph::Removed ChainGraph::removeChain(int chain) {
+  if (chain < 0 || chain >= chains_) {
+    throw std::invalid_argument("ChainGraph::removeChain: " + std::to_string(chain) +
+                                " is not a chain");
+  }
+  return removeAllBut(reachableMask(chain), nullptr);
+}
+
+void ChainGraph::aliveChainNodes(int chain, std::vector<int>& out) const {
+  out.clear();
+  if (chain < 0 || chain >= chains_) return;
+  const int root_layer = nodes_[root_].layer;
+  if (root_ != goal_ && nodes_[root_].chain == chain) out.push_back(root_);
+  for (int j = std::max(1, root_layer + 1); j <= layers_ - 1; ++j) {
+    const int n = chainNode(chain, j);
+    if (n >= 0 && nodes_[n].alive) out.push_back(n);
   }
 }
 

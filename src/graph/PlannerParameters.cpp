@@ -50,6 +50,15 @@ std::vector<ParameterSpec> makeTable() {
                       "half the start-goal distance")
                   .multiChainOnly(true)
                   .step(0.1));
+  t.push_back(P::boolean("keep_classes", POSH_PARAM_FIELD(graph.keep_classes),
+                         "POSH, 2D: after each step, grow chains from the robot in missing "
+                         "homotopy classes when the chains cover fewer than N_I (no effect on "
+                         "GPMPGraph, which keeps one path)")
+                  .multiChainOnly(true));
+  t.push_back(P::integer("regrow_period", POSH_PARAM_FIELD(graph.regrow_period), 1, 1000,
+                         "keep_classes: steps between regrowth attempts while classes are "
+                         "missing (at once when the class count drops)")
+                  .multiChainOnly(true));
   t.push_back(P::integer("support_states", POSH_PARAM_FIELD(support_states), 2,
                          util::kMaxSupportStates,
                          "N: time steps from start to goal; 0 = the scene's horizon layers "

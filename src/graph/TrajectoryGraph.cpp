@@ -457,6 +457,43 @@ void TrajectoryGraph::collapseToBest() {
   applyRemoval(topology_->collapseTo(best_.nodes));
 }
 
+ChainGraph::Added TrajectoryGraph::addChain(const std::vector<VectorXd>& layer_positions,
+                                            const std::vector<int>& neighbours) {
+  if (!built()) throw std::logic_error("TrajectoryGraph::addChain before build");
+  const int k = rootLayer();
+  require(static_cast<int>(layer_positions.size()) == settings_.support_states - k + 1,
+          "addChain needs one position per layer from the root to the goal");
+  for (const auto& p : layer_positions) {
+    require(p.size() == dim_ && p.allFinite(), "addChain positions must be finite, of dimension D");
+  }
+  ChainGraph::Added added = topology_->addChain(neighbours);
+  const std::size_t nodes = topology_->nodes().size();
+  const std::size_t edges = topology_->edges().size();
+  node_factors_.resize(nodes);
+  node_obstacle_.resize(nodes);
+  edge_factors_.resize(edges);
+  edge_obstacle_.resize(edges);
+  edge_cost_.resize(edges, 0.0);
+  edge_feasible_.resize(edges, 0);
+  VectorXd x(2 * dim_);
+  for (std::size_t i = 0; i < added.nodes.size(); ++i) {
+    // Entry i + 1 is the node's layer (entry 0 is the root's).
+    x << layer_positions[i + 1],
+        (layer_positions[i + 2] - layer_positions[i]) / (2.0 * settings_.dt);
+    problem_->addVariable(added.nodes[i], x);
+  }
+  for (int n : added.nodes) addNodeFactors(n);
+  for (int e : added.edges) addEdgeFactors(e);
+  best_ = {};
+  return added;
+}
+
+void TrajectoryGraph::removeChain(int chain) {
+  if (!built()) throw std::logic_error("TrajectoryGraph::removeChain before build");
+  applyRemoval(topology_->removeChain(chain));
+  best_ = {};
+}
+
 void TrajectoryGraph::setTime(double time) {
   query_->time = time;
 }

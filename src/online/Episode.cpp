@@ -307,6 +307,12 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
     record.compute_ms = planned.compute_ms;
     record.plan_feasible = planned.feasible();
     if (!record.plan_feasible) ++m.infeasible_steps;
+    if (graph_planner) {
+      const graph::ClassStats& classes = graph_planner->classStats();
+      record.classes = classes.classes;
+      record.classes_available = classes.available;
+      record.chains_grown = classes.grown;
+    }
 
     steps::Motion motion;
     if (graph_planner) {

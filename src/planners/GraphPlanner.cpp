@@ -316,6 +316,7 @@ void GraphPlanner::makeSceneDistance(Context& ctx) const {
 void GraphPlanner::clear() {
   ob::Planner::clear();
   graph_.reset();
+  class_keeper_.reset();
   last_states_.clear();
   last_times_.clear();
   last_feasible_ = false;
@@ -450,6 +451,8 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
       return ob::PlannerStatus::TIMEOUT;
     }
     last_start_ = start;
+    class_keeper_.reset();
+    class_keeper_.update(*graph_, false);
   }
   return optimizeAndReport(ptc, goal, online);
 }
@@ -527,6 +530,8 @@ void GraphPlanner::commitStep(const VectorXd& measured_state) {
   }
   graph_->commit(measured_state, sceneTime());
   last_start_ = measured_state.head(context_->dimension);
+  // GPMP2 has one chain and GPMPGraph keeps one path by design: they only count.
+  class_keeper_.update(*graph_, mode_ == GraphPlannerMode::POSH);
 }
 
 ob::OptimizationObjectivePtr GraphPlanner::objective() const {

@@ -753,6 +753,17 @@ void SceneDistance::prepareTimes(const std::vector<double>& times, double cutoff
   impl_->prepare(scene_, times, cutoff);
 }
 
+bool SceneDistance::obstacleDiscs(double t, std::vector<distance::ObstacleDisc>& out) const {
+  out.clear();
+  const Scene& sc = scene_.scene();
+  if (sc.map) return false;
+  for (std::size_t i = 0; i < sc.obstacles.size(); ++i) {
+    if (!scene_.present(i, t)) continue;
+    out.push_back({scene_.position(i, t), sc.obstacles[i].shape.boundingRadius()});
+  }
+  return true;
+}
+
 int SceneDistance::dimension() const {
   return impl_->dim;
 }

@@ -20,6 +20,13 @@ struct ObstacleDistance {
   Eigen::Vector3d gradient = Eigen::Vector3d::UnitX();
 };
 
+/// An obstacle as homotopy classes see it (graph::ClassKeeper): its reference point and the
+/// radius of a disc / sphere around it that contains it.
+struct ObstacleDisc {
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< z = 0 in 2D [m]
+  double radius = 0.0;                               ///< bounding radius [m]
+};
+
 class DistanceSource {
  public:
   virtual ~DistanceSource() = default;
@@ -42,6 +49,15 @@ class DistanceSource {
   /// Must not change any result: queries at other times stay exact. Not thread-safe, like the
   /// queries. Default: nothing to prepare.
   virtual void prepareTimes(const std::vector<double>& /*times*/, double /*cutoff*/) const {}
+
+  /// The obstacles present at time t [s] as bounding discs around their reference points, in
+  /// obstacle index order (`out` is cleared first). False when the source knows no obstacles as
+  /// objects (a clearance-only checker, a sampled field, an occupancy map): what needs them
+  /// (homotopy classes) is skipped then. Default: false.
+  virtual bool obstacleDiscs(double /*t*/, std::vector<ObstacleDisc>& out) const {
+    out.clear();
+    return false;
+  }
 
   /// Workspace dimension, 2 or 3.
   virtual int dimension() const = 0;

@@ -71,12 +71,47 @@ class ChainGraph {
   /// Index of the alive edge from -> to, or -1.
   int findEdge(int from, int to) const;
 
+  /// What addChain() appended.
+  struct Added {
+    int chain = -1;
+    std::vector<int> nodes;  ///< in layer order
+    std::vector<int> edges;
+  };
+
+  /// Online class keeping (docs/design.md §4): grows a new chain from the root to the goal, with
+  /// nodes at layers root layer + 1 .. N - 1, the edges root -> first node, along the chain and
+  /// last node -> goal, and cross edges to each chain in `neighbours` at the layers the
+  /// construction's interconnect rule selects (the same absolute layers), in both directions
+  /// wherever the neighbour's node is alive. Node and edge indices are appended, so existing
+  /// ones stay valid; chains() grows by one.
+  /// @throws std::invalid_argument if no chain node fits between the root and the goal or a
+  /// neighbour is not a chain index.
+  Added addChain(const std::vector<int>& neighbours);
+
+  /// Whether every alive node outside `chain` stays reachable from the root without the
+  /// chain's nodes (so removeChain(chain) would remove that chain only).
+  bool chainRemovable(int chain) const;
+
+  /// Removes the nodes of `chain` (the root excepted) and everything no longer reachable from
+  /// the root. @throws std::invalid_argument if chain is not a chain index.
+  Removed removeChain(int chain);
+
+  /// Alive nodes of chain c in layer order (empty when the chain is gone). The root counts as
+  /// a node of the chain it was on.
+  void aliveChainNodes(int chain, std::vector<int>& out) const;
+
  private:
   Removed removeAllBut(const std::vector<char>& keep_node, const std::vector<char>* keep_edge);
+  // Alive nodes reachable from the root without passing through chain `without` (-1: none).
+  std::vector<char> reachableMask(int without) const;
   int addEdge(int from, int to, bool cross);
+
+  // Whether the construction puts cross edges (c, j) -> (c', j + 1) at layer j.
+  bool crossLayer(int j) const;
 
   int chains_;
   int layers_;
+  double interconnect_ratio_;
   int root_ = 0;
   int goal_ = 0;
   std::vector<GraphNode> nodes_;

@@ -58,6 +58,13 @@ struct TrajectoryGraphSettings {
   /// every planner's success rate within 1.4 points and cut the replan's LM iterations from 19
   /// to 11 (docs/performance.md).
   double replan_relative_tolerance = 1e-4;
+  /// Online class keeping (POSH in 2D, graph::ClassKeeper): after a committed step, when the
+  /// chains' root-to-goal paths fall into fewer than N_I homotopy classes, grow chains from the
+  /// root in missing classes. Off: the paper, whose graph thins out as it is pruned.
+  bool keep_classes = false;
+  /// Class keeping: after an attempt that left fewer than N_I classes, the next attempt waits
+  /// this many committed steps unless the class count drops meanwhile.
+  int regrow_period = 4;
 };
 
 class TrajectoryGraph {
@@ -101,6 +108,20 @@ class TrajectoryGraph {
   /// Keeps only best() (GPMP-GRAPH after its first solve). @throws std::logic_error without one.
   void collapseToBest();
 
+  /// Grows a chain from the root to the goal (class keeping, ChainGraph::addChain) with the
+  /// factors of the originals: obstacle and bounds hinges on its nodes, a GP prior and
+  /// interpolated obstacle hinges on its edges (Q_I-scaled priors on the cross edges to
+  /// `neighbours`). `layer_positions` are its initial positions, one per layer from the root's
+  /// to the goal's (N - root layer + 1 entries; the first and last only shape the initial
+  /// velocities, which are central differences). Changes the problem's structure, so the next
+  /// optimize() rebuilds the solver's pattern and analysis. best() is cleared.
+  /// @throws std::invalid_argument for a wrong number or size of positions.
+  ChainGraph::Added addChain(const std::vector<Eigen::VectorXd>& layer_positions,
+                             const std::vector<int>& neighbours);
+  /// Removes a chain (class keeping makes room with it) and what becomes unreachable, with their
+  /// factors (ChainGraph::removeChain). best() is cleared.
+  void removeChain(int chain);
+
   /// Retargets the obstacle factors to read the scene at `time` [s] (no structural change).
   void setTime(double time);
   double time() const { return query_->time; }
@@ -108,6 +129,7 @@ class TrajectoryGraph {
   const ChainGraph& topology() const { return *topology_; }
   const solver::Problem& problem() const { return *problem_; }
   const TrajectoryGraphSettings& settings() const { return settings_; }
+  const distance::DistanceSource& source() const { return *query_->source; }
   int dimension() const { return dim_; }
   /// Layer of the current root (the number of committed steps).
   int rootLayer() const { return topology_->node(topology_->root()).layer; }

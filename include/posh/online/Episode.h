@@ -46,6 +46,11 @@ struct StepRecord {
   double compute_ms = 0.0;       ///< wall time of the planner call
   std::string signature;         ///< h-signature of executed prefix + plan (2D; "" in 3D)
   bool homotopy_switch = false;  ///< signature differs from the previous step's
+  /// Graph planners in 2D: distinct homotopy classes among the graph's chains this step was
+  /// planned over (after the commit and any class keeping, graph::ClassStats); -1 otherwise.
+  int classes = -1;
+  int classes_available = -1;  ///< what class keeping could reach this step (ClassStats)
+  int chains_grown = 0;        ///< chains class keeping grew this step
   /// Graph planners: the graph's edges as polylines (for pictures); empty otherwise.
   std::vector<std::vector<Eigen::Vector3d>> graph_edges;
 };

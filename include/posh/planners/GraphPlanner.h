@@ -40,6 +40,7 @@
 #include <ompl/base/Planner.h>
 #include <ompl/geometric/PathGeometric.h>
 
+#include "posh/graph/ClassKeeper.h"
 #include "posh/graph/PlannerParameters.h"
 #include "posh/graph/TrajectoryGraph.h"
 
@@ -91,6 +92,9 @@ class GraphPlanner : public ompl::base::Planner {
   const distance::DistanceSource* distanceSource() const;
   /// The graph after the last solve (nullptr before the first).
   const graph::TrajectoryGraph* trajectoryGraph() const { return graph_.get(); }
+  /// Homotopy classes of the graph's chains at the last build or commit, and the chains class
+  /// keeping grew there (graph::ClassKeeper; classes -1 in 3D or without obstacle discs).
+  const graph::ClassStats& classStats() const { return class_keeper_.stats(); }
   /// Summary of the last LM solve.
   const solver::LevenbergMarquardtSummary& lastSummary() const { return last_summary_; }
   /// The full best plan of the last solve: dense states [p; v] of the graph's best path and
@@ -210,7 +214,8 @@ class GraphPlanner : public ompl::base::Planner {
   graph::PlannerSettings params_;
   std::unique_ptr<Context> context_;
   std::unique_ptr<graph::TrajectoryGraph> graph_;
-  Eigen::VectorXd last_start_;  // start position the graph's root was given
+  graph::ClassKeeper class_keeper_;  // counts classes every step; regrows them (POSH only)
+  Eigen::VectorXd last_start_;       // start position the graph's root was given
   solver::LevenbergMarquardtSummary last_summary_;
   std::vector<Eigen::VectorXd> last_states_;
   std::vector<double> last_times_;

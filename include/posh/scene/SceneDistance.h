@@ -83,6 +83,10 @@ class SceneDistance final : public DistanceSource {
   double minDistance(const Eigen::Vector3d& p, double t,
                      ObstacleDistance* nearest = nullptr) const override;
   int dimension() const override;
+  /// The present obstacles' reference points at time t (true poses: at the scene's current
+  /// time the prediction is the same) with their shapes' bounding radii; false for a scene with
+  /// an occupancy map, whose walls have no centre.
+  bool obstacleDiscs(double t, std::vector<distance::ObstacleDisc>& out) const override;
   /// Poses every obstacle at each of `times` (true or predicted, as the options say) and builds
   /// one broadphase grid per group of nearby times (SceneDistanceOptions::frame_group_span) over
   /// the obstacles swept through the group. Queries at exactly one of these times then cost what
