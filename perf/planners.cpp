@@ -16,6 +16,8 @@
 //   argument value (13) pools all 13 scenes. Targets: t = 0 <= 10 ms, replan <= 2 ms median.
 //   The second argument is the planner's `prediction`: 0 none (the paper), 1 constant_velocity,
 //   2 oracle; the target for 1 is within 1.3x of 0 (BM_PoshForestReplan/14/1 vs /14/0).
+//   BM_PoshForestReplanKeepClasses: the same replan with class keeping attempting a regrowth at
+//   the commit (keep_classes 1, regrow_period 1), pooled forests, prediction none / cv.
 // - BM_PoshChains / BM_PoshLayers: POSH first-solve time vs chains {1, 2, 4, 8} and vs the number
 //   of layers (support states) on forest_01.
 //
@@ -307,9 +309,17 @@ const char* const kPredictions[] = {"none", "constant_velocity", "oracle"};
 
 // range(0): forest index 1..13, or 14 = all 13 scenes pooled (one solve of each per iteration);
 // range(1): index into kPredictions.
-void poshForest(benchmark::State& st, bool replan) {
+// keep: class keeping on, with an attempt at every commit (regrow_period 1), so the replan
+// includes the regrowth whenever the commit left fewer than N_I classes (counter grown_chains:
+// chains grown per replan).
+void poshForest(benchmark::State& st, bool replan, bool keep = false) {
   std::map<std::string, std::string> params = kPoshParams;
   params["prediction"] = kPredictions[st.range(1)];
+  if (keep) {
+    params["keep_classes"] = "1";
+    params["regrow_period"] = "1";
+  }
+  int grown = 0;
   std::vector<std::unique_ptr<Setup>> setups;
   if (st.range(0) <= 13) {
     setups.push_back(
@@ -331,6 +341,7 @@ void poshForest(benchmark::State& st, bool replan) {
       if (replan) {
         s->commitOneStep();
         t = s->timedSolve(&status);
+        grown += s->planner->classStats().grown;
       }
       samples.add(t);
       total += t;
@@ -342,6 +353,7 @@ void poshForest(benchmark::State& st, bool replan) {
   }
   samples.report(st);
   st.counters["exact_fraction"] = static_cast<double>(exact) / std::max(1, solves);
+  if (keep) st.counters["grown_chains"] = static_cast<double>(grown) / std::max(1, solves);
   phases.report(st);  // means per solve
   st.SetLabel((st.range(0) <= 13 ? forestName(static_cast<int>(st.range(0))) : "all forests") +
               std::string(", prediction ") + kPredictions[st.range(1)]);
@@ -359,6 +371,13 @@ BENCHMARK(BM_PoshForestFirstSolve)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PoshForestReplan)
     ->ArgsProduct({benchmark::CreateDenseRange(1, 14, 1), {0, 1, 2}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+void BM_PoshForestReplanKeepClasses(benchmark::State& st) {
+  poshForest(st, true, true);
+}
+BENCHMARK(BM_PoshForestReplanKeepClasses)
+    ->ArgsProduct({{14}, {0, 1}})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 

@@ -275,7 +275,9 @@ class EpisodePainter {
 
  private:
   static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
-  static constexpr double kSwitchLinger = 1.0;  // playback seconds a homotopy label stays up
+  static constexpr double kSwitchLinger = 1.0;    // playback seconds a homotopy label stays up
+  static constexpr double kStripWidthPx = 180.0;  // class-count strip in the title line
+  static constexpr double kStripHeightPx = 14.0;
 
   static std::vector<double> stepTimes(const online::EpisodeResult& ep, const scene::Scene& s) {
     std::vector<double> times;
@@ -535,10 +537,50 @@ class EpisodePainter {
   double headerY(int line) const { return ws_top_left_.y() - kHeaderPx + 16.0 + 20.0 * line; }
 
   std::string header() const {
-    if (opt_.title.empty()) return "";
-    return "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(0)) +
+    std::string out = classStrip();
+    if (opt_.title.empty()) return out;
+    return out + "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(0)) +
            "\" font-family=\"sans-serif\" font-size=\"15\" font-weight=\"bold\" fill=\"#222\">" +
            escapeXml(opt_.title) + "</text>\n";
+  }
+
+  // The graph planners' homotopy class count per step (StepRecord::classes) as a strip of bars
+  // at the right of the title line; counter() marks the current step's bar. Empty when no step
+  // has a count (3D, sampling planners).
+  int maxClasses() const {
+    int most = 0;
+    for (const auto& st : ep_.steps) most = std::max(most, st.classes);
+    return most;
+  }
+  double stripBarWidth() const { return kStripWidthPx / std::max<std::size_t>(steps(), 1); }
+  double stripLeft() const { return ws_bottom_right_.x() - kStripWidthPx; }
+  double stripBottom() const { return headerY(0) + 2.0; }
+  std::string classStrip() const {
+    const int most = maxClasses();
+    if (most <= 0) return "";
+    std::string out = "<g fill=\"" + std::string(kGraphColour) + "\">\n";
+    const double w = stripBarWidth();
+    for (std::size_t k = 0; k < ep_.steps.size() && k < steps(); ++k) {
+      const int c = ep_.steps[k].classes;
+      if (c <= 0) continue;
+      const double h = kStripHeightPx * c / most;
+      out += "<rect x=\"" + num(stripLeft() + w * static_cast<double>(k)) + "\" y=\"" +
+             num(stripBottom() - h) + "\" width=\"" + num(std::max(w - 0.4, 0.4)) + "\" height=\"" +
+             num(h) + "\"/>\n";
+    }
+    out += "</g>\n<text x=\"" + num(stripLeft() - 6.0) + "\" y=\"" + num(stripBottom()) +
+           "\" text-anchor=\"end\" font-family=\"sans-serif\" font-size=\"11\" fill=\"#444\">"
+           "homotopy classes per step (max " +
+           std::to_string(most) + ")</text>\n";
+    return out;
+  }
+  std::string classMarker(std::size_t k) const {
+    if (maxClasses() <= 0 || k >= ep_.steps.size()) return "";
+    const double w = stripBarWidth();
+    return "<rect x=\"" + num(stripLeft() + w * static_cast<double>(k) - 0.5) + "\" y=\"" +
+           num(stripBottom() - kStripHeightPx - 1.5) + "\" width=\"" + num(w + 0.6) +
+           "\" height=\"" + num(kStripHeightPx + 3.0) + "\" fill=\"none\" stroke=\"" + kPlanColour +
+           "\" stroke-width=\"1.2\"/>\n";
   }
 
   std::string counter(std::size_t k) const {
@@ -550,9 +592,10 @@ class EpisodePainter {
     std::string extra;
     if (k < ep_.steps.size()) {
       extra = "switches: " + std::to_string(switches);
+      if (ep_.steps[k].classes >= 0) extra += ", classes: " + std::to_string(ep_.steps[k].classes);
       if (!ep_.steps[k].plan_feasible) extra += ", plan infeasible";
     }
-    return "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(1)) +
+    return classMarker(k) + "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(1)) +
            "\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">" + s +
            (extra.empty() ? ""
                           : "<tspan fill=\"#666\" font-size=\"12\">   (" + extra + ")</tspan>") +
