@@ -110,7 +110,8 @@ SceneMotionValidator::SceneMotionValidator(const ob::SpaceInformationPtr& si,
       checker_(std::move(checker)),
       tolerance_(tolerance),
       robot_speed_(checker_->dynamicScene().scene().robot.max_speed),
-      obstacle_speed_(maxObstacleSpeed(checker_->dynamicScene().scene())) {}
+      obstacle_speed_(maxObstacleSpeed(checker_->dynamicScene().scene())),
+      lipschitz_(checker_->dynamicScene().scene().map ? std::sqrt(2.0) : 1.0) {}
 
 double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double t0) const {
   const Workspace& ws = checker_->dynamicScene().scene().workspace;
@@ -131,6 +132,57 @@ double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double 
     tau = std::min(duration, tau + std::max(c, tolerance_) / closing_speed);
   }
   return ws.contains(b) ? 1.0 : last_valid;
+}
+
+std::size_t SceneMotionValidator::validSegments(const std::vector<Vec3>& points, double t0,
+                                                const std::function<bool()>& stop) const {
+  if (points.size() < 2) return 0;
+  const Workspace& ws = checker_->dynamicScene().scene().workspace;
+  // Along the motion the clearance falls at most this fast [m/s]: the robot moves at its top
+  // speed through a field of Lipschitz constant L, the obstacles approach at theirs.
+  const double closing_speed = lipschitz_ * robot_speed_ + obstacle_speed_;
+  // The last query: clearance c at (p, t) bounds the clearance at (x, u) from below by
+  // c - L |x - p| - v_obstacle |u - t| (each segment's motion starts again at t0).
+  Vec3 cert_p = Vec3::Zero();
+  double cert_t = 0.0;
+  double cert_c = -std::numeric_limits<double>::infinity();
+  const double margin = 0.5 * tolerance_;  // clearance every certified point keeps [m]
+  for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+    if (stop && stop()) return i;
+    const Vec3& a = points[i];
+    const Vec3& b = points[i + 1];
+    // The workspace is a box: a segment between two points inside it stays inside.
+    if (!ws.contains(a) || !ws.contains(b)) return i;
+    const double duration = (b - a).norm() / robot_speed_;  // [s]
+    double tau = 0.0;                                       // time since t0 [s]
+    bool certified = true;
+    for (;;) {
+      const double s = duration > 0.0 ? tau / duration : 1.0;
+      const Vec3 x = a + s * (b - a);
+      const double t = t0 + tau;
+      double c = cert_c - lipschitz_ * (x - cert_p).norm() - obstacle_speed_ * std::abs(t - cert_t);
+      if (!(c >= tolerance_)) {
+        c = checker_->clearanceAt(x, t);
+        if (!(c >= tolerance_)) {
+          certified = false;
+          break;
+        }
+        cert_p = x;
+        cert_t = t;
+        cert_c = c;
+      }
+      if (tau >= duration) break;
+      // Until then the clearance stays above the margin.
+      tau = std::min(duration, tau + (c - margin) / closing_speed);
+    }
+    if (!certified) {
+      // Near contact: the validator's own samples decide.
+      cert_c = -std::numeric_limits<double>::infinity();
+      if (validFraction(a, b, t0) < 1.0) return i;
+    }
+    ++valid_;
+  }
+  return points.size() - 1;
 }
 
 bool SceneMotionValidator::checkMotion(const ob::State* s1, const ob::State* s2) const {

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/ProblemDefinition.h>
@@ -568,11 +570,29 @@ bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric&
   const std::size_t n = path.getStateCount();
   if (n == 0) return true;
   const ob::State* first = path.getState(0);
-  prefix.append(first);
-  if (!si_->satisfiesBounds(first) || !si_->isValid(first)) return false;
+  if (!si_->satisfiesBounds(first) || !si_->isValid(first)) {
+    prefix.append(first);
+    return false;
+  }
+  std::size_t i = 0;  // path states 0..i are in bounds and joined by valid segments
+  // With our own motion validator, its polyline check accepts the leading segments with far
+  // fewer distance queries than one checkMotion per segment (it reuses each query across
+  // segment ends); the first segment it does not accept goes through checkMotion below.
+  if (const auto* scene_mv =
+          dynamic_cast<const ompl_bridge::SceneMotionValidator*>(si_->getMotionValidator().get())) {
+    const int d = context_->dimension;
+    std::vector<scene::Vec3> points(n);
+    for (std::size_t k = 0; k < n; ++k) points[k] = ompl_bridge::toPosition(path.getState(k), d);
+    std::function<bool()> stop;
+    if (ptc) stop = [ptc] { return static_cast<bool>(*ptc); };
+    const std::size_t certified = scene_mv->validSegments(points, scene_mv->sceneTime(), stop);
+    while (i < certified && si_->satisfiesBounds(path.getState(i + 1))) ++i;
+    if (i + 1 == n) return true;  // all of it: no prefix to copy
+  }
+  for (std::size_t k = 0; k <= i; ++k) prefix.append(path.getState(k));
   std::pair<ob::State*, double> last_valid(si_->allocState(), 0.0);
   bool all = true;
-  for (std::size_t i = 0; i + 1 < n; ++i) {
+  for (; i + 1 < n; ++i) {
     if (ptc && *ptc) {
       all = false;
       break;
@@ -687,8 +707,9 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   // is a valid prefix, so an approximate answer); a replan's check runs to the end, since it
   // is what tells the online loop whether the step's plan is collision-free.
   const ob::PlannerTerminationCondition* check_ptc = online ? nullptr : &ptc;
-  bool exact =
-      validPrefix(*path, *prefix, check_ptc) && goal_region->isSatisfied(path->getStates().back());
+  const bool all_valid = validPrefix(*path, *prefix, check_ptc);
+  if (all_valid) prefix = path;  // a valid path that misses the goal is its own valid prefix
+  bool exact = all_valid && goal_region->isSatisfied(path->getStates().back());
   if (!exact && best.feasible && !online && !ptc) {
     // The graph thinks the plan is collision-free but the app's check says no: penetrations
     // between obstacle checks or a field's resolution. Repair while time is left. (Not mid

@@ -2,8 +2,11 @@
 // OMPL's own planners through SimpleSetup on static and dynamic scenes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <random>
+#include <vector>
 
 #include <ompl/base/ScopedState.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -192,4 +195,89 @@ TEST_F(OmplBridge, RRTConnectAndRRTXstaticSolveADynamicScene) {
       expectPathValid(path, *dyn);
     }
   }
+}
+
+// The polyline check of the motion validator shares distance queries across segments; it must
+// accept only segments that checkMotion accepts, and on random walks through static, moving and
+// map scenes (at several scene times) stop where checkMotion first fails, or earlier.
+TEST_F(OmplBridge, ValidSegmentsAcceptsOnlyWhatCheckMotionAccepts) {
+  std::mt19937 rng(7);
+  int polylines = 0, agreed = 0, all_valid = 0, some_invalid = 0;
+  for (const char* name :
+       {"multi_obstacle", "forest_01", "narrow_passage", "building", "pillars_3d"}) {
+    auto dyn = loadDynamic(name);
+    auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+    const auto* mv = dynamic_cast<const posh::ompl_bridge::SceneMotionValidator*>(
+        si->getMotionValidator().get());
+    ASSERT_NE(mv, nullptr);
+    const Scene& s = dyn->scene();
+    const int d = s.dimension();
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (double t : {0.0, 1.5, 4.0}) {
+      dyn->reset();
+      if (t > 0) dyn->advance(t);
+      for (int trial = 0; trial < 40; ++trial) {
+        // A random walk of 30 steps of 0.02 .. 1.5 m, clamped to the workspace.
+        std::vector<Vec3> points;
+        Vec3 p = Vec3::Zero();
+        for (int k = 0; k < d; ++k) {
+          p[k] = s.workspace.lower[k] + unit(rng) * (s.workspace.upper[k] - s.workspace.lower[k]);
+        }
+        Vec3 dir = Vec3::Zero();
+        for (int k = 0; k < d; ++k) dir[k] = unit(rng) - 0.5;
+        for (int step = 0; step < 30; ++step) {
+          points.push_back(p);
+          for (int k = 0; k < d; ++k) dir[k] += 0.6 * (unit(rng) - 0.5);
+          dir.normalize();
+          p += (0.02 + 1.48 * unit(rng) * unit(rng)) * dir;
+          for (int k = 0; k < d; ++k) {
+            p[k] = std::clamp(p[k], s.workspace.lower[k], s.workspace.upper[k]);
+          }
+        }
+        const std::size_t certified = mv->validSegments(points, dyn->time());
+        ASSERT_LE(certified, points.size() - 1);
+        ob::ScopedState<> a(si), b(si);
+        std::size_t first_failure = points.size() - 1;
+        for (std::size_t i = 0; i + 1 < points.size(); ++i) {
+          posh::ompl_bridge::fromPosition(points[i], d, a.get());
+          posh::ompl_bridge::fromPosition(points[i + 1], d, b.get());
+          if (!si->checkMotion(a.get(), b.get())) {
+            first_failure = i;
+            break;
+          }
+        }
+        EXPECT_LE(certified, first_failure) << name << " t=" << t << " trial " << trial;
+        ++polylines;
+        agreed += certified == first_failure ? 1 : 0;
+        all_valid += first_failure == points.size() - 1 ? 1 : 0;
+        some_invalid += first_failure < points.size() - 1 ? 1 : 0;
+      }
+    }
+  }
+  // Both outcomes occur, and the shared queries lose (almost) nothing against checkMotion.
+  EXPECT_GT(all_valid, 10);
+  EXPECT_GT(some_invalid, 10);
+  EXPECT_GE(agreed, polylines * 95 / 100) << agreed << " of " << polylines;
+}
+
+TEST_F(OmplBridge, ValidSegmentsStopsWhenAskedAndHandlesShortPolylines) {
+  auto dyn = std::make_shared<DynamicScene>(std::make_shared<const Scene>(discScene()));
+  auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+  const auto* mv =
+      dynamic_cast<const posh::ompl_bridge::SceneMotionValidator*>(si->getMotionValidator().get());
+  ASSERT_NE(mv, nullptr);
+  EXPECT_EQ(mv->validSegments({}, 0.0), 0u);
+  EXPECT_EQ(mv->validSegments({Vec3(1, 1, 0)}, 0.0), 0u);
+  // Along the bottom edge, clear of the disc: all 9 segments.
+  std::vector<Vec3> edge;
+  for (int k = 0; k <= 9; ++k) edge.emplace_back(0.5 + k, 1.0, 0.0);
+  EXPECT_EQ(mv->validSegments(edge, 0.0), 9u);
+  int polls = 0;
+  EXPECT_EQ(mv->validSegments(edge, 0.0, [&polls] { return ++polls > 4; }), 4u);
+  // Through the disc along y = 5: the robot touches it at x = 2.5 (clearance 0, which
+  // checkMotion accepts, so the near-contact segment 1 goes through its samples), and segment 2
+  // enters it.
+  std::vector<Vec3> through;
+  for (int k = 0; k <= 9; ++k) through.emplace_back(0.5 + k, 5.0, 0.0);
+  EXPECT_EQ(mv->validSegments(through, 0.0), 2u);
 }

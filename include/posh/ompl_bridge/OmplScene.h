@@ -9,8 +9,11 @@
 // The checker evaluates the scene at its current time(); an app that advances the scene and
 // calls solve() again plans against the moved obstacles.
 
+#include <cstddef>
+#include <functional>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/ScopedState.h>
@@ -91,11 +94,32 @@ class SceneMotionValidator : public ompl::base::MotionValidator {
   /// that is valid (1 when all of it is).
   double validFraction(const Vec3& a, const Vec3& b, double t0) const;
 
+  /// The number of leading segments of the polyline `points` that this validator accepts, each
+  /// segment i taken as checkMotion(points[i], points[i + 1]) takes it (the robot leaves
+  /// points[i] at time t0 [s] at its maximum speed), so n - 1 when all of them are valid (0 for
+  /// fewer than two points). Cheaper than one checkMotion per segment on a dense path: every
+  /// distance query certifies a ball of position and time (clearance is Lipschitz in the
+  /// position, obstacles move at most at the scene's top speed), and the walk along the polyline
+  /// queries again only where it leaves the last ball, across segment ends. A segment is
+  /// certified only if every point of its motion keeps at least half the tolerance of clearance;
+  /// where the clearance comes below the tolerance, the segment goes through validFraction()
+  /// itself (the same samples as checkMotion). So a certified segment is one checkMotion accepts,
+  /// and the first segment not counted is one it may reject: the caller checks it with
+  /// checkMotion. Stops early (returning the segments certified so far) when `stop` returns true;
+  /// it is polled before each segment.
+  std::size_t validSegments(const std::vector<Vec3>& points, double t0,
+                            const std::function<bool()>& stop = {}) const;
+  /// The time [s] checkMotion starts a motion at: the scene's current time.
+  double sceneTime() const { return checker_->dynamicScene().time(); }
+
  private:
   std::shared_ptr<const SceneValidityChecker> checker_;
   double tolerance_;
   double robot_speed_;
   double obstacle_speed_;
+  // Lipschitz constant of the clearance in the position: 1 for distances to shapes; sqrt(2) with
+  // an occupancy map, whose distance is bilinear in cell samples of a distance function.
+  double lipschitz_;
 };
 
 }  // namespace posh::ompl_bridge

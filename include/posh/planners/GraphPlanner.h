@@ -184,10 +184,12 @@ class GraphPlanner : public ompl::base::Planner {
   /// start state, the last a copy of the goal state.
   std::shared_ptr<ompl::geometric::PathGeometric> toOmplPath(
       const std::vector<Eigen::VectorXd>& states) const;
-  /// Copies into `prefix` the longest prefix of `path` that the space information accepts
-  /// (states in bounds and valid, si->checkMotion per segment, the last valid point of a
-  /// failing segment included). Returns true when all of `path` is valid. Stops (false) when
-  /// `ptc` is given and fires.
+  /// Returns true when the space information accepts all of `path` (states in bounds and
+  /// valid, its motion validator per segment: si->checkMotion, or with our
+  /// SceneMotionValidator its polyline check validSegments(), which accepts only segments
+  /// checkMotion accepts); `prefix` is then unspecified (the path is its own prefix). Otherwise
+  /// copies into `prefix` the longest accepted prefix (the last valid point of the failing
+  /// segment included) and returns false; also false when `ptc` is given and fires.
   bool validPrefix(const ompl::geometric::PathGeometric& path,
                    ompl::geometric::PathGeometric& prefix,
                    const ompl::base::PlannerTerminationCondition* ptc) const;
