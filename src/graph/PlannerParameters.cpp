@@ -69,6 +69,11 @@ std::vector<ParameterSpec> makeTable() {
                       "scene)")
                   .zeroIsAuto()
                   .step(1.0));
+  t.push_back(P::real("max_speed", POSH_PARAM_FIELD(graph.max_speed), 1e-3, util::kMaxSpeed,
+                      "fastest the robot moves [m/s]: edges faster than this are infeasible; "
+                      "0 = the scene robot's max_speed (unlimited without a scene)")
+                  .zeroIsAuto()
+                  .step(0.5));
   t.push_back(P::integer("check_inter", POSH_PARAM_FIELD(graph.check_inter), 0, 100,
                          "interpolated obstacle checks per edge"));
   t.push_back(P::real("qc", POSH_PARAM_FIELD(graph.qc), 1e-6, 1e6,

@@ -309,6 +309,15 @@ double TrajectoryGraph::factorCost(const solver::Factor& factor, const double* c
   return 0.5 * sum;
 }
 
+bool TrajectoryGraph::withinSpeed(const double* from, const double* to) const {
+  if (!(settings_.max_speed > 0.0)) return true;
+  double squared = 0.0;
+  for (int k = 0; k < dim_; ++k) squared += (to[k] - from[k]) * (to[k] - from[k]);
+  // A relative slack of 1e-9 so that an edge at exactly the limit stays feasible.
+  const double reach = settings_.max_speed * settings_.dt * (1.0 + 1e-9);
+  return squared <= reach * reach;
+}
+
 bool TrajectoryGraph::inBounds(const Eigen::Vector3d& p) const {
   for (int k = 0; k < dim_; ++k) {
     if (!(p[k] >= settings_.lower[k] && p[k] <= settings_.upper[k])) return false;
@@ -360,7 +369,7 @@ const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& sh
     const double* x[2] = {node_values_[static_cast<std::size_t>(edge.from)],
                           node_values_[static_cast<std::size_t>(edge.to)]};
     double cost = ef.gp_factor ? factorCost(*ef.gp_factor, x) : 0.0;
-    bool ok = node_feasible_[edge.to] != 0;
+    bool ok = node_feasible_[edge.to] != 0 && withinSpeed(x[0], x[1]);
     for (const auto& f : edge_obstacle_[e]) {
       const factors::HingeCost h = f->evaluateCost(x);
       cost += h.cost;

@@ -148,7 +148,7 @@ PlanOutcome planStep(ob::Planner& planner, ob::ProblemDefinition& pdef, const Ve
 }
 
 Motion graphMotion(const planners::GraphPlanner& planner, int d, double dt,
-                   const Vector3d& position) {
+                   const Vector3d& position, double max_speed) {
   Motion m;
   m.kind = Motion::Kind::Hermite;
   m.target = position;
@@ -157,6 +157,11 @@ Motion graphMotion(const planners::GraphPlanner& planner, int d, double dt,
   m.target.setZero();
   m.target.head(d) = x.head(d);
   m.target_velocity.head(d) = x.segment(d, d);
+  const double reach = max_speed * dt;
+  const double step = (m.target - position).norm();
+  if (step > reach) m.target = position + (m.target - position) * (reach / step);
+  const double speed = m.target_velocity.norm();
+  if (speed > max_speed) m.target_velocity *= max_speed / speed;
   for (const auto& state : planner.lastPathStates()) {
     Vector3d p = Vector3d::Zero();
     p.head(d) = state.head(d);
@@ -316,7 +321,7 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
 
     steps::Motion motion;
     if (graph_planner) {
-      motion = steps::graphMotion(*graph_planner, d, dt, position);
+      motion = steps::graphMotion(*graph_planner, d, dt, position, max_speed);
     } else {
       std::vector<Vector3d> plan;
       if (auto path = pdef->hasSolution()

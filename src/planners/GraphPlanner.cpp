@@ -84,6 +84,7 @@ struct GraphPlanner::Context {
   double horizon_duration = 0.0;
   int horizon_layers = 0;
   double robot_radius = 0.5;
+  double robot_max_speed = 0.0;  // [m/s]; 0 = unknown (others' checkers)
 };
 
 GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, GraphPlannerMode mode)
@@ -278,6 +279,7 @@ void GraphPlanner::setup() {
     ctx->horizon_duration = sc.horizon.duration;
     ctx->horizon_layers = sc.horizon.layers();
     ctx->robot_radius = sc.robot.radius;
+    ctx->robot_max_speed = sc.robot.max_speed;
   } else {
     // Someone else's checker: its clearance or validity already includes the robot's extent.
     ctx->robot_radius = 0.0;
@@ -430,6 +432,7 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
       makeSceneDistance(*context_);
     }
     s.robot_radius = context_->robot_radius;
+    if (s.max_speed <= 0) s.max_speed = context_->robot_max_speed;
     s.max_obstacles = context_->obstacles;
     const auto* rv = si_->getStateSpace()->as<ob::RealVectorStateSpace>();
     for (int k = 0; k < context_->dimension; ++k) {

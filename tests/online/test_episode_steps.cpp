@@ -133,7 +133,7 @@ TEST(EpisodeSteps, PlanStepAndGraphMotionFollowPlannedStateAt) {
   planner->setProblemDefinition(pdef);
   planner->setup();
   // Stay-put motion without a plan.
-  const steps::Motion idle = steps::graphMotion(graph, d, dt, sc.start);
+  const steps::Motion idle = steps::graphMotion(graph, d, dt, sc.start, sc.robot.max_speed);
   EXPECT_TRUE(idle.target.isApprox(sc.start));
   EXPECT_TRUE(idle.plan.empty());
 
@@ -152,11 +152,19 @@ TEST(EpisodeSteps, PlanStepAndGraphMotionFollowPlannedStateAt) {
   EXPECT_TRUE(graph.plannedStateAt(0.0).isApprox(graph.lastPathStates().front()));
   EXPECT_TRUE(graph.plannedStateAt(1e9).isApprox(graph.lastPathStates().back()));
   // The commanded motion goes there, with that velocity.
-  const steps::Motion m = steps::graphMotion(graph, d, dt, sc.start);
+  const steps::Motion m = steps::graphMotion(graph, d, dt, sc.start, sc.robot.max_speed);
   EXPECT_EQ(m.kind, steps::Motion::Kind::Hermite);
   EXPECT_TRUE(m.target.head(d).isApprox(at_dt.head(d)));
   EXPECT_TRUE(m.target_velocity.head(d).isApprox(at_dt.segment(d, d)));
   EXPECT_EQ(m.plan.size(), graph.lastPathStates().size());
+  // A slow robot: the same direction, pulled in to max_speed * dt, velocity capped.
+  const double slow = 0.02;  // [m/s]
+  ASSERT_GT((at_dt.head(d) - sc.start.head(d)).norm(), slow * dt);
+  const steps::Motion capped = steps::graphMotion(graph, d, dt, sc.start, slow);
+  EXPECT_NEAR((capped.target - sc.start).norm(), slow * dt, 1e-12);
+  EXPECT_NEAR((capped.target - sc.start).normalized().dot((m.target - sc.start).normalized()), 1.0,
+              1e-12);
+  EXPECT_LE(capped.target_velocity.norm(), slow + 1e-12);
   // The planner was given the measured state as its start.
   ASSERT_EQ(pdef->getStartStateCount(), 1u);
   EXPECT_TRUE(posh::ompl_bridge::toPosition(pdef->getStartState(0), d).isApprox(sc.start));

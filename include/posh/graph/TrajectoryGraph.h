@@ -46,6 +46,10 @@ struct TrajectoryGraphSettings {
   /// root's (the paper). The planners set it for prediction = constant_velocity or oracle; what
   /// the source returns at a future time (prediction or truth) is the source's business.
   bool time_aware = false;
+  /// Fastest the robot can move [m/s]; 0 = unlimited. An edge whose mean speed (support-state
+  /// displacement / dt) exceeds it is infeasible: a robot cannot follow it, typically a cross
+  /// edge between chains metres apart, which a weak cross prior (large Q_I) makes cheap.
+  double max_speed = 0.0;
   int max_obstacles = 1;  ///< most obstacles one distance query can return
   /// Workspace box [m]; a state outside it makes its edge infeasible (z ignored in 2D).
   Eigen::Vector3d lower = Eigen::Vector3d::Constant(-1e300);
@@ -92,7 +96,9 @@ class TrajectoryGraph {
   solver::LevenbergMarquardtSummary optimize(const std::function<bool()>& should_stop = {});
 
   /// Evaluates every edge's cost and feasibility at the current values and returns the optimal
-  /// path (feasible paths preferred). Also stored as best().
+  /// path (feasible paths preferred). An edge is feasible when its end node and interpolated
+  /// points are collision-free and in bounds and it is no faster than max_speed. Also stored as
+  /// best().
   const GraphPath& updateBestPath();
   /// The same, polling `should_stop` every 8 nodes / edges (each costs distance queries);
   /// nullptr when it returned true: best() is then unchanged and some edgeCost() values are
@@ -170,6 +176,8 @@ class TrajectoryGraph {
   // 0.5 ||e||^2 of `factor` at the given variable values (as in its evaluate()).
   double factorCost(const solver::Factor& factor, const double* const* x) const;
   bool inBounds(const Eigen::Vector3d& p) const;
+  /// The edge between support states `from` and `to` (their values) is at most max_speed fast.
+  bool withinSpeed(const double* from, const double* to) const;
   void initialValues(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal,
                      const std::vector<std::vector<Eigen::VectorXd>>* seeds,
                      std::vector<Eigen::VectorXd>& values) const;

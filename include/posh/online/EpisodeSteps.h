@@ -37,7 +37,8 @@ PlanOutcome planStep(ompl::base::Planner& planner, ompl::base::ProblemDefinition
 /// The motion commanded over one step of dt seconds.
 struct Motion {
   enum class Kind {
-    /// Graph planners: a cubic Hermite from the true state to the planned state at dt.
+    /// Graph planners: a cubic Hermite from the true state to the planned state at dt, pulled
+    /// in to what the robot's max_speed reaches in dt.
     Hermite,
     /// Sampling planners: along the planned polyline at maximum speed, from where the robot
     /// really is (the plan starts at the measured position).
@@ -49,9 +50,12 @@ struct Motion {
   std::vector<Eigen::Vector3d> plan;  ///< the whole planned path (for records and homotopy)
 };
 
-/// A graph planner's motion: to its plannedStateAt(dt) (stay at `position` without a plan).
+/// A graph planner's motion: to its plannedStateAt(dt) (stay at `position` without a plan),
+/// the target no farther than max_speed * dt from `position` and the target velocity no faster
+/// than max_speed [m/s]: the robot cannot execute a faster plan (a cross edge between chains
+/// metres apart) any more than a sampling planner's robot can.
 Motion graphMotion(const planners::GraphPlanner& planner, int dimension, double dt,
-                   const Eigen::Vector3d& position);
+                   const Eigen::Vector3d& position, double max_speed);
 /// A sampling planner's motion along `plan` (empty: stay at `position`).
 Motion polylineMotion(std::vector<Eigen::Vector3d> plan, const Eigen::Vector3d& position,
                       const Eigen::Vector3d& measured, double max_speed, double dt);

@@ -30,13 +30,13 @@
 
 namespace posh::scene::limits {
 
-constexpr double kMaxCoordinate = 1e6;    ///< |component| of any position [m]
-constexpr double kMaxSize = 1e6;          ///< radii, box sides, lengths, noise [m]
-constexpr double kMaxSpeed = 1e4;         ///< any speed or velocity norm [m/s]
-constexpr double kMaxAcceleration = 1e6;  ///< [m/s^2]
-constexpr double kMinDt = 1e-3;           ///< horizon.dt [s]
-constexpr double kMaxDt = 1e4;            ///< horizon.dt [s]
-constexpr double kMaxDuration = 1e6;      ///< horizon.duration [s]
+constexpr double kMaxCoordinate = 1e6;         ///< |component| of any position [m]
+constexpr double kMaxSize = 1e6;               ///< radii, box sides, lengths, noise [m]
+constexpr double kMaxSpeed = util::kMaxSpeed;  ///< any speed or velocity norm [m/s]
+constexpr double kMaxAcceleration = 1e6;       ///< [m/s^2]
+constexpr double kMinDt = 1e-3;                ///< horizon.dt [s]
+constexpr double kMaxDt = 1e4;                 ///< horizon.dt [s]
+constexpr double kMaxDuration = 1e6;           ///< horizon.duration [s]
 constexpr int kMaxLayers = util::kMaxSupportStates;
 constexpr std::size_t kMaxObstacles = 100000;
 constexpr std::size_t kMaxVertices = 100000;

@@ -11,4 +11,9 @@ namespace posh::util {
 /// iteration on the committed scenes' obstacle counts.
 constexpr int kMaxSupportStates = 10000;
 
+/// Largest speed [m/s] a scene may give a robot or an obstacle, and the largest robot speed a
+/// planner may be configured with: speeds times the longest horizon stay far below the
+/// coordinate range's squared-distance bound.
+constexpr double kMaxSpeed = 1e4;
+
 }  // namespace posh::util
