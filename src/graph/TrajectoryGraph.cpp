@@ -7,6 +7,7 @@
 
 #include "posh/factors/GpPriorFactor.h"
 #include "posh/factors/PriorFactor.h"
+#include "posh/factors/SpeedLimitFactor.h"
 #include "posh/factors/WorkspaceBoundsFactor.h"
 #include "posh/gp/GpMath.h"
 #include "posh/graph/PlannerParameters.h"
@@ -15,6 +16,9 @@
 namespace posh::graph {
 
 namespace {
+// Where the speed hinge starts, as a fraction of max_speed (see addNodeFactors).
+constexpr double kSpeedHingeFraction = 0.9;
+
 // Pruned variables are kept (factor-free) until they are this fraction of all variables; see
 // TrajectoryGraph::retired_. A committed step prunes a few nodes; GPMPGraph collapsing to one
 // chain prunes most of them and so removes them at once.
@@ -167,10 +171,10 @@ bool TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
   initialValues(start_state, goal, seeds, values);
   for (std::size_t i = 0; i < values.size(); ++i) problem_->addVariable(i, values[i]);
 
-  // Per node an obstacle and a bounds factor, per edge a GP prior and check_inter hinges, plus
-  // the start and goal priors.
+  // Per node an obstacle, a bounds and a speed factor, per edge a GP prior and check_inter hinges,
+  // plus the start and goal priors.
   problem_->reserveFactors(
-      2 * topology_->nodes().size() +
+      3 * topology_->nodes().size() +
       topology_->edges().size() * (1 + static_cast<std::size_t>(settings_.check_inter)) + 2);
   node_factors_.assign(topology_->nodes().size(), {});
   edge_factors_.assign(topology_->edges().size(), {});
@@ -220,6 +224,18 @@ void TrajectoryGraph::addNodeFactors(int node) {
         forDimension(dim_, [&](auto d) -> std::shared_ptr<const solver::Factor> {
           return std::make_shared<factors::WorkspaceBoundsFactor<decltype(d)::value>>(
               node, settings_.lower, settings_.upper, margin, settings_.obstacle_sigma);
+        }));
+  }
+  if (settings_.max_speed > 0) {
+    // The obstacle hinge's weight per time step: sigma_obs / dt [m/s]. The hinge starts at
+    // kSpeedHingeFraction of the limit, as the obstacle hinge starts eps beyond the robot
+    // radius: the optimum of a soft constraint lies past its threshold, and edges are judged
+    // against the limit itself (withinSpeed).
+    const double sigma = settings_.obstacle_sigma / settings_.dt;
+    node_factors_[node].speed = problem_->addFactor(
+        forDimension(dim_, [&](auto d) -> std::shared_ptr<const solver::Factor> {
+          return std::make_shared<factors::SpeedLimitFactor<decltype(d)::value>>(
+              node, kSpeedHingeFraction * settings_.max_speed, sigma);
         }));
   }
   if (node == topology_->goal()) {
@@ -447,6 +463,10 @@ void TrajectoryGraph::commit(const VectorXd& measured_state, double time) {
   if (node_factors_[next].bounds != solver::kInvalidFactorId) {
     problem_->removeFactor(node_factors_[next].bounds);
     node_factors_[next].bounds = solver::kInvalidFactorId;
+  }
+  if (node_factors_[next].speed != solver::kInvalidFactorId) {
+    problem_->removeFactor(node_factors_[next].speed);
+    node_factors_[next].speed = solver::kInvalidFactorId;
   }
   if (next == topology_->goal() && node_factors_[next].prior != solver::kInvalidFactorId) {
     problem_->removeFactor(node_factors_[next].prior);

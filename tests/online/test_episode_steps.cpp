@@ -158,8 +158,8 @@ TEST(EpisodeSteps, PlanStepAndGraphMotionFollowPlannedStateAt) {
   EXPECT_TRUE(m.target_velocity.head(d).isApprox(at_dt.segment(d, d)));
   EXPECT_EQ(m.plan.size(), graph.lastPathStates().size());
   // A slow robot: the same direction, pulled in to max_speed * dt, velocity capped.
-  const double slow = 0.02;  // [m/s]
-  ASSERT_GT((at_dt.head(d) - sc.start.head(d)).norm(), slow * dt);
+  const double slow = 0.5 * (at_dt.head(d) - sc.start.head(d)).norm() / dt;  // [m/s]
+  ASSERT_GT(slow, 0.0);
   const steps::Motion capped = steps::graphMotion(graph, d, dt, sc.start, slow);
   EXPECT_NEAR((capped.target - sc.start).norm(), slow * dt, 1e-12);
   EXPECT_NEAR((capped.target - sc.start).normalized().dot((m.target - sc.start).normalized()), 1.0,

@@ -2,10 +2,10 @@
 /// @file
 /// The optimisable trajectory graph behind POSH, GPMP2 and GPMP-GRAPH (docs/design.md §4): a
 /// ChainGraph whose nodes are GP support states [p; v] and whose factors are the start/goal
-/// priors, an obstacle hinge and a workspace-bounds hinge on every node, and on every edge a GP
-/// prior (Qc scaled by Q_I on cross edges) plus interpolated obstacle hinges. It optimises with
-/// sparse LM, extracts the best path, and performs the online step (re-root + prune + re-attach the
-/// start prior, warm start).
+/// priors, an obstacle hinge, a workspace-bounds hinge and a speed hinge on every node, and on
+/// every edge a GP prior (Qc scaled by Q_I on cross edges) plus interpolated obstacle hinges. It
+/// optimises with sparse LM, extracts the best path, and performs the online step (re-root + prune
+/// + re-attach the start prior, warm start).
 ///
 /// Knows nothing of OMPL or scenes: distances come from a distance::DistanceSource. Not
 /// thread-safe: one thread per graph (and per DistanceSource).
@@ -46,9 +46,11 @@ struct TrajectoryGraphSettings {
   /// root's (the paper). The planners set it for prediction = constant_velocity or oracle; what
   /// the source returns at a future time (prediction or truth) is the source's business.
   bool time_aware = false;
-  /// Fastest the robot can move [m/s]; 0 = unlimited. An edge whose mean speed (support-state
-  /// displacement / dt) exceeds it is infeasible: a robot cannot follow it, typically a cross
-  /// edge between chains metres apart, which a weak cross prior (large Q_I) makes cheap.
+  /// Fastest the robot can move [m/s]; 0 = unlimited. Every support state gets a speed hinge
+  /// (SpeedLimitFactor from 0.9 max_speed on, sigma = obstacle_sigma / dt), and an edge whose mean
+  /// speed (support-state displacement / dt) exceeds it is infeasible: a robot cannot follow it,
+  /// typically a cross edge between chains metres apart, which a weak cross prior (large Q_I) makes
+  /// cheap.
   double max_speed = 0.0;
   int max_obstacles = 1;  ///< most obstacles one distance query can return
   /// Workspace box [m]; a state outside it makes its edge infeasible (z ignored in 2D).
@@ -164,6 +166,7 @@ class TrajectoryGraph {
     solver::FactorId obstacle = solver::kInvalidFactorId;
     solver::FactorId prior = solver::kInvalidFactorId;   // start or goal prior
     solver::FactorId bounds = solver::kInvalidFactorId;  // workspace box hinge
+    solver::FactorId speed = solver::kInvalidFactorId;   // max_speed hinge on the velocity
   };
 
   void addNodeFactors(int node);
