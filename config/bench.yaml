@@ -20,7 +20,7 @@
 shared:
   safety_distance: 0.5    # epsilon [m]: clearance beyond the robot radius the obstacle cost wants
   obstacle_sigma: 0.1     # sigma_obs [m]: obstacle factor std dev (smoothness vs. avoidance)
-  prediction: none        # none (the paper) | constant_velocity | oracle (ceiling only)
+  prediction: constant_velocity  # none (the paper) | constant_velocity | oracle (ceiling only)
 
 # N_I, R_I and Q_I were tuned per algorithm, as the paper does, on runs the reported tables do
 # not use: `posh bench --scenes scenes/forest_*.yaml --first-run 100 --runs 10`, then the best
@@ -47,9 +47,13 @@ POSH_N2: {planner: POSH, chains: 2}
 POSH_N4: {planner: POSH, chains: 4}
 
 # Prediction (planner parameter `prediction`): what the obstacle factors know of the future.
-# constant_velocity extrapolates each obstacle from its pose and velocity now, which is what a
-# robot can know; oracle reads the true future poses and is only the ceiling of the tables.
-#   posh bench --planners POSH,POSH_cv,POSH_oracle,GPMP2,GPMP2_cv,GPMP2_oracle
+# constant_velocity (the default) extrapolates each obstacle from its pose and velocity now,
+# which is what a robot can know; none is the paper's frozen view; oracle reads the true future
+# poses and is only the ceiling of the tables. The _cv variants equal their planners.
+#   posh bench --planners POSH_none,POSH,POSH_oracle,GPMP2_none,GPMP2,GPMP2_oracle
+POSH_none: {planner: POSH, prediction: none}
+GPMP2_none: {planner: GPMP2, prediction: none}
+GPMPGraph_none: {planner: GPMPGraph, prediction: none}
 POSH_cv: {planner: POSH, prediction: constant_velocity}
 POSH_oracle: {planner: POSH, prediction: oracle}
 GPMP2_cv: {planner: GPMP2, prediction: constant_velocity}

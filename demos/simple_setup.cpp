@@ -62,6 +62,10 @@ int main(int argc, char** argv) {
   const std::map<std::string, std::string> parameters = {
       {"chains", "4"},                // N_I: trajectory chains between start and goal
       {"interconnect_ratio", "0.5"},  // R_I: cross edges at half of the layers
+      // A one-shot plan in OMPL's geometric sense: the world frozen at t = 0, as the validity
+      // checker sees it (the default, constant_velocity, plans against where the obstacles
+      // will be, which an online loop wants and a frozen check rejects).
+      {"prediction", "none"},
   };
   if (!planner->params().setParams(parameters, /*ignoreUnknown=*/false)) {
     std::cerr << "rejected parameter; POSH accepts: "

@@ -144,6 +144,10 @@ PlanOutcome planStep(ob::Planner& planner, ob::ProblemDefinition& pdef, const Ve
   }
   out.compute_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const auto* graph =
+      graph_planner ? dynamic_cast<const planners::GraphPlanner*>(&planner) : nullptr;
+  out.feasible =
+      graph ? graph->lastPathFeasible() : out.status == ob::PlannerStatus::EXACT_SOLUTION;
   return out;
 }
 
@@ -310,7 +314,7 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
     record.time = t;
     record.measured = measured;
     record.compute_ms = planned.compute_ms;
-    record.plan_feasible = planned.feasible();
+    record.plan_feasible = planned.feasible;
     if (!record.plan_feasible) ++m.infeasible_steps;
     if (graph_planner) {
       const graph::ClassStats& classes = graph_planner->classStats();

@@ -433,6 +433,7 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
     }
     s.robot_radius = context_->robot_radius;
     if (s.max_speed <= 0) s.max_speed = context_->robot_max_speed;
+    s.time_aware = prediction() != Prediction::None;
     s.max_obstacles = context_->obstacles;
     const auto* rv = si_->getStateSpace()->as<ob::RealVectorStateSpace>();
     for (int k = 0; k < context_->dimension; ++k) {
@@ -713,7 +714,10 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   const bool all_valid = validPrefix(*path, *prefix, check_ptc);
   if (all_valid) prefix = path;  // a valid path that misses the goal is its own valid prefix
   bool exact = all_valid && goal_region->isSatisfied(path->getStates().back());
-  if (!exact && best.feasible && !online && !ptc) {
+  // A plan against predicted motion crosses where obstacles are now on purpose; the frozen
+  // check cannot be repaired into agreeing with it.
+  const bool planned_for_now = !context_->scene || prediction() == Prediction::None;
+  if (!exact && best.feasible && !online && !ptc && planned_for_now) {
     // The graph thinks the plan is collision-free but the app's check says no: penetrations
     // between obstacle checks or a field's resolution. Repair while time is left. (Not mid
     // episode: a replan's budget is the step's, and the executed plan is the graph's.)

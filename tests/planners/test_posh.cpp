@@ -227,6 +227,8 @@ TEST(POSH, WorksWithAnIsValidOnlyChecker) {
 
 TEST(POSH, ReplansOnlineThroughTheProblemDefinition) {
   PlannerFixture s = makeFixture("narrow_passage", "POSH");
+  // Exactness is judged against the obstacles now, so plan against them as they are now.
+  s.planner->setPrediction("none");
   ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
   const auto& graph = *s.planner->trajectoryGraph();
   std::size_t nodes = graph.topology().aliveNodeCount();

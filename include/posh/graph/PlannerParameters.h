@@ -26,7 +26,12 @@ namespace posh::graph {
 /// Everything a graph planner can be configured with: the graph's settings and the planner's
 /// own (0 = automatic where noted). The defaults here are the documented defaults.
 struct PlannerSettings {
-  TrajectoryGraphSettings graph;
+  /// The graph's settings; graph.time_aware follows `prediction` (on by default).
+  TrajectoryGraphSettings graph = [] {
+    TrajectoryGraphSettings g;
+    g.time_aware = true;
+    return g;
+  }();
   int support_states = 0;       ///< N; 0 = the scene's horizon layers (or 20)
   double total_time = 0.0;      ///< start to goal [s]; 0 = the scene's horizon (or 10 s)
   int path_density = 5;         ///< interpolated states per edge of the returned path
@@ -34,8 +39,10 @@ struct PlannerSettings {
   std::string seed_planner;     ///< "" = half-ellipses, "sampler", or an OMPL planner name
   double seed_time = 0.05;      ///< time for each seeding planner run [s]
   /// What the obstacle factors know of the future, an index into none | constant_velocity |
-  /// oracle (planners::Prediction); anything but none also sets graph.time_aware.
-  int prediction = 0;
+  /// oracle (planners::Prediction); anything but none also sets graph.time_aware. The default
+  /// is constant_velocity: once the robot is held to its max_speed, the paper's frozen view
+  /// (none) fails the narrow passage it was designed on (docs/results/prediction.md).
+  int prediction = 1;
 };
 
 enum class ParameterType { Integer, Real, Boolean, Enum, Text };

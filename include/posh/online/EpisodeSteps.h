@@ -28,7 +28,11 @@ namespace posh::online::steps {
 struct PlanOutcome {
   ompl::base::PlannerStatus status;
   double compute_ms = 0.0;  ///< wall time of the call, shortcutting included
-  bool feasible() const { return status == ompl::base::PlannerStatus::EXACT_SOLUTION; }
+  /// The plan the robot follows is feasible. A sampling planner's when it is an exact solution;
+  /// a graph planner's by its own check of the whole plan (obstacles at each state's planned
+  /// time as `prediction` sees them, bounds, max_speed): its OMPL status judges the path
+  /// against the obstacles frozen now, which a plan against predicted motion crosses on purpose.
+  bool feasible = false;
 };
 PlanOutcome planStep(ompl::base::Planner& planner, ompl::base::ProblemDefinition& pdef,
                      const Eigen::Vector3d& measured, int dimension, double budget_s,
