@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   //    from a config file or the command line as strings.
   ob::PlannerPtr planner = posh::planners::allocatePlanner("POSH", si);
   const std::map<std::string, std::string> parameters = {
-      {"chains", "4"},                // N_I: trajectory chains between start and goal
+      {"chains", "6"},                // N_I: trajectory chains between start and goal
       {"interconnect_ratio", "0.5"},  // R_I: cross edges at half of the layers
       // A one-shot plan in OMPL's geometric sense: the world frozen at t = 0, as the validity
       // checker sees it (the default, constant_velocity, plans against where the obstacles
