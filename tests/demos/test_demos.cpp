@@ -61,7 +61,7 @@ TEST(Demos, SimpleSetupSolvesTheDefaultScene) {
   EXPECT_NE(r.output.find("multi_obstacle"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("status:  Exact solution"), std::string::npos) << r.output;
   // The parameters set from strings are in effect.
-  EXPECT_NE(r.output.find("chains=4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("chains=6"), std::string::npos) << r.output;
   // The path is printed as rows "x y"; it ends at the goal (17, 14).
   EXPECT_GE(countLines(r.output, std::regex(R"(-?[0-9.e+-]+ -?[0-9.e+-]+ *)")), 10) << r.output;
   EXPECT_NE(r.output.find("\n17 14"), std::string::npos) << r.output;
