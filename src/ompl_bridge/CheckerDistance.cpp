@@ -80,6 +80,18 @@ double ClearanceDistance::minDistance(const Eigen::Vector3d& p, double,
 
 // ---- GridDistanceField ----------------------------------------------------------------------
 
+double GridDistanceField::cellCount(const ob::SpaceInformationPtr& si, double cell) {
+  const int dim = realVectorDimension(si);
+  const auto& bounds = si->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
+  double total = 1.0;
+  for (int k = 0; k < dim; ++k) {
+    const double n = std::max(2.0, std::ceil((bounds.high[k] - bounds.low[k]) / cell));
+    if (!std::isfinite(n)) return std::numeric_limits<double>::infinity();
+    total *= n;
+  }
+  return total;
+}
+
 GridDistanceField::GridDistanceField(const ob::SpaceInformationPtr& si, double cell,
                                      std::size_t max_cells)
     : dim_(realVectorDimension(si)) {
@@ -92,14 +104,16 @@ GridDistanceField::GridDistanceField(const ob::SpaceInformationPtr& si, double c
     lower_[k] = bounds.low[k];
     extent[k] = bounds.high[k] - bounds.low[k];
   }
-  for (;;) {
-    std::size_t total = 1;
-    for (int k = 0; k < dim_; ++k) {
-      n_[k] = std::max(2, static_cast<int>(std::ceil(extent[k] / cell)));
-      total *= static_cast<std::size_t>(n_[k]);
+  for (int k = 0; k < dim_; ++k) {
+    if (!std::isfinite(extent[k])) {
+      throw std::invalid_argument(
+          "GridDistanceField: the state-space bounds must have a finite extent");
     }
-    if (total <= max_cells) break;
-    cell *= 1.25;
+  }
+  // Counted in doubles: a fine cell on wide bounds overflows any integer count.
+  while (!(cellCount(si, cell) <= static_cast<double>(max_cells))) cell *= 1.25;
+  for (int k = 0; k < dim_; ++k) {
+    n_[k] = std::max(2, static_cast<int>(std::ceil(extent[k] / cell)));
   }
   cell_ = cell;
   // The n cells span a little more than the extent (n = ceil(extent / cell)): centre the grid on

@@ -297,7 +297,30 @@ void GraphPlanner::setup() {
         }
         cell = extent / (rv->getDimension() == 2 ? 256.0 : 64.0);
       }
-      ctx->distance = std::make_unique<ompl_bridge::GridDistanceField>(si_, cell);
+      // An explicit resolution too fine for the bounds is the caller's mistake: say so rather
+      // than sample millions of states (or coarsen the field behind their back).
+      const double cells = ompl_bridge::GridDistanceField::cellCount(si_, cell);
+      if (!(cells <= static_cast<double>(util::kMaxDistanceFieldCells))) {
+        const auto& b = rv->getBounds();
+        double volume = 1;
+        for (unsigned k = 0; k < rv->getDimension(); ++k) volume *= b.high[k] - b.low[k];
+        const double finest = std::pow(volume / static_cast<double>(util::kMaxDistanceFieldCells),
+                                       1.0 / static_cast<double>(rv->getDimension()));
+        OMPL_ERROR(
+            "%s: sdf_resolution = %g m gives a distance field of %.3g cells over these bounds, "
+            "more than the %zu allowed; use sdf_resolution >= %.3g m, or 0 for the automatic "
+            "cell",
+            getName().c_str(), cell, cells, util::kMaxDistanceFieldCells, 1.01 * finest);
+        setup_ = false;
+        return;
+      }
+      try {
+        ctx->distance = std::make_unique<ompl_bridge::GridDistanceField>(si_, cell);
+      } catch (const std::invalid_argument& e) {
+        OMPL_ERROR("%s: %s", getName().c_str(), e.what());
+        setup_ = false;
+        return;
+      }
       ctx->source_kind = "grid";
     }
     OMPL_INFORM("%s: planning on %s distances from the app's validity checker", getName().c_str(),

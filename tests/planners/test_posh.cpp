@@ -2,8 +2,10 @@
 // replanning through the ProblemDefinition, any kind of validity checker, selection by name.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <set>
+#include <string>
 
 #include <ompl/base/PlannerData.h>
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -196,6 +198,56 @@ TEST(POSH, ReturnsWhenOnlyStartAndGoalAreValid) {
     const ob::PlannerStatus status = planner->solve(1.0);
     EXPECT_NE(status, ob::PlannerStatus::EXACT_SOLUTION) << name;
   }
+}
+
+// Collects OMPL's error messages while alive (and restores the previous handler and level).
+class ErrorCapture : public ompl::msg::OutputHandler {
+ public:
+  ErrorCapture() : previous_(ompl::msg::getOutputHandler()), level_(ompl::msg::getLogLevel()) {
+    ompl::msg::useOutputHandler(this);
+    ompl::msg::setLogLevel(ompl::msg::LOG_ERROR);
+  }
+  ~ErrorCapture() override {
+    ompl::msg::useOutputHandler(previous_);
+    ompl::msg::setLogLevel(level_);
+  }
+  void log(const std::string& text, ompl::msg::LogLevel level, const char*, int) override {
+    if (level == ompl::msg::LOG_ERROR) errors += text + "\n";
+  }
+  std::string errors;
+
+ private:
+  ompl::msg::OutputHandler* previous_;
+  ompl::msg::LogLevel level_;
+};
+
+TEST(POSH, RejectsAnSdfResolutionTooFineForTheBounds) {
+  // 1 mm cells on a 20 m square would be 4e8 isValid calls and gigabytes of field: setup()
+  // refuses with an error that names the parameter, and solve() comes back at once.
+  auto si = squareSpace();
+  si->setStateValidityChecker([](const ob::State* s) { return discClearance(s) >= 0.3; });
+  si->setup();
+  for (const std::string name : {"POSH", "GPMP2"}) {
+    auto planner = posh::planners::allocatePlanner(name, si);
+    posh::planners::applyParameters(*planner, {{"sdf_resolution", "0.001"}});
+    planner->setProblemDefinition(squareProblem(si));
+    ErrorCapture capture;
+    planner->setup();
+    EXPECT_FALSE(planner->isSetup()) << name;
+    const auto t0 = std::chrono::steady_clock::now();
+    const ob::PlannerStatus status = planner->solve(5.0);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+    EXPECT_NE(status, ob::PlannerStatus::EXACT_SOLUTION) << name;
+    EXPECT_NE(status, ob::PlannerStatus::APPROXIMATE_SOLUTION) << name;
+    EXPECT_NE(capture.errors.find("sdf_resolution = 0.001"), std::string::npos) << capture.errors;
+    EXPECT_NE(capture.errors.find("4e+08 cells"), std::string::npos) << capture.errors;
+  }
+  // At the limit (1000 x 1000 cells of 2 cm) the field is built.
+  auto planner = posh::planners::allocatePlanner("GPMP2", si);
+  posh::planners::applyParameters(*planner, {{"sdf_resolution", "0.02"}});
+  planner->setProblemDefinition(squareProblem(si));
+  planner->setup();
+  EXPECT_TRUE(planner->isSetup());
 }
 
 TEST(POSH, WorksWithAClearanceOnlyChecker) {

@@ -17,6 +17,7 @@
 #include <ompl/base/SpaceInformation.h>
 
 #include "posh/distance/DistanceSource.h"
+#include "posh/util/Limits.h"
 
 namespace posh::ompl_bridge {
 
@@ -49,7 +50,12 @@ class GridDistanceField final : public DistanceSource {
   /// state-space bounds (at most `max_cells` cells in all; the cell grows to fit).
   /// @throws std::invalid_argument if the space is not a 2D/3D RealVectorStateSpace.
   GridDistanceField(const ompl::base::SpaceInformationPtr& si, double cell,
-                    std::size_t max_cells = 1u << 20);
+                    std::size_t max_cells = util::kMaxDistanceFieldCells);
+
+  /// The number of cells a field of `cell` metres over si's bounds has (at least 2 per axis),
+  /// as a double so that no extent / cell ratio overflows; +inf for a non-finite ratio.
+  /// @throws std::invalid_argument as the constructor.
+  static double cellCount(const ompl::base::SpaceInformationPtr& si, double cell);
 
   void distances(const Eigen::Vector3d& p, double cutoff, double t,
                  std::vector<ObstacleDistance>& out) const override;

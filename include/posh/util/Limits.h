@@ -3,6 +3,8 @@
 // them when it loads, the trajectory graph and the planners when they are configured, so a scene
 // that loads is a scene every planner can be built for.
 
+#include <cstddef>
+
 namespace posh::util {
 
 /// Most support states N (time steps from start to goal) of a trajectory graph, and therefore
@@ -15,5 +17,11 @@ constexpr int kMaxSupportStates = 10000;
 /// planner may be configured with: speeds times the longest horizon stay far below the
 /// coordinate range's squared-distance bound.
 constexpr double kMaxSpeed = 1e4;
+
+/// Most cells of the signed distance field a graph planner samples from an isValid-only validity
+/// checker (parameter sdf_resolution, checked in setup() against the state-space bounds). Every
+/// cell costs one isValid call and about 17 bytes (validity, distance, transform scratch), so
+/// 2^20 cells (1024 x 1024 in 2D, 101^3 in 3D) keep setup() near a second and below 20 MB.
+constexpr std::size_t kMaxDistanceFieldCells = std::size_t{1} << 20;
 
 }  // namespace posh::util
