@@ -17,7 +17,15 @@ cmake -S "$POSH_ROOT" -B "$build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYP
 cmake --build "$build" -j "${POSH_JOBS:-2}" --target fuzz_scene_loader
 mkdir -p "$build/corpus"
 cd "$build"
-# 64 KiB inputs at most, 2 GiB of memory, 10 s per input: a slower input is a hang.
+# 4 KiB inputs at most (every committed scene fits; on the shared 2-core machine 64 KiB inputs ran
+# at about 130 exec/s, 4 KiB ones at about 250), 2 GiB of memory, 10 s per input: a slower input
+# is a hang. Later flags in "$@" override these.
+status=0
 ASAN_OPTIONS="detect_leaks=1 ${ASAN_OPTIONS:-}" \
-  ./fuzz/fuzz_scene_loader -max_total_time="$seconds" -max_len=65536 -rss_limit_mb=2048 -timeout=10 \
-  -print_final_stats=1 "$@" corpus "$POSH_ROOT/fuzz/corpus" "$POSH_ROOT/scenes"
+  ./fuzz/fuzz_scene_loader -max_total_time="$seconds" -max_len=4096 -rss_limit_mb=2048 -timeout=10 \
+  -print_final_stats=1 "$@" corpus "$POSH_ROOT/fuzz/corpus" "$POSH_ROOT/scenes" 2>&1 |
+  tee fuzz.log || status=$?
+echo "fuzz summary: $(grep -E '^stat::number_of_executed_units' fuzz.log | awk '{print $2}') executions" \
+  "in $(grep -E '^stat::(average_exec_per_sec)' fuzz.log | awk '{print $2}') exec/s;" \
+  "crash/leak/timeout files: $(ls crash-* leak-* timeout-* oom-* 2>/dev/null | wc -l); exit $status"
+exit "$status"

@@ -27,8 +27,12 @@ case "$mode" in
         --planners POSH,GPMP2,GPMPGraph,RRTConnect,RRTstar --runs 2 --threads 4 --budget 0.05 \
         --quiet
     fi
+    status=0
     TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}" \
-      "$build/posh" bench "$@"
+      "$build/posh" bench "$@" || status=$?
+    if [ "$status" -eq 0 ]; then echo "sanitize thread: no TSan report (posh bench $*)"
+    else echo "sanitize thread: FAILED, exit $status (a TSan report halts the run; see above)"; fi
+    exit "$status"
     ;;
   *address*|*undefined*)
     build="${POSH_BUILD:-$POSH_ROOT/build-asan}"
@@ -36,9 +40,13 @@ case "$mode" in
       -DPOSH_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
     cmake --build "$build" -j "$jobs"
     cd "$build"
+    status=0
     ASAN_OPTIONS="detect_leaks=1 abort_on_error=1 ${ASAN_OPTIONS:-}" \
       UBSAN_OPTIONS="print_stacktrace=1 halt_on_error=1 ${UBSAN_OPTIONS:-}" \
-      ctest --output-on-failure --timeout 1800 -j "$jobs" "$@"
+      ctest --output-on-failure --timeout 1800 -j "$jobs" "$@" || status=$?
+    if [ "$status" -eq 0 ]; then echo "sanitize $mode: every test passed with no sanitizer report"
+    else echo "sanitize $mode: FAILED (ctest exit $status); failing tests: $build/Testing/Temporary/LastTestsFailed.log"; fi
+    exit "$status"
     ;;
   *)
     echo "usage: scripts/sanitize.sh [address,undefined | thread] [args...]" >&2
