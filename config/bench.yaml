@@ -22,22 +22,28 @@ shared:
   obstacle_sigma: 0.1     # sigma_obs [m]: obstacle factor std dev (smoothness vs. avoidance)
   prediction: constant_velocity  # none (the paper) | constant_velocity | oracle (ceiling only)
 
-# N_I, R_I and Q_I were tuned per algorithm, as the paper does, on runs the reported tables do
-# not use: `posh bench --scenes scenes/forest_*.yaml --first-run 100 --runs 10`, then the best
-# candidates on `--first-run 200 --runs 20` (390 forest episodes per setting; docs/benchmarks.md).
-# Held-out forest success, POSH: (N_I, R_I, Q_I) = (4, 0.5, 100) 28.2 %, (4, 0.75, 1000)
-# 37.2 %, (6, 0.75, 1000) 40.8 %, (8, 0.75, 1000) 42.3 % (at twice the compute of 6);
-# GPMPGraph: (4, 0.5, 100) 17.7 %, (4, 1.0, 1000) 23.8 %, (6, 1.0, 1000) 26.7 %, (8, 1.0, 1000)
-# 20.5 %. Both use 6 chains.
+# The planners' own defaults, written out (a test checks that every value below equals the
+# planner default, so `posh run`, `posh plan` and `posh bench` plan alike). Tuned together for
+# every scene family on seeds the reported tables do not use (docs/benchmarks.md, "Settings for
+# every family"), robot held to its max_speed, prediction=constant_velocity:
+#   posh bench --family forest,passage,crossing --seeds 1000:1019 --runs 2   (120 episodes each)
+# pooled success (N_I, R_I, Q_I, ellipse_ratio, keep_classes): (4, 0.5, 100, 0.6, 0) 71.7 %,
+# (6, 0.75, 1000, 0.6, 0) 75.8 %, (6, 0.5, 10, 0.6, 0) 70.0 %, (6, 0.5, 100, 0.4, 0) 71.7 %,
+# (4, 0.5, 100, 0.4, 0) 72.5 %, (6, 0.5, 100, 0.4, 1) 80.8 %; confirmed on seeds 1020:1039
+# (60 episodes each): (6, 0.5, 100, 0.4, 1) 93.3 %, (6, 0.5, 100, 0.6, 1) 90.0 %,
+# (6, 0.75, 1000, 0.6, 1) 80.0 %, (6, 0.5, 100, 0.4, 0) 78.3 %.
 POSH:
-  chains: 6                # N_I: chains of the factor graph (the paper's sweet spot is 4)
-  interconnect_ratio: 0.75 # R_I in [0, 1]: ratio of interconnections between chains
-  interconnect_noise: 1000 # Q_I: GP prior noise scale of the interconnections, in [0.001, 1e6]
+  chains: 6                # N_I: chains of the factor graph
+  interconnect_ratio: 0.5  # R_I in [0, 1]: ratio of interconnections between chains
+  interconnect_noise: 100  # Q_I: GP prior noise scale of the interconnections, in [0.001, 1e6]
+  ellipse_ratio: 0.4       # widest initial half-ellipse, fraction of half the start-goal distance
+  keep_classes: 1          # grow chains in lost homotopy classes after each step
 
 GPMPGraph:
   chains: 6                # the full graph at t = 0, then only its best path (as GPMP2)
-  interconnect_ratio: 1.0
-  interconnect_noise: 1000
+  interconnect_ratio: 0.5
+  interconnect_noise: 100
+  ellipse_ratio: 0.4
 
 GPMP2: {}                 # one chain, straight-line initialisation; only `shared` applies
 

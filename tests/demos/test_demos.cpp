@@ -121,8 +121,9 @@ TEST(Demos, OnlineReplanningReachesTheGoalOneStepAtATime) {
   const std::regex step(
       R"( *[0-9]+\.[0-9]{2}  \( *[0-9.-]+, *[0-9.-]+\)  [A-Za-z ]+ +-?[0-9]+\.[0-9]{3} +[0-9.]+)");
   EXPECT_EQ(countLines(r.output, step), std::stoi(layers[1])) << r.output;
-  EXPECT_NE(r.output.find("  0.00  ( 12.00,   1.50)  Exact solution"), std::string::npos)
-      << r.output;
+  // The first plan (against predicted motion, so reported approximate by the frozen check) starts
+  // at the scene's start.
+  EXPECT_NE(r.output.find("  0.00  ( 12.00,   1.50)  "), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("horizon reached"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no collision; success"), std::string::npos) << r.output;
 }

@@ -34,6 +34,8 @@ EpisodeResult forestEpisode(bool keep, std::uint64_t run) {
   o.budget = 5.0;
   o.parameters = {{"prediction", "constant_velocity"},
                   {"chains", std::to_string(kChains)},
+                  // Ellipses wide enough that the N_I initial chains lie in N_I classes here.
+                  {"ellipse_ratio", "0.6"},
                   {"keep_classes", keep ? "1" : "0"}};
   return posh::online::runEpisode(scene, o);
 }

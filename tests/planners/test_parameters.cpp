@@ -154,6 +154,35 @@ TEST(GraphPlannerParameters, CommittedConfigValuesAreAccepted) {
   EXPECT_GE(checked, 8);
 }
 
+// The committed benchmark configuration sets the graph planners' defaults, not other values:
+// `posh run`, `posh plan` and `posh bench` then plan alike. Its shared section and the entries
+// of the planners themselves (POSH, GPMP2, GPMPGraph; not the variants) must hold exactly the
+// defaults of the parameter table.
+TEST(GraphPlannerParameters, CommittedConfigHoldsThePlannerDefaults) {
+  const auto config =
+      posh::bench::loadBenchConfig(std::string(POSH_SOURCE_DIR) + "/config/bench.yaml");
+  const posh::graph::PlannerSettings defaults;
+  int checked = 0;
+  auto check = [&](const posh::bench::Settings& settings, const std::string& where) {
+    for (const auto& [key, setting] : settings) {
+      const auto* spec = posh::graph::findPlannerParameter(key);
+      ASSERT_NE(spec, nullptr) << where << "." << key;
+      posh::graph::PlannerSettings s;
+      ASSERT_EQ(spec->set(s, setting.value), "") << where << "." << key;
+      EXPECT_EQ(spec->get(s), spec->get(defaults))
+          << "config/bench.yaml:" << setting.line << ": " << where << "." << key
+          << " differs from the planner default";
+      ++checked;
+    }
+  };
+  check(config.shared, "shared");
+  for (const char* planner : {"POSH", "GPMP2", "GPMPGraph"}) {
+    const auto it = config.sections.find(planner);
+    if (it != config.sections.end()) check(it->second.parameters, planner);
+  }
+  EXPECT_GE(checked, 3);
+}
+
 // The --set path of the CLI reports the reason and exits 2.
 int runPosh(const std::string& arguments, std::string* output) {
   const std::string out = "/tmp/posh_params_cli_" + std::to_string(::getpid());

@@ -113,15 +113,18 @@ void expectClearOfDisc(const og::PathGeometric& path, double margin) {
 
 }  // namespace
 
-TEST(POSH, SolvesTheNarrowPassageAtTimeZeroWithFourChains) {
+TEST(POSH, SolvesTheNarrowPassageAtTimeZeroWithTheDefaultChains) {
   PlannerFixture s = makeFixture("narrow_passage", "POSH");
   EXPECT_EQ(s.planner->getName(), "POSH");
-  EXPECT_EQ(s.planner->getChains(), 4);
+  const int chains = s.planner->getChains();
+  EXPECT_EQ(chains, posh::graph::TrajectoryGraphSettings{}.chains);
+  // Exact means valid against the obstacles now, so plan against them as they are now.
+  s.planner->setPrediction("none");
   ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
   EXPECT_GE(minClearance(*solution(s.pdef), *s.dyn), 0.0);
   const auto& g = *s.planner->trajectoryGraph();
-  EXPECT_EQ(g.topology().chains(), 4);
-  EXPECT_EQ(g.topology().aliveNodeCount(), 2u + 4u * 29u);
+  EXPECT_EQ(g.topology().chains(), chains);
+  EXPECT_EQ(g.topology().aliveNodeCount(), 2u + static_cast<std::size_t>(chains) * 29u);
 }
 
 TEST(POSH, PlannerDataExportsTheWholeGraph) {
@@ -136,7 +139,9 @@ TEST(POSH, PlannerDataExportsTheWholeGraph) {
   EXPECT_EQ(data.numGoalVertices(), 1u);
   std::set<int> tags;
   for (unsigned v = 0; v < data.numVertices(); ++v) tags.insert(data.getVertex(v).getTag());
-  EXPECT_EQ(tags, (std::set<int>{0, 1, 2, 3, 4, 5}));  // start 0, four chains, goal 5
+  std::set<int> expected;  // start 0, chains 1..N_I, goal N_I + 1
+  for (int t = 0; t <= g.topology().chains() + 1; ++t) expected.insert(t);
+  EXPECT_EQ(tags, expected);
   EXPECT_EQ(data.properties.count("iterations INTEGER"), 1u);
   EXPECT_EQ(data.properties.count("cost REAL"), 1u);
   EXPECT_EQ(data.properties["feasible BOOLEAN"], "1");
@@ -279,8 +284,11 @@ TEST(POSH, WorksWithAnIsValidOnlyChecker) {
 
 TEST(POSH, ReplansOnlineThroughTheProblemDefinition) {
   PlannerFixture s = makeFixture("narrow_passage", "POSH");
-  // Exactness is judged against the obstacles now, so plan against them as they are now.
+  // Exactness is judged against the obstacles now, so plan against them as they are now; the
+  // paper's graph (four chains, no class keeping) so that only pruning changes the layout.
   s.planner->setPrediction("none");
+  s.planner->setChains(4);
+  posh::planners::applyParameters(*s.planner, {{"ellipse_ratio", "0.6"}, {"keep_classes", "0"}});
   ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
   const auto& graph = *s.planner->trajectoryGraph();
   std::size_t nodes = graph.topology().aliveNodeCount();

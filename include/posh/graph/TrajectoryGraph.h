@@ -23,9 +23,12 @@
 
 namespace posh::graph {
 
-/// Every setting of the graph planners, with the defaults the planners document.
+/// Every setting of the graph planners, with the defaults the planners document. N_I, R_I, Q_I,
+/// ellipse_ratio and keep_classes were tuned together on seeds 1000-1039 of the forest, passage
+/// and crossing families (docs/benchmarks.md, "Settings for every family"); config/bench.yaml
+/// holds the same values (a test compares them).
 struct TrajectoryGraphSettings {
-  int chains = 4;                   ///< N_I; 1 gives GPMP2
+  int chains = 6;                   ///< N_I; 1 gives GPMP2
   double interconnect_ratio = 0.5;  ///< R_I in [0, 1]
   /// Q_I: Qc scale of cross-edge GP priors (> 0). Large values keep chains that went around an
   /// obstacle on different sides from being pulled together by the cross edges.
@@ -41,7 +44,7 @@ struct TrajectoryGraphSettings {
   double goal_sigma = 1e-4;      ///< goal prior std dev
   /// Largest minor radius of the initial half-ellipses, as a fraction of half the start-goal
   /// distance; chains get radii evenly spread in [-ratio, ratio] (N_I = 1: the straight line).
-  double ellipse_ratio = 0.6;
+  double ellipse_ratio = 0.4;
   /// Factors query the obstacles at their own time (root time + time offset) instead of the
   /// root's (the paper). The planners set it for prediction = constant_velocity or oracle; what
   /// the source returns at a future time (prediction or truth) is the source's business.
@@ -67,7 +70,7 @@ struct TrajectoryGraphSettings {
   /// Online class keeping (POSH in 2D, graph::ClassKeeper): after a committed step, when the
   /// chains' root-to-goal paths fall into fewer than N_I homotopy classes, grow chains from the
   /// root in missing classes. Off: the paper, whose graph thins out as it is pruned.
-  bool keep_classes = false;
+  bool keep_classes = true;
   /// Class keeping: after an attempt that left fewer than N_I classes, the next attempt waits
   /// this many committed steps unless the class count drops meanwhile.
   int regrow_period = 4;
