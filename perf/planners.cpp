@@ -302,8 +302,13 @@ BENCHMARK(BM_Gpmp2SupportStates)
 
 // ---- (d) POSH on the forests: first solve and one warm-started replan --------------------------
 
+// The graph of the figures in docs/performance.md since 2026-12-15 (four chains on the former
+// default ellipses, no class keeping), written out so that changes of the defaults do not move
+// them.
 const std::map<std::string, std::string> kPoshParams = {{"chains", "4"},
-                                                        {"interconnect_ratio", "0.5"}};
+                                                        {"interconnect_ratio", "0.5"},
+                                                        {"ellipse_ratio", "0.6"},
+                                                        {"keep_classes", "0"}};
 
 const char* const kPredictions[] = {"none", "constant_velocity", "oracle"};
 

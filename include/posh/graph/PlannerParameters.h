@@ -41,7 +41,7 @@ struct PlannerSettings {
   /// What the obstacle factors know of the future, an index into none | constant_velocity |
   /// oracle (planners::Prediction); anything but none also sets graph.time_aware. The default
   /// is constant_velocity: once the robot is held to its max_speed, the paper's frozen view
-  /// (none) fails the narrow passage it was designed on (docs/results/prediction.md).
+  /// (none) fails the narrow passage it was designed on (docs/benchmarks.md, "Speed limit").
   int prediction = 1;
 };
 
