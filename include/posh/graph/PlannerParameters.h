@@ -40,8 +40,9 @@ struct PlannerSettings {
   double seed_time = 0.05;      ///< time for each seeding planner run [s]
   /// What the obstacle factors know of the future, an index into none | constant_velocity |
   /// oracle (planners::Prediction); anything but none also sets graph.time_aware. The default
-  /// is constant_velocity: once the robot is held to its max_speed, the paper's frozen view
-  /// (none) fails the narrow passage it was designed on (docs/benchmarks.md, "Speed limit").
+  /// is constant_velocity: with the robot held to its max_speed, the paper's frozen view (none)
+  /// trails it on every generated family (POSH 30 / 75 / 0 % against 50 / 90 / 95 % on
+  /// forest / passage / crossing seeds 0-19, docs/benchmarks.md "Speed limit").
   int prediction = 1;
 };
 
