@@ -146,6 +146,13 @@ std::vector<ParameterSpec> makeTable() {
 
 #undef POSH_PARAM_FIELD
 
+// The words separated by `separator` ("a | b | c").
+std::string joined(const std::vector<std::string>& words, const char* separator) {
+  std::string s;
+  for (const auto& w : words) s += (s.empty() ? "" : separator) + w;
+  return s;
+}
+
 bool isWhitespace(char c) {
   return std::isspace(static_cast<unsigned char>(c)) != 0;
 }
@@ -273,11 +280,8 @@ std::string ParameterSpec::rangeText() const {
     }
     case ParameterType::Boolean:
       return "0 | 1 | true | false";
-    case ParameterType::Enum: {
-      std::string s;
-      for (const auto& c : choices_) s += (s.empty() ? "" : " | ") + c;
-      return s;
-    }
+    case ParameterType::Enum:
+      return joined(choices_, " | ");
     case ParameterType::Text:
       return range_text_;
   }
@@ -296,11 +300,8 @@ std::string ParameterSpec::omplRange() const {
     }
     case ParameterType::Boolean:
       return "0,1";
-    case ParameterType::Enum: {
-      std::string s;
-      for (const auto& c : choices_) s += (s.empty() ? "" : ",") + c;
-      return s;
-    }
+    case ParameterType::Enum:
+      return joined(choices_, ",");
     case ParameterType::Text:
       return "";
   }
