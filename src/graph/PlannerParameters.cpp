@@ -69,7 +69,8 @@ std::vector<ParameterSpec> makeTable() {
                       "scene)")
                   .zeroIsAuto()
                   .step(1.0));
-  t.push_back(P::real("max_speed", POSH_PARAM_FIELD(graph.max_speed), 1e-3, util::kMaxSpeed,
+  t.push_back(P::real("max_speed", POSH_PARAM_FIELD(graph.max_speed), util::kMinRobotSpeed,
+                      util::kMaxSpeed,
                       "fastest the robot moves [m/s]: edges faster than this are infeasible; "
                       "0 = the scene robot's max_speed (unlimited without a scene)")
                   .zeroIsAuto()

@@ -219,8 +219,8 @@ void Checker::run() {
     }
   }
   size("robot.radius", s_.robot.radius);
-  positive("robot.max_speed", s_.robot.max_speed);
-  speed("robot.max_speed", s_.robot.max_speed);
+  within("robot.max_speed", s_.robot.max_speed, util::kMinRobotSpeed, false, limits::kMaxSpeed,
+         "m/s");
   position("start", s_.start);
   insideWorkspace("start", s_.start, "start");
   position("goal", s_.goal);

@@ -434,7 +434,10 @@ TEST(LoaderErrors, NonPositiveSizesAndRates) {
               10, "obstacles[0].size[1]", "must be > 0, got -1");
   expectError(replaceLine(kValidScene2D, 3, "robot: {radius: -0.5}"), 3, "robot.radius", "> 0");
   expectError(replaceLine(kValidScene2D, 3, "robot: {radius: 0.5, max_speed: 0}"), 3,
-              "robot.max_speed", "> 0");
+              "robot.max_speed", "must be in [0.001, 10000] m/s, got 0");
+  // Below the planners' own lower limit: refused when the scene loads, not when a plan starts.
+  expectError(replaceLine(kValidScene2D, 3, "robot: {radius: 0.5, max_speed: 1e-9}"), 3,
+              "robot.max_speed", "must be in [0.001, 10000] m/s");
   expectError(replaceLine(kValidScene2D, 6, "horizon: {duration: 0, dt: 0.5}"), 6,
               "horizon.duration", "> 0");
   expectError(replaceLine(kValidScene2D, 6, "horizon: {duration: 10, dt: 0}"), 6, "horizon.dt",

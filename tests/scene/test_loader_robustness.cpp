@@ -238,7 +238,7 @@ TEST(LoaderRange, SizesSpeedsAndTimesOutsideTheRangeAreRejected) {
   expectError(replaceLine(kValidScene2D, 3, "robot: {radius: 2e6, max_speed: 3.0}"), 3,
               "robot.radius", "must be in (0, 1e6] m, got 2e6");
   expectError(replaceLine(kValidScene2D, 3, "robot: {radius: 0.5, max_speed: 1e5}"), 3,
-              "robot.max_speed", "must be in [0, 10000] m/s, got 1e5");
+              "robot.max_speed", "must be in [0.001, 10000] m/s, got 1e5");
   expectError(replaceLine(kValidScene2D, 11,
                           "  - {name: disc, shape: circle, radius: 1e7, center: [5, 5]}"),
               11, "obstacles[1].radius", "must be in (0, 1e6] m, got 1e7");

@@ -9,8 +9,9 @@
 //                                      vertices, bounce limits, waypoints
 //   sizes        (0, 1e6] m            robot radius, obstacle radius / size / length
 //   noise        [0, 1e6] m            execution and localization standard deviations
-//   speeds       <= 1e4 m/s            robot max_speed (> 0), bounce velocity and
-//                                      initial_velocity (norm), motion max_speed and speed
+//   speeds       <= 1e4 m/s            robot max_speed (and >= util::kMinRobotSpeed, 1e-3),
+//                                      bounce velocity and initial_velocity (norm), motion
+//                                      max_speed and speed
 //   acceleration [0, 1e6] m/s^2        random_acceleration max_acceleration
 //   time         horizon.dt in [1e-3, 1e4] s, horizon.duration <= 1e6 s
 //   layers       duration / dt in [1, util::kMaxSupportStates] (10000), a whole number

@@ -18,6 +18,11 @@ constexpr int kMaxSupportStates = 10000;
 /// coordinate range's squared-distance bound.
 constexpr double kMaxSpeed = 1e4;
 
+/// Smallest robot max_speed [m/s] a scene or a planner may give: the speed hinge's sigma is
+/// sigma_obs / dt and its threshold 0.9 max_speed, so a slower robot cannot leave its start
+/// within any horizon the scene range allows, and the plan would only report that late.
+constexpr double kMinRobotSpeed = 1e-3;
+
 /// Most cells of the signed distance field a graph planner samples from an isValid-only validity
 /// checker (parameter sdf_resolution, checked in setup() against the state-space bounds). Every
 /// cell costs one isValid call and about 17 bytes (validity, distance, transform scratch), so
