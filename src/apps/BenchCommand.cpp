@@ -183,7 +183,7 @@ int benchCommand(const Args& args) {
                   options.threads = static_cast<unsigned>(parseCountIn("--threads", v, 1, 1024));
                 })
         .option("--budget",
-                [&](const std::string& v) { options.budget = parsePositive("--budget", v); })
+                [&](const std::string& v) { options.budget = parseSeconds("--budget", v); })
         .option("--set",
                 [&](const std::string& v) {
                   options.parameters.push_back(parseAssignment("--set", v));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 
 namespace posh::apps {
 
@@ -41,6 +42,16 @@ std::uint64_t parseCountIn(const std::string& option, const std::string& text, s
 double parsePositive(const std::string& option, const std::string& text) {
   const double v = parseNumber(option, text);
   if (!(v > 0)) throw UsageError(option + " must be > 0");
+  return v;
+}
+
+double parseSeconds(const std::string& option, const std::string& text) {
+  const double v = parseNumber(option, text);
+  if (!(v > 0) || v > kMaxTimeLimitSeconds) {
+    std::ostringstream range;
+    range << option << " must be in (0, " << kMaxTimeLimitSeconds << "] s, got " << text;
+    throw UsageError(range.str());
+  }
   return v;
 }
 

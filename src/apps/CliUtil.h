@@ -28,6 +28,12 @@ std::uint64_t parseCountIn(const std::string& option, const std::string& text, s
                            std::uint64_t hi);
 /// parseNumber, > 0; throws UsageError "X must be > 0".
 double parsePositive(const std::string& option, const std::string& text);
+/// Longest planning time a command accepts [s]: one day. OMPL turns a time limit into a clock
+/// time point, which overflows (and has then already passed) near 9e9 s.
+constexpr double kMaxTimeLimitSeconds = 86400.0;
+/// A planning time limit or budget in (0, kMaxTimeLimitSeconds] s; throws UsageError naming the
+/// option and the range.
+double parseSeconds(const std::string& option, const std::string& text);
 /// Splits "key=value"; throws UsageError if there is no '=' or the key is empty.
 std::pair<std::string, std::string> parseAssignment(const std::string& option,
                                                     const std::string& text);

@@ -57,22 +57,23 @@ PlanOptions parse(const Args& args) {
       .option("--planner", o.planner)
       .option("--set",
               [&o](const std::string& v) { o.parameters.insert(parseAssignment("--set", v)); })
-      .option("--time-limit", o.time_limit)
+      .option("--time-limit",
+              [&o](const std::string& v) { o.time_limit = parseSeconds("--time-limit", v); })
       .option("--seed", o.seed)
       .option("--json", o.json)
       .option("--svg", o.svg)
       .parse(args);
   if (o.scene.empty()) throw UsageError("plan needs a SCENE file");
-  if (!(o.time_limit > 0)) throw UsageError("--time-limit must be > 0");
   return o;
 }
 
 // Smallest clearance [m] along the path at the scene's current time, sampled every 1 cm (every
 // length / 2e6 on paths longer than 20 km, so that a path across a 1e6 m workspace is checked
-// in bounded time). Clearance is 1-Lipschitz along the path: from a sample with clearance c,
-// the next (c - worst) / spacing samples cannot be below the smallest value seen so far, so they
-// are skipped without changing the result (the same holds for the distance to the workspace
-// boundary).
+// in bounded time). Clearance is L-Lipschitz along the path (L = the checker's
+// clearanceLipschitz(), sqrt(2) with an occupancy map): from a sample with clearance c, the next
+// (c - worst) / (L spacing) samples cannot be below the smallest value seen so far, so they are
+// skipped without changing the result (the distance to the workspace boundary is 1-Lipschitz,
+// so the same bound holds for it).
 double pathClearance(const og::PathGeometric& path,
                      const ompl_bridge::SceneValidityChecker& checker) {
   constexpr double kSpacing = 0.01;    // [m]

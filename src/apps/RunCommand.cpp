@@ -92,13 +92,13 @@ int runCommand(const Args& args) {
                 [&options](const std::string& v) {
                   options.parameters.insert(parseAssignment("--set", v));
                 })
-        .option("--budget", options.budget)
+        .option("--budget",
+                [&options](const std::string& v) { options.budget = parseSeconds("--budget", v); })
         .option("--json", json)
         .option("--svg", svg)
         .option("--frames", frames)
         .parse(args);
     if (scene_file.empty()) throw UsageError("run needs a SCENE file");
-    if (!(options.budget > 0)) throw UsageError("--budget must be > 0");
   } catch (const UsageError& e) {
     std::cerr << "posh run: " << e.what() << "\n" << kRunUsage;
     return 2;

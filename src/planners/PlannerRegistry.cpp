@@ -1,6 +1,9 @@
 #include "posh/planners/PlannerRegistry.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
@@ -51,6 +54,36 @@ const Factory& factory(const std::string& name) {
                               "'; valid planners: " + join(plannerNames()));
 }
 
+// A whole string as a finite number, or nothing.
+std::optional<double> finiteNumber(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// OMPL declares a numeric parameter's range as "lo:step:hi" (e.g. RRTConnect's range
+// "0.:1.:10000."), a suggestion for GUIs, and converts a value with a lexical cast that accepts
+// nan and inf and throws a message without the parameter's name. A numeric value must therefore
+// be finite and not below lo; hi is not enforced (a workspace may be larger than OMPL assumed).
+void checkOmplNumber(const ob::Planner& planner, const std::string& key, const std::string& value,
+                     const std::string& range) {
+  const auto first = range.find(':');
+  if (first == std::string::npos || range.find(':', first + 1) == std::string::npos) return;
+  const auto lo = finiteNumber(range.substr(0, first));
+  if (!lo) return;
+  const auto v = finiteNumber(value);
+  if (!v) {
+    throw std::invalid_argument("planner " + planner.getName() + ": " + key + ": '" + value +
+                                "' is not a finite number (range " + range + ")");
+  }
+  if (*v < *lo) {
+    throw std::invalid_argument("planner " + planner.getName() + ": " + key + ": '" + value +
+                                "' is below the lower end of its range " + range);
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> plannerNames() {
@@ -92,9 +125,17 @@ void applyParameters(ob::Planner& planner, const std::map<std::string, std::stri
       }
       continue;
     }
-    if (!params.setParam(key, value)) {
-      // The declared range (e.g. "none,constant_velocity,oracle") says what would be accepted.
-      const std::string range = params.getParam(key)->getRangeSuggestion();
+    // The declared range (e.g. "0.:1.:10000.") says what would be accepted.
+    const std::string range = params.getParam(key)->getRangeSuggestion();
+    checkOmplNumber(planner, key, value, range);
+    bool accepted = false;
+    try {
+      accepted = params.setParam(key, value);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument("planner " + planner.getName() + ": " + key + "=" + value + ": " +
+                                  e.what());
+    }
+    if (!accepted) {
       throw std::invalid_argument("planner " + planner.getName() + " rejected " + key + "=" +
                                   value + (range.empty() ? "" : " (range " + range + ")"));
     }

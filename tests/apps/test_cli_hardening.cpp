@@ -115,6 +115,43 @@ TEST(CliOptions, BenchAcceptsEveryOptionItLists) {
   }
 }
 
+// A time limit past what a clock time point holds used to be "already expired": `plan
+// --time-limit 1e300` returned at once with no path and exit 1. Every command bounds it the same.
+TEST(CliOptions, TimeLimitsAreBoundedByOneRange) {
+  for (const std::string& args :
+       {std::string("plan scenes/narrow_passage.yaml --time-limit 1e300"),
+        std::string("run scenes/narrow_passage.yaml --budget 1e300"),
+        std::string("bench --scenes scenes/narrow_passage.yaml --budget 1e300"),
+        std::string("plan scenes/narrow_passage.yaml --time-limit 0"),
+        std::string("run scenes/narrow_passage.yaml --budget -1")}) {
+    SCOPED_TRACE(args);
+    const Result r = runPosh(args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("must be in (0, 86400] s"));
+  }
+}
+
+// OMPL's own planners' parameters: OMPL converts with a lexical cast that takes nan and throws a
+// message without the parameter's name; a negative range was taken silently.
+TEST(CliOptions, OmplPlannerParametersAreNamedWhenRejected) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"range=nan", "range: 'nan' is not a finite number"},
+      {"range=inf", "range: 'inf' is not a finite number"},
+      {"range=abc", "range: 'abc' is not a finite number"},
+      {"range=-1", "range: '-1' is below the lower end of its range"},
+  };
+  for (const auto& [assignment, message] : cases) {
+    SCOPED_TRACE(assignment);
+    const Result r =
+        runPosh("plan scenes/narrow_passage.yaml --planner RRTConnect --set " + assignment);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("planner RRTConnect: " + message));
+  }
+  const Result ok =
+      runPosh("plan scenes/narrow_passage.yaml --planner RRTConnect --set range=2 --time-limit 1");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+}
+
 TEST(CliScenes, HugeWorkspaceIsRejectedInsteadOfANanPath) {
   const TempScene s(scene("{dimension: 2, lower: [-1e300, -1e300], upper: [1e300, 1e300]}",
                           "[-5e299, -5e299]", "[5e299, 5e299]", "{duration: 10, dt: 0.5}"));
