@@ -99,7 +99,7 @@ double pathClearance(const og::PathGeometric& path,
       for (int k2 = 0; k2 < d; ++k2) {
         room = std::min({room, p[k2] - ws.lower[k2], ws.upper[k2] - p[k2]});
       }
-      const double skip = step > 0.0 ? (room - worst) / step : 0.0;
+      const double skip = step > 0.0 ? (room - worst) / (checker.clearanceLipschitz() * step) : 0.0;
       k += skip >= 1.0 ? static_cast<long>(std::min(skip, 1e12)) : 1;
     }
   }

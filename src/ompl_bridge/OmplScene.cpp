@@ -75,7 +75,8 @@ SceneValidityChecker::SceneValidityChecker(const ob::SpaceInformationPtr& si,
     : ob::StateValidityChecker(si),
       scene_(std::move(scene)),
       dimension_(scene_->scene().dimension()),
-      distance_(*scene_) {
+      distance_(*scene_),
+      lipschitz_(scene_->scene().map ? std::sqrt(2.0) : 1.0) {
   specs_.clearanceComputationType = ob::StateValidityCheckerSpecs::EXACT;
 }
 
@@ -111,7 +112,8 @@ SceneMotionValidator::SceneMotionValidator(const ob::SpaceInformationPtr& si,
       tolerance_(tolerance),
       robot_speed_(checker_->dynamicScene().scene().robot.max_speed),
       obstacle_speed_(maxObstacleSpeed(checker_->dynamicScene().scene())),
-      lipschitz_(checker_->dynamicScene().scene().map ? std::sqrt(2.0) : 1.0) {}
+      lipschitz_(checker_->clearanceLipschitz()),
+      closing_speed_(lipschitz_ * robot_speed_ + obstacle_speed_) {}
 
 double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double t0) const {
   const Workspace& ws = checker_->dynamicScene().scene().workspace;
@@ -119,9 +121,7 @@ double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double 
   if (!ws.contains(a)) return 0.0;
   const double length = (b - a).norm();           // [m]
   const double duration = length / robot_speed_;  // [s]
-  // Robot and obstacles close in on each other at most this fast [m/s].
-  const double closing_speed = robot_speed_ + obstacle_speed_;
-  double tau = 0.0;  // time since t0 [s]
+  double tau = 0.0;                               // time since t0 [s]
   double last_valid = 0.0;
   for (;;) {
     const double s = duration > 0.0 ? tau / duration : 1.0;
@@ -129,7 +129,7 @@ double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double 
     if (!(c >= 0.0)) return last_valid;
     last_valid = s;
     if (tau >= duration) break;
-    tau = std::min(duration, tau + std::max(c, tolerance_) / closing_speed);
+    tau = std::min(duration, tau + std::max(c, tolerance_) / closing_speed_);
   }
   return ws.contains(b) ? 1.0 : last_valid;
 }
@@ -138,9 +138,6 @@ std::size_t SceneMotionValidator::validSegments(const std::vector<Vec3>& points,
                                                 const std::function<bool()>& stop) const {
   if (points.size() < 2) return 0;
   const Workspace& ws = checker_->dynamicScene().scene().workspace;
-  // Along the motion the clearance falls at most this fast [m/s]: the robot moves at its top
-  // speed through a field of Lipschitz constant L, the obstacles approach at theirs.
-  const double closing_speed = lipschitz_ * robot_speed_ + obstacle_speed_;
   // The last query: clearance c at (p, t) bounds the clearance at (x, u) from below by
   // c - L |x - p| - v_obstacle |u - t| (each segment's motion starts again at t0).
   Vec3 cert_p = Vec3::Zero();
@@ -173,7 +170,7 @@ std::size_t SceneMotionValidator::validSegments(const std::vector<Vec3>& points,
       }
       if (tau >= duration) break;
       // Until then the clearance stays above the margin.
-      tau = std::min(duration, tau + (c - margin) / closing_speed);
+      tau = std::min(duration, tau + (c - margin) / closing_speed_);
     }
     if (!certified) {
       // Near contact: the validator's own samples decide.

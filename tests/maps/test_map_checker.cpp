@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <random>
 
 #include "maps/map_test_util.h"
 #include "posh/ompl_bridge/OmplScene.h"
@@ -83,6 +84,69 @@ TEST(MapChecker, ValidityAgreesWithTheMapCells) {
   EXPECT_FALSE(seg(0.6, 1.25, 2.5, 1.25));  // through the pillar (x 1.25..2, y 1..1.5)
   EXPECT_TRUE(seg(0.6, 0.6, 3.2, 0.6));
   EXPECT_FALSE(seg(3.5, 1.0, 5.0, 1.0));  // through the unknown patch (x 4..4.75, y 0.75..1.25)
+}
+
+// The motion validator against brute force on a map. The map's clearance is bilinear in cell
+// samples of a distance function, so its slope reaches sqrt(2) (1.31 measured on this map) and
+// conservative advancement must step by c / (sqrt(2) v). Stepping by c / v is not safe in
+// principle; on these random segments it was not seen to miss (a miss needs a dip into a wall
+// shorter than one step), so this is the brute-force check of the property, not a reproduction.
+// Every segment whose 1 mm samples go deeper than the tolerance (1 mm) must be rejected.
+TEST(MapChecker, MotionValidatorRejectsEverySegmentDenseSamplingFindsInCollision) {
+  ScratchDir dir("motion");
+  const std::vector<std::string> rows = {
+      "################################",  //
+      "#..............................#",  //
+      "#...#....#.....##......#.......#",  //
+      "#..........#.........#.....#...#",  //
+      "#....#..........#..............#",  //
+      "#........#...#.......##....#...#",  //
+      "#..#...........#...........#...#",  //
+      "#.......#............#.........#",  //
+      "################################",
+  };
+  dir.write("m.pgm", pgmFromRows(rows));
+  dir.write("m.yaml", "image: m.pgm\nresolution: 0.25\norigin: [0, 0, 0]\n");
+  const std::string scene =
+      dir.write("s.yaml",
+                "name: motion\nworkspace: {dimension: 2, lower: [0, 0], upper: [8, 2.25]}\n"
+                "robot: {radius: 0.05, max_speed: 1.0}\nstart: [0.4, 0.4]\ngoal: [7.6, 0.4]\n"
+                "horizon: {duration: 10, dt: 0.5}\nmap: m.yaml\nobstacles: []\n");
+  auto s = std::make_shared<const Scene>(loadScene(scene));
+  auto dyn = std::make_shared<DynamicScene>(s);
+  const auto si = ompl_bridge::makeSpaceInformation(dyn);
+  const auto checker =
+      std::dynamic_pointer_cast<ompl_bridge::SceneValidityChecker>(si->getStateValidityChecker());
+  ASSERT_TRUE(checker);
+  EXPECT_DOUBLE_EQ(checker->clearanceLipschitz(), std::sqrt(2.0));
+  const auto mv = si->getMotionValidator();
+  ompl::base::ScopedState<> a(si), b(si);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> ux(0.3, 7.7), uy(0.3, 1.95);
+  int colliding = 0, rejected = 0;
+  for (int n = 0; n < 3000; ++n) {
+    const Vec3 p(ux(rng), uy(rng), 0.0);
+    const Vec3 q = p + 1.5 * Vec3(ux(rng) / 7.7 - 0.5, uy(rng) / 1.95 - 0.5, 0.0);
+    if (!s->workspace.contains(q) || !checker->isValidAt(p, 0.0)) continue;
+    const double length = (q - p).norm();
+    const int samples = static_cast<int>(length / 1e-3) + 1;
+    double deepest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= samples; ++k) {
+      deepest = std::min(deepest, checker->clearanceAt(p + (q - p) * (k / double(samples)), 0.0));
+    }
+    if (!(deepest < -1e-3)) continue;
+    ++colliding;
+    a[0] = p.x();
+    a[1] = p.y();
+    b[0] = q.x();
+    b[1] = q.y();
+    const bool accepted = mv->checkMotion(a.get(), b.get());
+    if (!accepted) ++rejected;
+    EXPECT_FALSE(accepted) << "(" << p.x() << ", " << p.y() << ") -> (" << q.x() << ", " << q.y()
+                           << "): 1 mm samples reach " << deepest << " m";
+  }
+  EXPECT_GT(colliding, 300);
+  EXPECT_EQ(rejected, colliding);
 }
 
 }  // namespace

@@ -62,6 +62,11 @@ class SceneValidityChecker : public ompl::base::StateValidityChecker {
   double clearanceAt(const Vec3& p, double t) const;
 
   const DynamicScene& dynamicScene() const { return *scene_; }
+  /// Lipschitz constant of clearanceAt() in the position: 1 for distances to shapes; sqrt(2)
+  /// with an occupancy map, whose distance is bilinear in cell samples of a distance function.
+  /// Every walk that skips samples on a clearance bound (the motion validator, path checks)
+  /// takes it from here.
+  double clearanceLipschitz() const { return lipschitz_; }
   /// The distance source behind the checker (exact FCL distances and gradients).
   const SceneDistance& distance() const { return distance_; }
   /// Lock held while using distance() from several threads.
@@ -71,14 +76,15 @@ class SceneValidityChecker : public ompl::base::StateValidityChecker {
   std::shared_ptr<const DynamicScene> scene_;
   int dimension_;
   SceneDistance distance_;
+  double lipschitz_;
   mutable std::mutex mutex_;
 };
 
 /// Checks a straight segment against obstacles that move while the robot traverses it: the
 /// robot starts at s1 at the scene's current time and moves to s2 at its maximum speed.
 /// Continuous check by conservative advancement: from a sample with clearance c the next sample
-/// is c / (v_robot + v_obstacle_max) later in time, so no collision deeper than `tolerance`
-/// between samples can be missed.
+/// is c / (L v_robot + v_obstacle_max) later in time (L the checker's clearanceLipschitz()), so no
+/// collision deeper than `tolerance` between samples can be missed.
 class SceneMotionValidator : public ompl::base::MotionValidator {
  public:
   /// @param tolerance smallest time-step floor expressed in metres of closing motion [m].
@@ -117,9 +123,10 @@ class SceneMotionValidator : public ompl::base::MotionValidator {
   double tolerance_;
   double robot_speed_;
   double obstacle_speed_;
-  // Lipschitz constant of the clearance in the position: 1 for distances to shapes; sqrt(2) with
-  // an occupancy map, whose distance is bilinear in cell samples of a distance function.
-  double lipschitz_;
+  double lipschitz_;  // the checker's clearanceLipschitz()
+  // Along a motion the clearance falls at most this fast [m/s]: the robot moves at its top speed
+  // through a field of Lipschitz constant lipschitz_, the obstacles approach at theirs.
+  double closing_speed_;
 };
 
 }  // namespace posh::ompl_bridge
