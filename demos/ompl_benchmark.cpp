@@ -90,6 +90,9 @@ int main(int argc, char** argv) {
   request.runCount = static_cast<unsigned int>(runs);
   request.displayProgress = false;
   request.simplify = false;  // report the paths as the planners return them
+  // Benchmark otherwise copies its console output into ompl_<host>_<date>.console in the
+  // working directory; the log file and the summary below hold everything of it.
+  request.saveConsoleOutput = false;
   benchmark.benchmark(request);
 
   if (!benchmark.saveResultsToFile(log_file.c_str())) {
