@@ -151,6 +151,14 @@ if(POSH_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
+  # Tests whose outcome depends on a wall-clock planning budget scale it by this factor
+  # (tests/TestTime.h): sanitized code runs several times slower, so the same budget buys
+  # fewer iterations than the test was written for.
+  if(POSH_SANITIZE)
+    set(POSH_TEST_TIME_SCALE 5)
+  else()
+    set(POSH_TEST_TIME_SCALE 1)
+  endif()
   file(GLOB POSH_TEST_DIRS LIST_DIRECTORIES true ${PROJECT_SOURCE_DIR}/tests/*)
   foreach(dir ${POSH_TEST_DIRS})
     if(IS_DIRECTORY ${dir} AND NOT EXISTS ${dir}/CMakeLists.txt)
@@ -161,7 +169,8 @@ if(POSH_BUILD_TESTS)
         target_compile_options(test_${layer} PRIVATE ${POSH_WARNINGS})
         target_include_directories(test_${layer} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
         target_compile_definitions(test_${layer} PRIVATE
-          POSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" POSH_CLI="$<TARGET_FILE:posh>")
+          POSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" POSH_CLI="$<TARGET_FILE:posh>"
+          POSH_TEST_TIME_SCALE=${POSH_TEST_TIME_SCALE})
         if(DEFINED POSH_TEST_LINK_${layer})
           set(test_libs ${POSH_TEST_LINK_${layer}})
         else()

@@ -6,6 +6,7 @@
 
 #include <ompl/util/Console.h>
 
+#include "TestTime.h"
 #include "posh/online/Episode.h"
 #include "posh/scene/SceneLoader.h"
 
@@ -56,7 +57,7 @@ TEST(Online, PoshDoesAtLeastAsWellAsRRTXstaticInTheNarrowPassage) {
   for (std::uint64_t run = 0; run < 2; ++run) {
     EpisodeOptions o;
     o.run = run;
-    o.budget = 0.1;
+    o.budget = posh::test::planningBudget(0.1);
     o.planner = "POSH";
     const EpisodeResult posh = runEpisode(scene, o);
     expectMetricsComputed(posh);
