@@ -28,7 +28,8 @@ case "$mode" in
         --quiet
     fi
     status=0
-    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 ${TSAN_OPTIONS:-}" \
+    # scripts/tsan.supp: reports in uninstrumented OMPL code, each with the reason it is not a race.
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$POSH_ROOT/scripts/tsan.supp ${TSAN_OPTIONS:-}" \
       "$build/posh" bench "$@" || status=$?
     if [ "$status" -eq 0 ]; then echo "sanitize thread: no TSan report (posh bench $*)"
     else echo "sanitize thread: FAILED, exit $status (a TSan report halts the run; see above)"; fi
