@@ -8,6 +8,7 @@
 #include "Commands.h"
 #include "posh/scene/DynamicScene.h"
 #include "posh/scene/ForestGenerator.h"
+#include "posh/scene/SceneDistance.h"
 #include "posh/scene/SceneFamilies.h"
 #include "posh/scene/SceneLoader.h"
 #include "posh/viz/SceneDrawing.h"
@@ -41,8 +42,16 @@ int validate(const Args& args) {
   int invalid = 0;
   for (const auto& file : args) {
     try {
-      const scene::Scene s = scene::loadScene(file);
-      std::cout << "ok    " << file << "  " << scene::describe(s) << "\n";
+      auto s = std::make_shared<const scene::Scene>(scene::loadScene(file));
+      std::cout << "ok    " << file << "  " << scene::describe(*s) << "\n";
+      // Loadable, but no episode can start: `posh run` and `posh bench` refuse it.
+      const scene::DynamicScene at_start(s);
+      const double clearance =
+          scene::SceneDistance(at_start).minDistance(s->start, 0.0) - s->robot.radius;
+      if (clearance < 0.0) {
+        std::cout << "warning " << file << ": the start is in collision at t = 0 (clearance "
+                  << clearance << " m, robot radius included)\n";
+      }
     } catch (const scene::SceneError& e) {
       std::cout << "error " << e.what() << "\n";
       ++invalid;

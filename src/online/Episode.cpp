@@ -265,6 +265,14 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   ompl_bridge::fromPosition(sc->start, d, start_state.get());
   ompl_bridge::fromPosition(sc->goal, d, goal_state.get());
   pdef->setStartAndGoalStates(start_state, goal_state, 0.05);
+  // A robot that starts in collision has nothing to plan from: every planner would answer
+  // INVALID_START at every step, one error line each, and the episode would run its horizon out.
+  if (!si->isValid(start_state.get())) {
+    const double clearance = si->getStateValidityChecker()->clearance(start_state.get());
+    throw std::invalid_argument("scene " + sc->name + ": the start is in collision at t = 0 " +
+                                "(clearance " + std::to_string(clearance) +
+                                " m, robot radius included); no episode to run");
+  }
   planner->setProblemDefinition(pdef);
   planner->setup();
 

@@ -152,6 +152,21 @@ TEST(CliOptions, OmplPlannerParametersAreNamedWhenRejected) {
   EXPECT_EQ(ok.exit_code, 0) << ok.output;
 }
 
+// A scene whose robot starts inside an obstacle loads (every field is in range), but
+// `scene validate` says that no episode can start from it, and `posh run` stops with one error.
+TEST(CliScenes, AStartInCollisionIsReportedOnce) {
+  const TempScene s(scene("{dimension: 2, lower: [0, 0], upper: [20, 20]}", "[10, 10]", "[18, 18]",
+                          "{duration: 15, dt: 0.5}",
+                          "  - {name: rock, shape: circle, radius: 1, center: [10.5, 10]}\n"));
+  const Result v = runPosh("scene validate " + s.path());
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_THAT(v.output, HasSubstr("the start is in collision at t = 0 (clearance -1 m"));
+  const Result r = runPosh("run " + s.path());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("the start is in collision at t = 0"));
+  EXPECT_THAT(r.output, Not(HasSubstr("the start state is invalid")));
+}
+
 TEST(CliScenes, HugeWorkspaceIsRejectedInsteadOfANanPath) {
   const TempScene s(scene("{dimension: 2, lower: [-1e300, -1e300], upper: [1e300, 1e300]}",
                           "[-5e299, -5e299]", "[5e299, 5e299]", "{duration: 10, dt: 0.5}"));

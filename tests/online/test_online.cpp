@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <ompl/util/Console.h>
 
@@ -70,6 +72,30 @@ TEST(Online, PoshDoesAtLeastAsWellAsRRTXstaticInTheNarrowPassage) {
   // POSH must succeed at all (0 >= 0 would pass with both failing) and not trail RRTXstatic.
   EXPECT_GE(posh_successes, 1);
   EXPECT_GE(posh_successes, rrtx_successes);
+}
+
+// A start inside an obstacle used to give 30 steps of "the start state is invalid", one error
+// line each, and a normal result: now one error before the first step, for every planner.
+TEST(Online, AStartInCollisionIsOneErrorBeforeTheFirstStep) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto scene = std::make_shared<const posh::scene::Scene>(posh::scene::parseScene(
+      "name: blocked_start\nworkspace: {dimension: 2, lower: [0, 0], upper: [20, 20]}\n"
+      "robot: {radius: 0.5, max_speed: 2}\nstart: [10, 10]\ngoal: [18, 18]\n"
+      "horizon: {duration: 15, dt: 0.5}\n"
+      "obstacles:\n  - {name: rock, shape: circle, radius: 1, center: [10.5, 10]}\n",
+      "blocked_start.yaml"));
+  for (const std::string planner : {"POSH", "GPMP2", "RRTConnect"}) {
+    SCOPED_TRACE(planner);
+    EpisodeOptions o;
+    o.planner = planner;
+    try {
+      runEpisode(scene, o);
+      ADD_FAILURE() << "no error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("the start is in collision at t = 0"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 TEST(Online, GraphPlannerEpisodesAreDeterministicGivenTheRun) {
