@@ -202,13 +202,7 @@ int benchCommand(const Args& args) {
       throw UsageError("--config and --no-config exclude each other");
     }
     // Outputs are written after the whole run: check their folders now.
-    for (const std::string* out : {&json, &markdown, &ompl_log}) {
-      const fs::path parent = fs::path(*out).parent_path();
-      std::error_code ec;
-      if (!out->empty() && !parent.empty() && !fs::is_directory(parent, ec)) {
-        throw UsageError("no folder " + parent.string() + " for " + *out);
-      }
-    }
+    for (const std::string* out : {&json, &markdown, &ompl_log}) requireOutputFolder(*out);
     if (!plots.empty()) checkWritableFolder(plots);
     if (scene_files.empty() && families.empty()) {
       scene_files = defaultScenes();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -53,6 +54,15 @@ double parseSeconds(const std::string& option, const std::string& text) {
     throw UsageError(range.str());
   }
   return v;
+}
+
+void requireOutputFolder(const std::string& file) {
+  if (file.empty()) return;
+  const std::filesystem::path parent = std::filesystem::path(file).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+    throw UsageError("no folder " + parent.string() + " for " + file);
+  }
 }
 
 std::pair<std::string, std::string> parseAssignment(const std::string& option,

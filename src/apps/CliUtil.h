@@ -34,6 +34,10 @@ constexpr double kMaxTimeLimitSeconds = 86400.0;
 /// A planning time limit or budget in (0, kMaxTimeLimitSeconds] s; throws UsageError naming the
 /// option and the range.
 double parseSeconds(const std::string& option, const std::string& text);
+/// An output FILE is written after the work that fills it (a plan, an episode, a benchmark):
+/// throws UsageError "no folder DIR for FILE" up front when FILE's folder does not exist, so a
+/// typo does not cost the whole run. An empty FILE (output not asked for) passes.
+void requireOutputFolder(const std::string& file);
 /// Splits "key=value"; throws UsageError if there is no '=' or the key is empty.
 std::pair<std::string, std::string> parseAssignment(const std::string& option,
                                                     const std::string& text);

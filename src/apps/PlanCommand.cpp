@@ -64,6 +64,8 @@ PlanOptions parse(const Args& args) {
       .option("--svg", o.svg)
       .parse(args);
   if (o.scene.empty()) throw UsageError("plan needs a SCENE file");
+  requireOutputFolder(o.json);
+  requireOutputFolder(o.svg);
   return o;
 }
 

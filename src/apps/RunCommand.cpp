@@ -99,6 +99,8 @@ int runCommand(const Args& args) {
         .option("--frames", frames)
         .parse(args);
     if (scene_file.empty()) throw UsageError("run needs a SCENE file");
+    requireOutputFolder(json);
+    requireOutputFolder(svg);
   } catch (const UsageError& e) {
     std::cerr << "posh run: " << e.what() << "\n" << kRunUsage;
     return 2;

@@ -131,6 +131,24 @@ TEST(CliOptions, TimeLimitsAreBoundedByOneRange) {
   }
 }
 
+// An output file in a folder that does not exist: refused before the work, not after it (plan
+// and run used to print their whole result and then fail with "cannot write").
+TEST(CliOptions, OutputFoldersAreCheckedBeforeTheWork) {
+  for (const std::string& args :
+       {std::string("plan scenes/narrow_passage.yaml --svg /nonexistent_posh_dir/p.svg"),
+        std::string("plan scenes/narrow_passage.yaml --json /nonexistent_posh_dir/p.json"),
+        std::string("run scenes/narrow_passage.yaml --svg /nonexistent_posh_dir/r.svg"),
+        std::string("run scenes/narrow_passage.yaml --json /nonexistent_posh_dir/r.json"),
+        std::string(
+            "bench --scenes scenes/narrow_passage.yaml --json /nonexistent_posh_dir/b.json")}) {
+    SCOPED_TRACE(args);
+    const Result r = runPosh(args);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, HasSubstr("no folder /nonexistent_posh_dir for /nonexistent_posh_dir/"));
+    EXPECT_THAT(r.output, Not(HasSubstr("planner:")));
+  }
+}
+
 // OMPL's own planners' parameters: OMPL converts with a lexical cast that takes nan and throws a
 // message without the parameter's name; a negative range was taken silently.
 TEST(CliOptions, OmplPlannerParametersAreNamedWhenRejected) {
