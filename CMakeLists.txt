@@ -217,6 +217,8 @@ if(POSH_BUILD_BENCHMARKS)
     target_compile_definitions(perf_${name} PRIVATE POSH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     target_link_libraries(perf_${name} PRIVATE posh_lib benchmark::benchmark)
   endforeach()
+  # perf_termination also times the app-checker environments of tests/ompl_conventions.
+  target_include_directories(perf_termination PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 endif()
 
 # ---- install and package export -------------------------------------------------------------

@@ -7,6 +7,8 @@
 //
 // Prints p50 / p99 / max overshoot [ms] per planner and limit over all scenes, and per scene
 // with --per-scene. The target is p99 <= 1 ms on an idle machine; the numbers depend on load.
+// A second table does the same with validity checkers that are not POSH's own (the clearance
+// and isValid-only grid environments of tests/ompl_conventions), as an OMPL app has them.
 #include <algorithm>
 #include <cctype>
 #include <chrono>
@@ -22,6 +24,7 @@
 #include <ompl/base/ScopedState.h>
 #include <ompl/util/Console.h>
 
+#include "ompl_conventions/Environments.h"
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneLoader.h"
@@ -36,6 +39,27 @@ double percentile(std::vector<double> v, double q) {
   const std::size_t i =
       std::min(v.size() - 1, static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5));
   return v[i];
+}
+
+using Buckets = std::map<std::pair<std::string, double>, std::vector<double>>;
+
+// Overshoot [ms] of one solve() past `limit_ms` on a fresh planner, set up outside the timing.
+double overshootMs(const ob::PlannerPtr& planner, double limit_ms) {
+  planner->setup();
+  const auto t0 = std::chrono::steady_clock::now();
+  planner->solve(ob::timedPlannerTerminationCondition(limit_ms * 1e-3));
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return std::max(0.0, ms - limit_ms);
+}
+
+void printTable(const char* title, const Buckets& all) {
+  std::printf("%s [ms]\n", title);
+  std::printf("%-10s %8s %8s %8s %8s\n", "planner", "limit", "p50", "p99", "max");
+  for (const auto& [key, v] : all) {
+    std::printf("%-10s %8.1f %8.3f %8.3f %8.3f\n", key.first.c_str(), key.second,
+                percentile(v, 0.5), percentile(v, 0.99), *std::max_element(v.begin(), v.end()));
+  }
 }
 
 }  // namespace
@@ -82,13 +106,7 @@ int main(int argc, char** argv) {
           pdef->setStartAndGoalStates(start, goal, 0.05);
           ob::PlannerPtr planner = posh::planners::allocatePlanner(planner_name, si);
           planner->setProblemDefinition(pdef);
-          planner->setup();
-          const auto t0 = std::chrono::steady_clock::now();
-          planner->solve(ob::timedPlannerTerminationCondition(limit * 1e-3));
-          const double ms =
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                  .count();
-          overshoot.push_back(std::max(0.0, ms - limit));
+          overshoot.push_back(overshootMs(planner, limit));
         }
         if (per_scene) {
           std::printf("%-16s %-10s limit %4.1f ms: overshoot p50 %6.3f  p99 %6.3f  max %6.3f ms\n",
@@ -101,12 +119,38 @@ int main(int argc, char** argv) {
       }
     }
   }
-  std::printf("overshoot of solve() past the limit, %zu scenes x %d runs per cell [ms]\n",
-              scenes.size(), runs);
-  std::printf("%-10s %8s %8s %8s %8s\n", "planner", "limit", "p50", "p99", "max");
-  for (const auto& [key, v] : all) {
-    std::printf("%-10s %8.1f %8.3f %8.3f %8.3f\n", key.first.c_str(), key.second,
-                percentile(v, 0.5), percentile(v, 0.99), *std::max_element(v.begin(), v.end()));
+  const std::string title = "overshoot of solve() past the limit, " +
+                            std::to_string(scenes.size()) + " scenes x " + std::to_string(runs) +
+                            " runs per cell";
+  printTable(title.c_str(), all);
+
+  // The same with the app-side checkers: one query per run, the environment's own parameters.
+  Buckets app;
+  for (const auto kind :
+       {posh::conventions::CheckerKind::Clearance, posh::conventions::CheckerKind::Grid}) {
+    const posh::conventions::Environment env = posh::conventions::makeEnvironment(kind, runs);
+    for (const auto& planner_name : planners) {
+      for (const double limit : limits_ms) {
+        auto& bucket = app[{planner_name, limit}];
+        for (const auto& [s, g] : env.queries) {
+          ob::ScopedState<> start(env.si), goal(env.si);
+          start[0] = s.x();
+          start[1] = s.y();
+          goal[0] = g.x();
+          goal[1] = g.y();
+          auto pdef = std::make_shared<ob::ProblemDefinition>(env.si);
+          pdef->setStartAndGoalStates(start, goal, 0.05);
+          ob::PlannerPtr planner = posh::planners::allocatePlanner(planner_name, env.si);
+          for (const auto& [key, value] : env.params) planner->params().setParam(key, value);
+          planner->setProblemDefinition(pdef);
+          bucket.push_back(overshootMs(planner, limit));
+        }
+      }
+    }
   }
+  const std::string app_title =
+      "the same with app checkers (clearance circles, isValid-only grid), " + std::to_string(runs) +
+      " queries each";
+  printTable(app_title.c_str(), app);
   return 0;
 }
