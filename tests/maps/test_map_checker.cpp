@@ -19,6 +19,31 @@ namespace {
 using maps_test::pgmFromRows;
 using maps_test::ScratchDir;
 
+// A scene of `rows` (0.25 m cells, origin 0) with no obstacles, its OMPL space information
+// and POSH's checker on it.
+struct MapWorld {
+  std::shared_ptr<const Scene> scene;
+  ompl::base::SpaceInformationPtr si;
+  std::shared_ptr<ompl_bridge::SceneValidityChecker> checker;
+};
+
+MapWorld mapWorld(const ScratchDir& dir, const std::vector<std::string>& rows,
+                  const std::string& upper, const std::string& robot) {
+  dir.write("m.pgm", pgmFromRows(rows));
+  dir.write("m.yaml", "image: m.pgm\nresolution: 0.25\norigin: [0, 0, 0]\n");
+  const std::string file = dir.write(
+      "s.yaml", "name: map_world\nworkspace: {dimension: 2, lower: [0, 0], upper: " + upper +
+                    "}\nrobot: " + robot +
+                    "\nstart: [0.6, 0.6]\ngoal: [5.9, 0.6]\n"
+                    "horizon: {duration: 10, dt: 0.5}\nmap: m.yaml\nobstacles: []\n");
+  MapWorld w;
+  w.scene = std::make_shared<const Scene>(loadScene(file));
+  w.si = ompl_bridge::makeSpaceInformation(std::make_shared<DynamicScene>(w.scene));
+  w.checker =
+      std::dynamic_pointer_cast<ompl_bridge::SceneValidityChecker>(w.si->getStateValidityChecker());
+  return w;
+}
+
 TEST(MapChecker, ValidityAgreesWithTheMapCells) {
   ScratchDir dir("checker");
   // A room with a pillar and an unknown patch, 0.25 m cells.
@@ -32,18 +57,10 @@ TEST(MapChecker, ValidityAgreesWithTheMapCells) {
       "#.............#..........#",  //
       "##########################",
   };
-  dir.write("m.pgm", pgmFromRows(rows));
-  dir.write("m.yaml", "image: m.pgm\nresolution: 0.25\norigin: [0, 0, 0]\n");
-  const std::string scene =
-      dir.write("s.yaml",
-                "name: checker\nworkspace: {dimension: 2, lower: [0, 0], upper: [6.5, 2]}\n"
-                "robot: {radius: 0.1, max_speed: 1.0}\nstart: [0.6, 0.6]\ngoal: [5.9, 0.6]\n"
-                "horizon: {duration: 10, dt: 0.5}\nmap: m.yaml\nobstacles: []\n");
-  auto s = std::make_shared<const Scene>(loadScene(scene));
-  auto dyn = std::make_shared<DynamicScene>(s);
-  const auto si = ompl_bridge::makeSpaceInformation(dyn);
-  const auto checker =
-      std::dynamic_pointer_cast<ompl_bridge::SceneValidityChecker>(si->getStateValidityChecker());
+  const MapWorld w = mapWorld(dir, rows, "[6.5, 2]", "{radius: 0.1, max_speed: 1.0}");
+  const auto& s = w.scene;
+  const auto& si = w.si;
+  const auto& checker = w.checker;
   ASSERT_TRUE(checker);
   const OccupancyMap& map = *s->map;
   const double radius = s->robot.radius;
@@ -105,18 +122,10 @@ TEST(MapChecker, MotionValidatorRejectsEverySegmentDenseSamplingFindsInCollision
       "#.......#............#.........#",  //
       "################################",
   };
-  dir.write("m.pgm", pgmFromRows(rows));
-  dir.write("m.yaml", "image: m.pgm\nresolution: 0.25\norigin: [0, 0, 0]\n");
-  const std::string scene =
-      dir.write("s.yaml",
-                "name: motion\nworkspace: {dimension: 2, lower: [0, 0], upper: [8, 2.25]}\n"
-                "robot: {radius: 0.05, max_speed: 1.0}\nstart: [0.4, 0.4]\ngoal: [7.6, 0.4]\n"
-                "horizon: {duration: 10, dt: 0.5}\nmap: m.yaml\nobstacles: []\n");
-  auto s = std::make_shared<const Scene>(loadScene(scene));
-  auto dyn = std::make_shared<DynamicScene>(s);
-  const auto si = ompl_bridge::makeSpaceInformation(dyn);
-  const auto checker =
-      std::dynamic_pointer_cast<ompl_bridge::SceneValidityChecker>(si->getStateValidityChecker());
+  const MapWorld w = mapWorld(dir, rows, "[8, 2.25]", "{radius: 0.05, max_speed: 1.0}");
+  const auto& s = w.scene;
+  const auto& si = w.si;
+  const auto& checker = w.checker;
   ASSERT_TRUE(checker);
   EXPECT_DOUBLE_EQ(checker->clearanceLipschitz(), std::sqrt(2.0));
   const auto mv = si->getMotionValidator();
