@@ -18,9 +18,9 @@ constexpr int kMaxSupportStates = 10000;
 /// coordinate range's squared-distance bound.
 constexpr double kMaxSpeed = 1e4;
 
-/// Smallest robot max_speed [m/s] a scene or a planner may give: the speed hinge's sigma is
-/// sigma_obs / dt and its threshold 0.9 max_speed, so a slower robot cannot leave its start
-/// within any horizon the scene range allows, and the plan would only report that late.
+/// Smallest robot max_speed [m/s]: the lower end of the graph planners' max_speed parameter,
+/// and the scene loader holds a scene's robot to it, so a scene that loads is one every planner
+/// can be configured for (a slower robot used to load and then fail every plan).
 constexpr double kMinRobotSpeed = 1e-3;
 
 /// Most cells of the signed distance field a graph planner samples from an isValid-only validity
