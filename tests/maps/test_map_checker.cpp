@@ -57,10 +57,7 @@ TEST(MapChecker, ValidityAgreesWithTheMapCells) {
       "#.............#..........#",  //
       "##########################",
   };
-  const MapWorld w = mapWorld(dir, rows, "[6.5, 2]", "{radius: 0.1, max_speed: 1.0}");
-  const auto& s = w.scene;
-  const auto& si = w.si;
-  const auto& checker = w.checker;
+  const auto [s, si, checker] = mapWorld(dir, rows, "[6.5, 2]", "{radius: 0.1, max_speed: 1.0}");
   ASSERT_TRUE(checker);
   const OccupancyMap& map = *s->map;
   const double radius = s->robot.radius;
@@ -122,10 +119,7 @@ TEST(MapChecker, MotionValidatorRejectsEverySegmentDenseSamplingFindsInCollision
       "#.......#............#.........#",  //
       "################################",
   };
-  const MapWorld w = mapWorld(dir, rows, "[8, 2.25]", "{radius: 0.05, max_speed: 1.0}");
-  const auto& s = w.scene;
-  const auto& si = w.si;
-  const auto& checker = w.checker;
+  const auto [s, si, checker] = mapWorld(dir, rows, "[8, 2.25]", "{radius: 0.05, max_speed: 1.0}");
   ASSERT_TRUE(checker);
   EXPECT_DOUBLE_EQ(checker->clearanceLipschitz(), std::sqrt(2.0));
   const auto mv = si->getMotionValidator();
