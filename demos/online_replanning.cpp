@@ -104,7 +104,7 @@ int main(int argc, char** argv) {
   planner->setProblemDefinition(pdef);
   planner->setup();
   // The POSH-specific view (best path states and times) of the same planner object.
-  const auto& graph_planner = dynamic_cast<const posh::planners::GraphPlanner&>(*planner);
+  auto& graph_planner = dynamic_cast<posh::planners::GraphPlanner&>(*planner);
 
   auto timedSolve = [&](double& ms) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -121,7 +121,9 @@ int main(int argc, char** argv) {
   const int layers = scene->horizon.layers();  // the plan shrinks by one layer per step
   for (int step = 0; step < layers; ++step) {
     if (step > 0) {
-      // Tell the planner where the robot is now: the new start of the same ProblemDefinition.
+      // Step the planner's graph to where the robot is now, and make that the new start of the
+      // same ProblemDefinition (a start that differs from the graph's root would rebuild).
+      graph_planner.commitStep(position.head(d));
       ob::ScopedState<> measured(si);
       posh::ompl_bridge::fromPosition(position, d, measured.get());
       pdef->clearStartStates();
@@ -129,7 +131,7 @@ int main(int argc, char** argv) {
       pdef->clearSolutionPaths();
     }
     double ms = 0.0;
-    const ob::PlannerStatus status = timedSolve(ms);  // step 0 builds, later steps commit
+    const ob::PlannerStatus status = timedSolve(ms);  // step 0 builds, later steps replan
     if (graph_planner.lastPathStates().empty()) {
       std::printf("%6.2f  no plan (%s)\n", dynamic_scene->time(), status.asString().c_str());
       return 1;

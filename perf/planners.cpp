@@ -157,6 +157,7 @@ struct Setup {
     ob::ScopedState<> next(si);
     for (int a = 0; a < d; ++a) next[a] = planned[a];
     dyn->advance(dt);
+    planner->commitStep(planned.head(d));
     pdef->clearStartStates();
     pdef->addStartState(next);
   }

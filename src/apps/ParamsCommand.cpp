@@ -46,8 +46,8 @@ int paramsCommand(const Args& args) {
     const std::string def = p.defaultValue();
     std::cout << std::left << std::setw(30) << p.name() << std::setw(8) << p.typeName()
               << " default " << (def.empty() ? "(empty)" : def) << ", range " << p.rangeText()
-              << (p.multiChainOnly() ? " [POSH, GPMPGraph]" : "") << "\n    " << p.description()
-              << "\n";
+              << (p.plannersText().empty() ? std::string() : " [" + p.plannersText() + "]")
+              << "\n    " << p.description() << "\n";
   }
   return 0;
 }

@@ -8,6 +8,8 @@
 #include <limits>
 #include <locale>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <system_error>
 
 #include "posh/solver/LinearSolver.h"
@@ -35,38 +37,37 @@ std::vector<ParameterSpec> makeTable() {
   std::vector<ParameterSpec> t;
   t.push_back(
       P::integer("chains", POSH_PARAM_FIELD(graph.chains), 1, 64, "N_I: chains of the graph")
-          .multiChainOnly(true));
+          .requires(kSeveralChains));
   t.push_back(P::real("interconnect_ratio", POSH_PARAM_FIELD(graph.interconnect_ratio), 0.0, 1.0,
                       "R_I: fraction of layers with cross edges between adjacent chains")
-                  .multiChainOnly(true)
+                  .requires(kSeveralChains)
                   .step(0.25));
   t.push_back(P::real("interconnect_noise", POSH_PARAM_FIELD(graph.interconnect_noise), 1e-3, 1e6,
                       "Q_I: Qc scale of the cross-edge GP priors; large values let chains "
                       "keep different sides of an obstacle")
-                  .multiChainOnly(true)
+                  .requires(kSeveralChains)
                   .step(10.0));
   t.push_back(P::real("ellipse_ratio", POSH_PARAM_FIELD(graph.ellipse_ratio), 0.0, 10.0,
                       "largest minor radius of the initial half-ellipses, as a fraction of "
                       "half the start-goal distance")
-                  .multiChainOnly(true)
+                  .requires(kSeveralChains)
                   .step(0.1));
   t.push_back(P::boolean("keep_classes", POSH_PARAM_FIELD(graph.keep_classes),
-                         "POSH, 2D: after each step, grow chains from the robot in missing "
-                         "homotopy classes when the chains cover fewer than N_I (no effect on "
-                         "GPMPGraph, which keeps one path)")
-                  .multiChainOnly(true));
+                         "2D: after each step, grow chains from the robot in missing homotopy "
+                         "classes when the chains cover fewer than N_I")
+                  .requires(kSeveralChains | kKeptGraph));
   t.push_back(P::integer("regrow_period", POSH_PARAM_FIELD(graph.regrow_period), 1, 1000,
                          "keep_classes: steps between regrowth attempts while classes are "
                          "missing (at once when the class count drops)")
-                  .multiChainOnly(true));
+                  .requires(kSeveralChains | kKeptGraph));
   t.push_back(P::integer("support_states", POSH_PARAM_FIELD(support_states), 2,
                          util::kMaxSupportStates,
-                         "N: time steps from start to goal; 0 = the scene's horizon layers "
-                         "(20 without a scene)")
+                         "N: time steps from start to goal; 0 = the scene's horizon layers (" +
+                             std::to_string(kFallbackSupportStates) + " without a scene)")
                   .zeroIsAuto());
   t.push_back(P::real("total_time", POSH_PARAM_FIELD(total_time), 0.01, 3600.0,
-                      "time from start to goal [s]; 0 = the scene's horizon (10 s without a "
-                      "scene)")
+                      "time from start to goal [s]; 0 = the scene's horizon (" +
+                          formatReal(kFallbackTotalTime) + " s without a scene)")
                   .zeroIsAuto()
                   .step(1.0));
   t.push_back(P::real("max_speed", POSH_PARAM_FIELD(graph.max_speed), util::kMinRobotSpeed,
@@ -118,12 +119,7 @@ std::vector<ParameterSpec> makeTable() {
       "sparse back-end of the LM normal equations"));
   t.push_back(P::enumeration(
       "prediction", {"none", "constant_velocity", "oracle"},
-      {[](const S& s) { return s.prediction; },
-       [](S& s, int i) {
-         s.prediction = i;
-         // The factors query their own time unless the paper's frozen view is asked for.
-         s.graph.time_aware = i != 0;
-       }},
+      {[](const S& s) { return s.prediction; }, [](S& s, int i) { s.prediction = i; }},
       "what the obstacle factors know of the obstacles' future: none (the paper: poses now), "
       "constant_velocity (extrapolated from now), oracle (the true future; a benchmark "
       "ceiling only)"));
@@ -136,7 +132,7 @@ std::vector<ParameterSpec> makeTable() {
                       "empty, sampler, or an OMPL planner name",
                       "chain seeding: empty = half-ellipses; sampler = one valid via-point per "
                       "chain; a planner name (e.g. RRTConnect) = one path of it per chain")
-                  .multiChainOnly(true));
+                  .requires(kSeveralChains));
   t.push_back(P::real("seed_time", POSH_PARAM_FIELD(seed_time), 1e-3, 60.0,
                       "time for each seeding planner run [s]")
                   .step(0.01));
@@ -449,6 +445,59 @@ std::string ParameterSpec::check(const PlannerSettings& settings) const {
   return "";
 }
 
+std::string ParameterSpec::plannersText() const {
+  if (required_features_ == 0) return "";
+  std::vector<std::string> names;
+  for (const auto& kind : graphPlannerKinds()) {
+    if (appliesTo(kind)) names.emplace_back(kind.name);
+  }
+  return joined(names, " and ");
+}
+
+// ---- the planners and their settings --------------------------------------------------------
+
+const std::vector<GraphPlannerKind>& graphPlannerKinds() {
+  static const std::vector<GraphPlannerKind> kinds = {
+      {"POSH", kSeveralChains | kKeptGraph},
+      {"GPMP2", 0u},
+      {"GPMPGraph", kSeveralChains},
+  };
+  return kinds;
+}
+
+const GraphPlannerKind& graphPlannerKind(const std::string& name) {
+  for (const auto& kind : graphPlannerKinds()) {
+    if (name == kind.name) return kind;
+  }
+  throw std::invalid_argument("no graph planner '" + name + "'");
+}
+
+PlannerSettings defaultPlannerSettings(const GraphPlannerKind& kind) {
+  PlannerSettings s;
+  if (!kind.has(kSeveralChains)) s.graph.chains = 1;
+  return s;
+}
+
+TrajectoryGraphSettings resolveGraphSettings(const PlannerSettings& p, const PlanningWorld& world) {
+  TrajectoryGraphSettings s = p.graph;
+  const double horizon = p.total_time > 0             ? p.total_time
+                         : world.horizon_duration > 0 ? world.horizon_duration
+                                                      : kFallbackTotalTime;
+  s.support_states = p.support_states > 0        ? p.support_states
+                     : world.horizon_layers >= 2 ? world.horizon_layers
+                                                 : kFallbackSupportStates;
+  s.dt = horizon / s.support_states;
+  s.robot_radius = world.robot_radius;
+  if (s.max_speed <= 0) s.max_speed = world.robot_max_speed;
+  // The factors query their own time unless the paper's frozen view is asked for or the source
+  // has no clock.
+  s.time_aware = p.prediction != 0 && world.knows_time;
+  s.max_obstacles = world.obstacles;
+  s.lower = world.lower;
+  s.upper = world.upper;
+  return s;
+}
+
 // ---- the table ----------------------------------------------------------------------------
 
 const std::vector<ParameterSpec>& plannerParameters() {
@@ -494,7 +543,8 @@ std::string plannerParametersMarkdown() {
     const std::string def = p.defaultValue();
     md << "| `" << p.name() << "` | " << p.typeName() << " | "
        << (def.empty() ? std::string("(empty)") : "`" + def + "`") << " | " << cell << " | "
-       << p.description() << (p.multiChainOnly() ? " (POSH and GPMPGraph only)" : "") << " |\n";
+       << p.description()
+       << (p.plannersText().empty() ? std::string() : " (" + p.plannersText() + " only)") << " |\n";
   }
   return md.str();
 }

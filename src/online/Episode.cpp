@@ -122,6 +122,10 @@ namespace steps {
 PlanOutcome planStep(ob::Planner& planner, ob::ProblemDefinition& pdef, const Vector3d& measured,
                      int dimension, double budget_s, bool graph_planner) {
   const ob::SpaceInformationPtr& si = pdef.getSpaceInformation();
+  // A graph planner steps its graph to where the robot is (the scene has advanced already);
+  // the same position then becomes the problem's start, so solve() keeps the stepped graph.
+  auto* graph = graph_planner ? dynamic_cast<planners::GraphPlanner*>(&planner) : nullptr;
+  if (graph && graph->canCommitStep()) graph->commitStep(measured.head(dimension));
   ob::ScopedState<> start(si);
   ompl_bridge::fromPosition(measured, dimension, start.get());
   pdef.clearStartStates();
@@ -144,8 +148,6 @@ PlanOutcome planStep(ob::Planner& planner, ob::ProblemDefinition& pdef, const Ve
   }
   out.compute_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  const auto* graph =
-      graph_planner ? dynamic_cast<const planners::GraphPlanner*>(&planner) : nullptr;
   out.feasible =
       graph ? graph->lastPathFeasible() : out.status == ob::PlannerStatus::EXACT_SOLUTION;
   return out;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -30,26 +31,6 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 using Eigen::VectorXd;
 
-namespace {
-
-const char* modeName(GraphPlannerMode mode) {
-  switch (mode) {
-    case GraphPlannerMode::POSH:
-      return "POSH";
-    case GraphPlannerMode::GPMP2:
-      return "GPMP2";
-    case GraphPlannerMode::GPMPGraph:
-      return "GPMPGraph";
-  }
-  return "POSH";
-}
-
-void check(bool ok, const std::string& message) {
-  if (!ok) throw std::invalid_argument(message);
-}
-
-}  // namespace
-
 const char* toString(Prediction p) {
   switch (p) {
     case Prediction::None:
@@ -71,7 +52,6 @@ Prediction parsePrediction(const std::string& name) {
 }
 
 struct GraphPlanner::Context {
-  int dimension = 2;
   // The validity checker setup() read. Held so that what `scene` and `distance` point into
   // (the checker and the DynamicScene it shares) lives as long as this context, even if the
   // app gives the space information another checker before calling setup() again.
@@ -80,20 +60,18 @@ struct GraphPlanner::Context {
   Prediction prediction = Prediction::None;    // what `distance` was made for (our scene only)
   std::unique_ptr<distance::DistanceSource> distance;
   const char* source_kind = "scene";
-  int obstacles = 1;
-  double horizon_duration = 0.0;
-  int horizon_layers = 0;
-  double robot_radius = 0.5;
-  double robot_max_speed = 0.0;  // [m/s]; 0 = unknown (others' checkers)
+  double grid_cell = 0.0;  // [m], for an isValid-only checker's field
+  graph::PlanningWorld world;
 };
 
-GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, GraphPlannerMode mode)
-    : ob::Planner(si, modeName(mode)), mode_(mode) {
+GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, const std::string& kind_name)
+    : ob::Planner(si, kind_name),
+      kind_(graph::graphPlannerKind(kind_name)),
+      params_(graph::defaultPlannerSettings(kind_)) {
   specs_.approximateSolutions = true;
   specs_.optimizingPaths = false;
   specs_.directed = true;
   specs_.multithreaded = false;
-  if (mode_ == GraphPlannerMode::GPMP2) params_.graph.chains = 1;
   declareParameters();
   addPlannerProgressProperty("iterations INTEGER",
                              [this] { return std::to_string(total_iterations_); });
@@ -108,7 +86,7 @@ GraphPlanner::~GraphPlanner() {
 
 void GraphPlanner::declareParameters() {
   for (const auto& spec : graph::plannerParameters()) {
-    if (spec.multiChainOnly() && mode_ == GraphPlannerMode::GPMP2) continue;
+    if (!spec.appliesTo(kind_)) continue;
     const std::string name = spec.name();
     // Declared as text so that the table parses the value: OMPL's own conversion would turn
     // "2.7" or "4abc" into 4 or 2 before a setter could see it. A rejected value throws
@@ -130,10 +108,7 @@ void GraphPlanner::declareParameters() {
 
 const graph::ParameterSpec* GraphPlanner::parameterSpec(const std::string& name) const {
   const graph::ParameterSpec* spec = graph::findPlannerParameter(name);
-  if (spec == nullptr || (spec->multiChainOnly() && mode_ == GraphPlannerMode::GPMP2)) {
-    return nullptr;
-  }
-  return spec;
+  return spec != nullptr && spec->appliesTo(kind_) ? spec : nullptr;
 }
 
 std::string GraphPlanner::setParameter(const std::string& name, const std::string& value) {
@@ -160,8 +135,10 @@ std::string GraphPlanner::getParameter(const std::string& name) const {
 std::string GraphPlanner::checkSeedPlanner(const std::string& name) {
   if (name.empty() || name == "sampler") return "";
   const auto names = plannerNames();
-  if (std::find(names.begin(), names.end(), name) == names.end() || name == "POSH" ||
-      name == "GPMP2" || name == "GPMPGraph") {
+  const auto& kinds = graph::graphPlannerKinds();
+  const bool graph_planner =
+      std::any_of(kinds.begin(), kinds.end(), [&](const auto& kind) { return name == kind.name; });
+  if (std::find(names.begin(), names.end(), name) == names.end() || graph_planner) {
     return "seed_planner: '" + name +
            "' rejected; seed_planner must be empty, 'sampler' or an OMPL planner name "
            "(RRTConnect, RRTstar, ...)";
@@ -169,175 +146,122 @@ std::string GraphPlanner::checkSeedPlanner(const std::string& name) {
   return "";
 }
 
-namespace {
-
-// The row of a parameter every graph planner has (a programming error otherwise).
-const graph::ParameterSpec& row(const char* name) {
-  const graph::ParameterSpec* spec = graph::findPlannerParameter(name);
-  if (spec == nullptr) throw std::logic_error(std::string("no planner parameter ") + name);
-  return *spec;
-}
-
-void throwIfError(const std::string& error) {
-  if (!error.empty()) throw std::invalid_argument(error);
-}
-
-}  // namespace
-
-void GraphPlanner::setChains(int n) {
-  check(mode_ != GraphPlannerMode::GPMP2 || n == 1, "GPMP2 has exactly one chain");
-  throwIfError(row("chains").setInteger(params_, n));
-}
-void GraphPlanner::setInterconnectRatio(double r) {
-  throwIfError(row("interconnect_ratio").setReal(params_, r));
-}
-void GraphPlanner::setInterconnectNoise(double q) {
-  throwIfError(row("interconnect_noise").setReal(params_, q));
-}
-void GraphPlanner::setSupportStates(int n) {
-  throwIfError(row("support_states").setInteger(params_, n));
-}
-void GraphPlanner::setTotalTime(double t) {
-  throwIfError(row("total_time").setReal(params_, t));
-}
-void GraphPlanner::setCheckInter(int k) {
-  throwIfError(row("check_inter").setInteger(params_, k));
-}
-void GraphPlanner::setQc(double qc) {
-  throwIfError(row("qc").setReal(params_, qc));
-}
-void GraphPlanner::setObstacleSigma(double s) {
-  throwIfError(row("obstacle_sigma").setReal(params_, s));
-}
-void GraphPlanner::setSafetyDistance(double e) {
-  throwIfError(row("safety_distance").setReal(params_, e));
-}
-void GraphPlanner::setEllipseRatio(double r) {
-  throwIfError(row("ellipse_ratio").setReal(params_, r));
-}
-void GraphPlanner::setLmMaxIterations(int n) {
-  throwIfError(row("lm_max_iterations").setInteger(params_, n));
-}
-void GraphPlanner::setLmRelativeTolerance(double tol) {
-  throwIfError(row("lm_relative_tolerance").setReal(params_, tol));
-}
-void GraphPlanner::setLmReplanRelativeTolerance(double tol) {
-  throwIfError(row("lm_replan_relative_tolerance").setReal(params_, tol));
-}
-void GraphPlanner::setLmLambdaInitial(double l) {
-  throwIfError(row("lm_lambda_initial").setReal(params_, l));
-}
-void GraphPlanner::setLinearSolver(const std::string& name) {
-  throwIfError(row("linear_solver").set(params_, name));
-}
-void GraphPlanner::setPrediction(const std::string& name) {
-  throwIfError(row("prediction").set(params_, name));
-}
-void GraphPlanner::setSdfResolution(double cell) {
-  throwIfError(row("sdf_resolution").setReal(params_, cell));
-}
-void GraphPlanner::setSeedPlanner(const std::string& name) {
-  throwIfError(checkSeedPlanner(name));
-  throwIfError(row("seed_planner").set(params_, name));
-}
-void GraphPlanner::setSeedTime(double seconds) {
-  throwIfError(row("seed_time").setReal(params_, seconds));
-}
-void GraphPlanner::setPathDensity(int k) {
-  throwIfError(row("path_density").setInteger(params_, k));
-}
-
 // ---- OMPL protocol --------------------------------------------------------------------------
 
 void GraphPlanner::setup() {
   ob::Planner::setup();
   context_.reset();
-  auto space = si_->getStateSpace();
-  const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(space.get());
-  if (rv == nullptr || (rv->getDimension() != 2 && rv->getDimension() != 3)) {
-    OMPL_ERROR("%s: needs a RealVectorStateSpace of dimension 2 or 3", getName().c_str());
-    setup_ = false;
-    return;
-  }
-  const auto& base_checker = si_->getStateValidityChecker();
-  if (!base_checker) {
-    OMPL_ERROR("%s: the space information has no state validity checker", getName().c_str());
-    setup_ = false;
-    return;
-  }
+  graph_.reset();  // a graph made for another world or another space must not be stepped
   auto ctx = std::make_unique<Context>();
-  ctx->dimension = static_cast<int>(rv->getDimension());
-  ctx->checker = base_checker;
-  if (const auto* checker =
-          dynamic_cast<const ompl_bridge::SceneValidityChecker*>(base_checker.get())) {
-    // Our scene: exact FCL distances and gradients, obstacles at the scene's time.
-    ctx->scene = &checker->dynamicScene();
-    makeSceneDistance(*ctx);
-    const scene::Scene& sc = checker->dynamicScene().scene();
-    // One more row for the occupancy map (SceneDistance reports it as its own obstacle).
-    ctx->obstacles = std::max<int>(1, static_cast<int>(sc.obstacles.size()) + (sc.map ? 1 : 0));
-    ctx->horizon_duration = sc.horizon.duration;
-    ctx->horizon_layers = sc.horizon.layers();
-    ctx->robot_radius = sc.robot.radius;
-    ctx->robot_max_speed = sc.robot.max_speed;
-  } else {
-    // Someone else's checker: its clearance or validity already includes the robot's extent.
-    ctx->robot_radius = 0.0;
-    ctx->obstacles = 1;
-    if (base_checker->getSpecs().clearanceComputationType != ob::StateValidityCheckerSpecs::NONE) {
-      ctx->distance = std::make_unique<ompl_bridge::ClearanceDistance>(si_);
-      ctx->source_kind = "clearance";
-    } else {
-      double cell = params_.sdf_resolution;
-      if (cell <= 0) {
-        const auto& b = rv->getBounds();
-        double extent = 0;
-        for (unsigned k = 0; k < rv->getDimension(); ++k) {
-          extent = std::max(extent, b.high[k] - b.low[k]);
-        }
-        cell = extent / (rv->getDimension() == 2 ? 256.0 : 64.0);
-      }
-      // An explicit resolution too fine for the bounds is the caller's mistake: say so rather
-      // than sample millions of states (or coarsen the field behind their back).
-      const double cells = ompl_bridge::GridDistanceField::cellCount(si_, cell);
-      if (!(cells <= static_cast<double>(util::kMaxDistanceFieldCells))) {
-        const auto& b = rv->getBounds();
-        double volume = 1;
-        for (unsigned k = 0; k < rv->getDimension(); ++k) volume *= b.high[k] - b.low[k];
-        const double finest = std::pow(volume / static_cast<double>(util::kMaxDistanceFieldCells),
-                                       1.0 / static_cast<double>(rv->getDimension()));
-        OMPL_ERROR(
-            "%s: sdf_resolution = %g m gives a distance field of %.3g cells over these bounds, "
-            "more than the %zu allowed; use sdf_resolution >= %.3g m, or 0 for the automatic "
-            "cell",
-            getName().c_str(), cell, cells, util::kMaxDistanceFieldCells, 1.01 * finest);
-        setup_ = false;
-        return;
-      }
-      try {
-        ctx->distance = std::make_unique<ompl_bridge::GridDistanceField>(si_, cell);
-      } catch (const std::invalid_argument& e) {
-        OMPL_ERROR("%s: %s", getName().c_str(), e.what());
-        setup_ = false;
-        return;
-      }
-      ctx->source_kind = "grid";
-    }
+  setup_error_ = makeContext(*ctx);
+  if (!setup_error_.empty()) {
+    OMPL_ERROR("%s: %s", getName().c_str(), setup_error_.c_str());
+    setup_ = false;
+    return;
+  }
+  if (!ctx->scene) {
     OMPL_INFORM("%s: planning on %s distances from the app's validity checker", getName().c_str(),
                 ctx->source_kind);
   }
   context_ = std::move(ctx);
 }
 
-void GraphPlanner::makeSceneDistance(Context& ctx) const {
-  // constant_velocity: predicted poses from the scene's current time; none and oracle: the true
-  // poses (none queries them at the current time only, see TrajectoryGraphSettings::time_aware).
-  scene::SceneDistanceOptions options;
-  if (prediction() == Prediction::ConstantVelocity) {
-    options.poses = scene::SceneDistanceOptions::Poses::Predicted;
+std::string GraphPlanner::makeContext(Context& ctx) const {
+  auto space = si_->getStateSpace();
+  const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(space.get());
+  if (rv == nullptr || (rv->getDimension() != 2 && rv->getDimension() != 3)) {
+    return "needs a RealVectorStateSpace of dimension 2 or 3";
   }
-  ctx.distance = std::make_unique<scene::SceneDistance>(*ctx.scene, options);
+  const auto& base_checker = si_->getStateValidityChecker();
+  if (!base_checker) return "the space information has no state validity checker";
+  graph::PlanningWorld& w = ctx.world;
+  w.dimension = static_cast<int>(rv->getDimension());
+  for (int k = 0; k < w.dimension; ++k) {
+    w.lower[k] = rv->getBounds().low[k];
+    w.upper[k] = rv->getBounds().high[k];
+  }
+  ctx.checker = base_checker;
+  if (const auto* checker =
+          dynamic_cast<const ompl_bridge::SceneValidityChecker*>(base_checker.get())) {
+    // Our scene: exact FCL distances and gradients, obstacles at the scene's time.
+    ctx.scene = &checker->dynamicScene();
+    const scene::Scene& sc = checker->dynamicScene().scene();
+    // One more row for the occupancy map (SceneDistance reports it as its own obstacle).
+    w.obstacles = std::max<int>(1, static_cast<int>(sc.obstacles.size()) + (sc.map ? 1 : 0));
+    w.horizon_duration = sc.horizon.duration;
+    w.horizon_layers = sc.horizon.layers();
+    w.robot_radius = sc.robot.radius;
+    w.robot_max_speed = sc.robot.max_speed;
+    w.knows_time = true;
+    makeDistance(ctx);
+    return "";
+  }
+  // Someone else's checker: its clearance or validity already includes the robot's extent.
+  w.robot_radius = 0.0;
+  w.obstacles = 1;
+  w.knows_time = false;
+  if (base_checker->getSpecs().clearanceComputationType != ob::StateValidityCheckerSpecs::NONE) {
+    ctx.source_kind = "clearance";
+    makeDistance(ctx);
+    return "";
+  }
+  double cell = params_.sdf_resolution;
+  if (cell <= 0) {
+    const auto& b = rv->getBounds();
+    double extent = 0;
+    for (unsigned k = 0; k < rv->getDimension(); ++k)
+      extent = std::max(extent, b.high[k] - b.low[k]);
+    cell = extent / (rv->getDimension() == 2 ? 256.0 : 64.0);
+  }
+  // An explicit resolution too fine for the bounds is the caller's mistake: say so rather
+  // than sample millions of states (or coarsen the field behind their back).
+  const double cells = ompl_bridge::GridDistanceField::cellCount(si_, cell);
+  if (!(cells <= static_cast<double>(util::kMaxDistanceFieldCells))) {
+    const auto& b = rv->getBounds();
+    double volume = 1;
+    for (unsigned k = 0; k < rv->getDimension(); ++k) volume *= b.high[k] - b.low[k];
+    const double finest = std::pow(volume / static_cast<double>(util::kMaxDistanceFieldCells),
+                                   1.0 / static_cast<double>(rv->getDimension()));
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "sdf_resolution = %g m gives a distance field of %.3g cells over these bounds, "
+                  "more than the %zu allowed; use sdf_resolution >= %.3g m, or 0 for the "
+                  "automatic cell",
+                  cell, cells, util::kMaxDistanceFieldCells, 1.01 * finest);
+    return text;
+  }
+  ctx.source_kind = "grid";
+  ctx.grid_cell = cell;
+  try {
+    makeDistance(ctx);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+void GraphPlanner::makeDistance(Context& ctx) const {
   ctx.prediction = prediction();
+  if (ctx.scene) {
+    // constant_velocity: predicted poses from the scene's current time; none and oracle: the
+    // true poses (none queries them at the current time only, see resolveGraphSettings).
+    scene::SceneDistanceOptions options;
+    if (prediction() == Prediction::ConstantVelocity) {
+      options.poses = scene::SceneDistanceOptions::Poses::Predicted;
+    }
+    ctx.distance = std::make_unique<scene::SceneDistance>(*ctx.scene, options);
+  } else if (std::string(ctx.source_kind) == "clearance") {
+    ctx.distance = std::make_unique<ompl_bridge::ClearanceDistance>(si_);
+  } else {
+    // isValid sampled now: a field made at setup() would keep the app's world as it was then.
+    ctx.distance = std::make_unique<ompl_bridge::GridDistanceField>(si_, ctx.grid_cell);
+  }
+}
+
+void GraphPlanner::setProblemDefinition(const ob::ProblemDefinitionPtr& pdef) {
+  ob::Planner::setProblemDefinition(pdef);
+  problem_changed_ = true;
+  sampled_goal_of_ = nullptr;
 }
 
 void GraphPlanner::clear() {
@@ -347,8 +271,11 @@ void GraphPlanner::clear() {
   last_states_.clear();
   last_times_.clear();
   last_feasible_ = false;
+  last_check_ = {};
   last_cost_ = std::numeric_limits<double>::infinity();
-  collapsed_ = false;
+  stepped_ = false;
+  had_best_path_ = false;
+  sampled_goal_of_ = nullptr;
   total_iterations_ = 0;
   last_summary_ = {};
 }
@@ -357,13 +284,13 @@ const distance::DistanceSource* GraphPlanner::distanceSource() const {
   return context_ ? context_->distance.get() : nullptr;
 }
 
-double GraphPlanner::sceneTime() const {
-  return context_->scene ? context_->scene->time() : 0.0;
+double GraphPlanner::worldTime() const {
+  return context_ && context_->scene ? context_->scene->time() : 0.0;
 }
 
 bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::PlannerStatus& status,
-                                    bool online) {
-  const int d = context_->dimension;
+                                    bool stepped) {
+  const int d = context_->world.dimension;
   // The most recent start on the ProblemDefinition: an online app replaces it every step, so
   // PlannerInputStates' "already seen" bookkeeping is not used.
   if (pdef_->getStartStateCount() == 0) {
@@ -373,7 +300,7 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
   }
   const ob::State* s = pdef_->getStartState(pdef_->getStartStateCount() - 1);
   if (!si_->satisfiesBounds(s) || !si_->isValid(s)) {
-    if (!online) {
+    if (!stepped) {
       OMPL_ERROR("%s: the start state is invalid (in collision or outside the bounds)",
                  getName().c_str());
       status = ob::PlannerStatus::INVALID_START;
@@ -391,14 +318,19 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
     return false;
   }
   if (!goal_state_) goal_state_ = si_->allocState();
-  ob::State* goal_state = goal_state_;
   bool have = false;
   if (auto* gs = dynamic_cast<ob::GoalState*>(g.get())) {
-    si_->copyState(goal_state, gs->getState());
+    si_->copyState(goal_state_, gs->getState());
+    sampled_goal_of_ = nullptr;
     have = true;
   } else if (auto* region = dynamic_cast<ob::GoalSampleableRegion*>(g.get())) {
-    if (region->canSample()) {
-      region->sampleGoal(goal_state);
+    // Once per problem and goal object: a goal drawn anew at every call would move the graph's
+    // goal at every online step.
+    if (sampled_goal_of_ == g.get()) {
+      have = true;
+    } else if (region->canSample()) {
+      region->sampleGoal(goal_state_);
+      sampled_goal_of_ = g.get();
       have = true;
     }
   }
@@ -407,12 +339,12 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
     status = ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
     return false;
   }
-  const bool in_bounds = si_->satisfiesBounds(goal_state);
-  const bool valid = in_bounds && si_->isValid(goal_state);
-  goal = ompl_bridge::toPosition(goal_state, d).head(d);
+  const bool in_bounds = si_->satisfiesBounds(goal_state_);
+  const bool valid = in_bounds && si_->isValid(goal_state_);
+  goal = ompl_bridge::toPosition(goal_state_, d).head(d);
   if (!valid) {
     // Mid-episode a moving obstacle may pass over the goal: keep heading there.
-    if (online && in_bounds) return true;
+    if (stepped && in_bounds) return true;
     OMPL_ERROR("%s: the goal state is invalid (in collision or outside the bounds)",
                getName().c_str());
     status = ob::PlannerStatus::INVALID_GOAL;
@@ -423,67 +355,66 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
 
 ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc) {
   checkValidity();
-  if (!context_) return ob::PlannerStatus::CRASH;
+  if (!context_) {
+    OMPL_ERROR("%s: setup failed: %s", getName().c_str(),
+               setup_error_.empty() ? "no context" : setup_error_.c_str());
+    return ob::PlannerStatus::ABORT;
+  }
   VectorXd start, goal;
   ob::PlannerStatus status;
-  const bool online =
-      graph_ && graph_->built() && !graph_->atGoal() && graph_->best().nodes.size() >= 2;
-  if (!readStartAndGoal(start, goal, status, online)) return status;
+  // A stepped graph accepts an invalid start (the robot is where it is); whether it is kept is
+  // decided once the start and goal are read.
+  const bool may_keep = graph_ && graph_->built() && !graph_->atGoal() && !problem_changed_;
+  if (!readStartAndGoal(start, goal, status, may_keep && stepped_)) return status;
   // Polled from here on before every step that can take long (seeding, factor construction,
   // pattern, linearisation, analysis, each LM iteration, the refinement).
-  const std::function<bool()> stop = [&ptc] { return static_cast<bool>(ptc); };
   if (ptc) return ob::PlannerStatus::TIMEOUT;
-
-  if (online && (start - last_start_).norm() > 1e-12) {
-    // The app moved the start: commit the step to the next node of the last best path, keeping
-    // that node's planned velocity (OMPL states carry positions only).
-    VectorXd measured = graph_->state(graph_->best().nodes[1]);
-    measured.head(context_->dimension) = start;
-    commitStep(measured);
-  } else if (!graph_ || (start - last_start_).norm() > 1e-12 || graph_->atGoal()) {
-    graph::TrajectoryGraphSettings s = params_.graph;
-    const double horizon = params_.total_time > 0           ? params_.total_time
-                           : context_->horizon_duration > 0 ? context_->horizon_duration
-                                                            : 10.0;
-    s.support_states = params_.support_states > 0      ? params_.support_states
-                       : context_->horizon_layers >= 2 ? context_->horizon_layers
-                                                       : 20;
-    s.dt = horizon / s.support_states;
-    if (mode_ == GraphPlannerMode::GPMP2) s.chains = 1;
-    // `prediction` changed after setup(): the distance source follows before the graph uses it.
-    if (context_->scene && context_->prediction != prediction()) {
-      makeSceneDistance(*context_);
-    }
-    s.robot_radius = context_->robot_radius;
-    if (s.max_speed <= 0) s.max_speed = context_->robot_max_speed;
-    s.time_aware = prediction() != Prediction::None;
-    s.max_obstacles = context_->obstacles;
-    const auto* rv = si_->getStateSpace()->as<ob::RealVectorStateSpace>();
-    for (int k = 0; k < context_->dimension; ++k) {
-      s.lower[k] = rv->getBounds().low[k];
-      s.upper[k] = rv->getBounds().high[k];
-    }
-    try {
-      graph_ = std::make_unique<graph::TrajectoryGraph>(s, context_->dimension,
-                                                        context_->distance.get());
-    } catch (const std::invalid_argument& e) {
-      OMPL_ERROR("%s: %s", getName().c_str(), e.what());
-      return ob::PlannerStatus::ABORT;
-    }
-    VectorXd start_state = VectorXd::Zero(2 * context_->dimension);
-    start_state.head(context_->dimension) = start;
-    const auto seeds = seedChains(start, goal, s.chains, ptc);
-    collapsed_ = false;
-    if (ptc ||
-        !graph_->build(start_state, goal, sceneTime(), seeds.empty() ? nullptr : &seeds, stop)) {
-      graph_.reset();  // the next solve() builds afresh
-      return ob::PlannerStatus::TIMEOUT;
-    }
-    last_start_ = start;
-    class_keeper_.reset();
-    class_keeper_.update(*graph_, false);
+  // The graph is kept only for the problem, start and goal it holds: anything else changed
+  // builds afresh (commitStep() is how an online loop moves the root).
+  const bool keep = may_keep && start == root_position_ && goal == built_goal_;
+  if (!keep) {
+    if (!buildGraph(start, goal, ptc, status)) return status;
   }
-  return optimizeAndReport(ptc, goal, online);
+  return optimizeAndReport(ptc, goal, keep && stepped_);
+}
+
+bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
+                              const ob::PlannerTerminationCondition& ptc,
+                              ob::PlannerStatus& status) {
+  graph_.reset();
+  stepped_ = false;
+  had_best_path_ = false;
+  // `prediction` changed after setup(), or an isValid-only checker's world may have moved since
+  // the last build: the distance source follows before the graph uses it.
+  if ((context_->scene && context_->prediction != prediction()) ||
+      std::string(context_->source_kind) == "grid") {
+    makeDistance(*context_);
+  }
+  const graph::TrajectoryGraphSettings s = graph::resolveGraphSettings(params_, context_->world);
+  const int d = context_->world.dimension;
+  try {
+    graph_ = std::make_unique<graph::TrajectoryGraph>(s, d, context_->distance.get());
+  } catch (const std::invalid_argument& e) {
+    OMPL_ERROR("%s: %s", getName().c_str(), e.what());
+    status = ob::PlannerStatus::ABORT;
+    return false;
+  }
+  VectorXd start_state = VectorXd::Zero(2 * d);
+  start_state.head(d) = start;
+  const auto seeds = seedChains(start, goal, s.chains, ptc);
+  const std::function<bool()> stop = [&ptc] { return static_cast<bool>(ptc); };
+  if (ptc ||
+      !graph_->build(start_state, goal, worldTime(), seeds.empty() ? nullptr : &seeds, stop)) {
+    graph_.reset();  // the next solve() builds afresh
+    status = ob::PlannerStatus::TIMEOUT;
+    return false;
+  }
+  root_position_ = start;
+  built_goal_ = goal;
+  problem_changed_ = false;
+  class_keeper_.reset();
+  afterCommit(*graph_, class_keeper_, false);
+  return true;
 }
 
 std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
@@ -491,7 +422,7 @@ std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
     const ob::PlannerTerminationCondition& ptc) {
   std::vector<std::vector<VectorXd>> seeds;
   if (params_.seed_planner.empty()) return seeds;
-  const int d = context_->dimension;
+  const int d = context_->world.dimension;
   auto toState = [&](const VectorXd& p, ob::State* st) {
     Eigen::Vector3d q = Eigen::Vector3d::Zero();
     q.head(d) = p;
@@ -553,14 +484,38 @@ std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
   return seeds;
 }
 
-void GraphPlanner::commitStep(const VectorXd& measured_state) {
-  if (!graph_ || graph_->best().nodes.size() < 2) {
+bool GraphPlanner::canCommitStep() const {
+  return graph_ && graph_->built() && !graph_->atGoal() && graph_->best().nodes.size() >= 2;
+}
+
+void GraphPlanner::commitStep(const VectorXd& measured) {
+  if (!canCommitStep()) {
     throw std::logic_error(getName() + "::commitStep: no best path to step along");
   }
-  graph_->commit(measured_state, sceneTime());
-  last_start_ = measured_state.head(context_->dimension);
+  const int d = context_->world.dimension;
+  VectorXd state;
+  if (measured.size() == 2 * d) {
+    state = measured;
+  } else if (measured.size() == d) {
+    // OMPL states carry positions only: keep the planned velocity of the node stepped to.
+    state = graph_->state(graph_->best().nodes[1]);
+    state.head(d) = measured;
+  } else {
+    throw std::invalid_argument(getName() + "::commitStep: the measured state has " +
+                                std::to_string(measured.size()) + " entries, not " +
+                                std::to_string(d) + " (position) or " + std::to_string(2 * d) +
+                                " (position and velocity)");
+  }
+  graph_->commit(state, worldTime());
+  root_position_ = state.head(d);
+  stepped_ = true;
+  afterCommit(*graph_, class_keeper_, true);
+}
+
+void GraphPlanner::afterCommit(graph::TrajectoryGraph& graph, graph::ClassKeeper& keeper,
+                               bool /*committed*/) {
   // GPMP2 has one chain and GPMPGraph keeps one path by design: they only count.
-  class_keeper_.update(*graph_, mode_ == GraphPlannerMode::POSH);
+  keeper.update(graph, false);
 }
 
 ob::OptimizationObjectivePtr GraphPlanner::objective() const {
@@ -571,7 +526,7 @@ ob::OptimizationObjectivePtr GraphPlanner::objective() const {
 std::shared_ptr<og::PathGeometric> GraphPlanner::toOmplPath(
     const std::vector<VectorXd>& states) const {
   auto path = std::make_shared<og::PathGeometric>(si_);
-  const int d = context_->dimension;
+  const int d = context_->world.dimension;
   ob::State* st = si_->allocState();
   for (const auto& x : states) {
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
@@ -591,12 +546,16 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::toOmplPath(
   return path;
 }
 
-bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric& prefix,
-                               const ob::PlannerTerminationCondition* ptc) const {
+bool GraphPlanner::validPrefix(const og::PathGeometric& path, const std::vector<double>* times,
+                               og::PathGeometric& prefix,
+                               const ob::PlannerTerminationCondition* ptc,
+                               std::size_t* failed_segment) const {
+  (void)times;
   prefix.clear();
   const std::size_t n = path.getStateCount();
   if (n == 0) return true;
   const ob::State* first = path.getState(0);
+  if (failed_segment) *failed_segment = 0;
   if (!si_->satisfiesBounds(first) || !si_->isValid(first)) {
     prefix.append(first);
     return false;
@@ -607,7 +566,7 @@ bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric&
   // segment ends); the first segment it does not accept goes through checkMotion below.
   if (const auto* scene_mv =
           dynamic_cast<const ompl_bridge::SceneMotionValidator*>(si_->getMotionValidator().get())) {
-    const int d = context_->dimension;
+    const int d = context_->world.dimension;
     std::vector<scene::Vec3> points(n);
     for (std::size_t k = 0; k < n; ++k) points[k] = ompl_bridge::toPosition(path.getState(k), d);
     std::function<bool()> stop;
@@ -621,6 +580,7 @@ bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric&
   bool all = true;
   for (; i + 1 < n; ++i) {
     if (ptc && *ptc) {
+      if (failed_segment) *failed_segment = i;
       all = false;
       break;
     }
@@ -637,6 +597,7 @@ bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric&
         si_->checkMotion(a, last_valid.first)) {
       prefix.append(last_valid.first);
     }
+    if (failed_segment) *failed_segment = i;
     all = false;
     break;
   }
@@ -647,7 +608,7 @@ bool GraphPlanner::validPrefix(const og::PathGeometric& path, og::PathGeometric&
 std::shared_ptr<og::PathGeometric> GraphPlanner::refine(
     const graph::GraphPath& best, const VectorXd& goal,
     const ob::PlannerTerminationCondition& ptc) const {
-  const int d = context_->dimension;
+  const int d = context_->world.dimension;
   const std::function<bool()> stop = [&ptc] { return static_cast<bool>(ptc); };
   std::vector<std::vector<VectorXd>> seeds(1);
   for (int node : best.nodes) seeds[0].push_back(graph_->state(node).head(d));
@@ -669,14 +630,14 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::refine(
     s.check_inter = std::min(40, std::max(10, 2 * s.check_inter));
     s.safety_distance += margin_step;
     graph::TrajectoryGraph g(s, d, context_->distance.get());
-    if (!g.build(start_state, goal, sceneTime(), &seeds, stop)) return nullptr;
+    if (!g.build(start_state, goal, worldTime(), &seeds, stop)) return nullptr;
     g.optimize(stop);
     const graph::GraphPath* b_or_null = g.updateBestPath(stop);
     if (!b_or_null || b_or_null->nodes.empty()) return nullptr;
     const graph::GraphPath& b = *b_or_null;
     auto path = toOmplPath(g.densePath(b, 2 * params_.path_density + 1));
     og::PathGeometric prefix(si_);
-    if (validPrefix(*path, prefix, &ptc) &&
+    if (validPrefix(*path, nullptr, prefix, &ptc) &&
         pdef_->getGoal()->isSatisfied(path->getStates().back())) {
       OMPL_DEBUG("%s: plan repaired in %d refinement round(s)", getName().c_str(), round);
       return path;
@@ -698,7 +659,8 @@ VectorXd GraphPlanner::plannedStateAt(double t) const {
 
 ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCondition& ptc,
                                                   const VectorXd& goal, bool online) {
-  graph_->setTime(sceneTime());
+  last_check_ = {};
+  graph_->setTime(worldTime());
   const std::function<bool()> stop = [&ptc] { return static_cast<bool>(ptc); };
   last_summary_ = graph_->optimize(stop);
   total_iterations_ += last_summary_.iterations;
@@ -715,10 +677,8 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   if (!best_or_null) return ob::PlannerStatus::TIMEOUT;
   const graph::GraphPath& best = *best_or_null;
   if (best.nodes.empty()) return ob::PlannerStatus::ABORT;
-  if (mode_ == GraphPlannerMode::GPMPGraph && !collapsed_) {
-    graph_->collapseToBest();
-    collapsed_ = true;
-  }
+  afterBestPath(*graph_, !had_best_path_);
+  had_best_path_ = true;
   last_feasible_ = best.feasible;
   last_states_ = graph_->densePath(best, params_.path_density, &last_times_);
   const bool timed_out = last_summary_.termination == solver::TerminationReason::Terminated;
@@ -734,7 +694,7 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   // is a valid prefix, so an approximate answer); a replan's check runs to the end, since it
   // is what tells the online loop whether the step's plan is collision-free.
   const ob::PlannerTerminationCondition* check_ptc = online ? nullptr : &ptc;
-  const bool all_valid = validPrefix(*path, *prefix, check_ptc);
+  const bool all_valid = validPrefix(*path, nullptr, *prefix, check_ptc);
   if (all_valid) prefix = path;  // a valid path that misses the goal is its own valid prefix
   bool exact = all_valid && goal_region->isSatisfied(path->getStates().back());
   // A plan against predicted motion crosses where obstacles are now on purpose; the frozen
@@ -773,7 +733,7 @@ void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
   ob::Planner::getPlannerData(data);
   if (!graph_ || !graph_->built()) return;
   const auto& topo = graph_->topology();
-  const int d = context_ ? context_->dimension : 2;
+  const int d = context_ ? context_->world.dimension : 2;
   // Tags: 0 for the root (start), chain index + 1 for chain nodes, chains + 1 for the goal.
   auto tag = [&topo](int n) {
     if (n == topo.root()) return 0;

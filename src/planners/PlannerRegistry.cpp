@@ -13,7 +13,9 @@
 #include <ompl/geometric/planners/rrt/RRTXstatic.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 
-#include "posh/planners/GraphPlanner.h"
+#include "posh/planners/GPMP2.h"
+#include "posh/planners/GPMPGraph.h"
+#include "posh/planners/POSH.h"
 
 namespace posh::planners {
 

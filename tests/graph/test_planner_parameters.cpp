@@ -39,6 +39,75 @@ TEST(PlannerParameters, NamesAreUnique) {
   }
 }
 
+// The one place automatic values and derived settings are resolved: each against the value
+// the parameter's description promises.
+TEST(PlannerParameters, ResolvedSettingsFollowTheParametersAndTheWorld) {
+  using posh::graph::PlanningWorld;
+  using posh::graph::resolveGraphSettings;
+  PlannerSettings s;
+  PlanningWorld none;  // nothing known of a scene
+  auto g = resolveGraphSettings(s, none);
+  EXPECT_EQ(g.support_states, posh::graph::kFallbackSupportStates);
+  EXPECT_DOUBLE_EQ(g.dt, posh::graph::kFallbackTotalTime / posh::graph::kFallbackSupportStates);
+  // The graph's own defaults agree with the planner's automatic values.
+  EXPECT_EQ(g.support_states, posh::graph::TrajectoryGraphSettings{}.support_states);
+  EXPECT_DOUBLE_EQ(g.dt, posh::graph::TrajectoryGraphSettings{}.dt);
+  PlanningWorld scene;
+  scene.horizon_duration = 30.0;
+  scene.horizon_layers = 60;
+  scene.robot_radius = 0.3;
+  scene.robot_max_speed = 1.5;
+  scene.obstacles = 7;
+  scene.lower = {-1, -2, -3};
+  scene.upper = {4, 5, 6};
+  g = resolveGraphSettings(s, scene);
+  EXPECT_EQ(g.support_states, 60);
+  EXPECT_DOUBLE_EQ(g.dt, 0.5);
+  EXPECT_EQ(g.robot_radius, 0.3);
+  EXPECT_EQ(g.max_speed, 1.5);
+  EXPECT_EQ(g.max_obstacles, 7);
+  EXPECT_EQ(g.lower, Eigen::Vector3d(-1, -2, -3));
+  EXPECT_EQ(g.upper, Eigen::Vector3d(4, 5, 6));
+  EXPECT_TRUE(g.time_aware);  // constant_velocity by default
+  // Explicit values win over the scene's.
+  ASSERT_EQ(setPlannerParameter(s, "support_states", "10"), "");
+  ASSERT_EQ(setPlannerParameter(s, "total_time", "4"), "");
+  ASSERT_EQ(setPlannerParameter(s, "max_speed", "0.5"), "");
+  g = resolveGraphSettings(s, scene);
+  EXPECT_EQ(g.support_states, 10);
+  EXPECT_DOUBLE_EQ(g.dt, 0.4);
+  EXPECT_EQ(g.max_speed, 0.5);
+  // A source without a clock is read now, whatever the prediction.
+  scene.knows_time = false;
+  EXPECT_FALSE(resolveGraphSettings(s, scene).time_aware);
+}
+
+// Which planner declares which parameter follows from its features, and GPMP2's one chain from
+// its kind.
+TEST(PlannerParameters, PlannerKindsDeclareWhatTheyUse) {
+  using posh::graph::graphPlannerKind;
+  const auto& posh_kind = graphPlannerKind("POSH");
+  const auto& gpmp2 = graphPlannerKind("GPMP2");
+  const auto& gpmp_graph = graphPlannerKind("GPMPGraph");
+  EXPECT_THROW(graphPlannerKind("RRTConnect"), std::invalid_argument);
+  const auto* keep = posh::graph::findPlannerParameter("keep_classes");
+  const auto* chains = posh::graph::findPlannerParameter("chains");
+  const auto* qc = posh::graph::findPlannerParameter("qc");
+  ASSERT_TRUE(keep && chains && qc);
+  EXPECT_TRUE(keep->appliesTo(posh_kind));
+  EXPECT_FALSE(keep->appliesTo(gpmp_graph));  // its graph is one path after the first solve
+  EXPECT_FALSE(keep->appliesTo(gpmp2));
+  EXPECT_TRUE(chains->appliesTo(gpmp_graph));
+  EXPECT_FALSE(chains->appliesTo(gpmp2));
+  EXPECT_TRUE(qc->appliesTo(gpmp2));
+  EXPECT_EQ(keep->plannersText(), "POSH");
+  EXPECT_EQ(chains->plannersText(), "POSH and GPMPGraph");
+  EXPECT_EQ(qc->plannersText(), "");
+  EXPECT_EQ(posh::graph::defaultPlannerSettings(gpmp2).graph.chains, 1);
+  EXPECT_EQ(posh::graph::defaultPlannerSettings(posh_kind).graph.chains,
+            PlannerSettings{}.graph.chains);
+}
+
 TEST(PlannerParameters, ValuesAreStoredInTheSettings) {
   PlannerSettings s;
   EXPECT_EQ(setPlannerParameter(s, "chains", "6"), "");
@@ -47,10 +116,10 @@ TEST(PlannerParameters, ValuesAreStoredInTheSettings) {
   EXPECT_EQ(s.graph.interconnect_noise, 1000.0);
   EXPECT_EQ(setPlannerParameter(s, "prediction", "constant_velocity"), "");
   EXPECT_EQ(s.prediction, 1);
-  EXPECT_TRUE(s.graph.time_aware);
+  EXPECT_TRUE(posh::graph::resolveGraphSettings(s, {}).time_aware);
   EXPECT_EQ(setPlannerParameter(s, "prediction", "none"), "");
   EXPECT_EQ(s.prediction, 0);
-  EXPECT_FALSE(s.graph.time_aware);
+  EXPECT_FALSE(posh::graph::resolveGraphSettings(s, {}).time_aware);
   EXPECT_EQ(setPlannerParameter(s, "linear_solver", "cholmod"), "");
   EXPECT_EQ(s.graph.lm.linear_solver, "cholmod");
   EXPECT_EQ(setPlannerParameter(s, "lm_lambda_initial", "1e-3"), "");

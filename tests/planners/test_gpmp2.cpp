@@ -5,7 +5,7 @@
 #include <ompl/util/Console.h>
 
 #include "PlannerTestUtil.h"
-#include "posh/planners/GraphPlanner.h"
+#include "posh/planners/GPMP2.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/solver/LinearSolver.h"
 
@@ -144,6 +144,6 @@ TEST(GPMP2, RejectsUnknownAndOutOfRangeParameters) {
   EXPECT_THROW(posh::planners::applyParameters(planner, {{"linear_solver", "magic"}}),
                std::invalid_argument);
   EXPECT_NO_THROW(posh::planners::applyParameters(planner, {{"check_inter", "3"}}));
-  EXPECT_EQ(planner.getCheckInter(), 3);
+  EXPECT_EQ(planner.settings().graph.check_inter, 3);
   EXPECT_FALSE(planner.params().hasParam("chains"));  // GPMP2 has exactly one chain
 }

@@ -44,7 +44,7 @@ TEST(GraphPlannerParameters, DeclaredFromTheTable) {
     planner->params().getParams(values);
     std::size_t expected = 0;
     for (const auto& p : plannerParameters()) {
-      const bool declared = !(name == "GPMP2" && p.multiChainOnly());
+      const bool declared = p.appliesTo(posh::graph::graphPlannerKind(name));
       expected += declared;
       ASSERT_EQ(planner->params().hasParam(p.name()), declared) << p.name();
       if (!declared) continue;
@@ -62,10 +62,10 @@ TEST(GraphPlannerParameters, RealsRoundTripThroughText) {
   auto& params = planner->params();
   for (double v : {0.5, 1e-5, 0.1, 100.0, 1000.0, 1.0 / 3.0, 0.1 + 0.2, 2.5e-3, 1e6}) {
     ASSERT_TRUE(params.setParam("qc", posh::graph::formatReal(v))) << v;
-    EXPECT_EQ(asGraph(planner).getQc(), v);
+    EXPECT_EQ(asGraph(planner).settings().graph.qc, v);
     const std::string text = params["qc"].getValue();
     ASSERT_TRUE(params.setParam("qc", text)) << text;
-    EXPECT_EQ(asGraph(planner).getQc(), v) << text;
+    EXPECT_EQ(asGraph(planner).settings().graph.qc, v) << text;
   }
   EXPECT_EQ(posh::graph::formatReal(0.1), "0.1");
   EXPECT_EQ(posh::graph::formatReal(1e-5), "1e-05");
@@ -78,7 +78,7 @@ TEST(GraphPlannerParameters, OmplSetParamIsStrict) {
   ASSERT_TRUE(params.setParam("chains", "6"));
   for (const char* bad : {"1e9", "2.7", "4abc", "65", ""}) {
     EXPECT_FALSE(params.setParam("chains", bad)) << bad;
-    EXPECT_EQ(asGraph(planner).getChains(), 6) << bad;
+    EXPECT_EQ(asGraph(planner).settings().graph.chains, 6) << bad;
   }
   for (const char* bad : {"nan", "inf", "1e400", "0"}) EXPECT_FALSE(params.setParam("qc", bad));
   EXPECT_FALSE(params.setParam("total_time", "inf"));
@@ -87,7 +87,7 @@ TEST(GraphPlannerParameters, OmplSetParamIsStrict) {
   EXPECT_TRUE(params.setParam("prediction", "oracle"));
   EXPECT_EQ(asGraph(planner).prediction(), posh::planners::Prediction::Oracle);
   EXPECT_TRUE(params.setParam("interconnect_noise", "1000"));
-  EXPECT_EQ(asGraph(planner).getInterconnectNoise(), 1000.0);
+  EXPECT_EQ(asGraph(planner).settings().graph.interconnect_noise, 1000.0);
 }
 
 TEST(GraphPlannerParameters, SetParameterReturnsTheReason) {
@@ -106,21 +106,16 @@ TEST(GraphPlannerParameters, SetParameterReturnsTheReason) {
   EXPECT_NE(asGraph(gpmp2).setParameter("chains", "1").find("has no parameter"), std::string::npos);
 }
 
-TEST(GraphPlannerParameters, TypedSettersThrowTheReason) {
-  auto planner = makePlanner("POSH");
-  auto& g = asGraph(planner);
-  try {
-    g.setCheckInter(101);
-    FAIL() << "check_inter = 101 accepted";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("check_inter: '101' is out of range"), std::string::npos)
-        << e.what();
-  }
-  EXPECT_THROW(g.setQc(std::nan("")), std::invalid_argument);
-  EXPECT_THROW(g.setLinearSolver("magic"), std::invalid_argument);
-  EXPECT_NO_THROW(g.setChains(64));
-  auto gpmp2 = makePlanner("GPMP2");
-  EXPECT_THROW(asGraph(gpmp2).setChains(2), std::invalid_argument);
+// Declared only where they do something: class keeping needs a graph kept online (POSH),
+// chains need several (not GPMP2).
+TEST(GraphPlannerParameters, NoPlannerDeclaresAParameterThatDoesNothingThere) {
+  EXPECT_TRUE(makePlanner("POSH")->params().hasParam("keep_classes"));
+  EXPECT_TRUE(makePlanner("POSH")->params().hasParam("regrow_period"));
+  EXPECT_FALSE(makePlanner("GPMPGraph")->params().hasParam("keep_classes"));
+  EXPECT_FALSE(makePlanner("GPMPGraph")->params().hasParam("regrow_period"));
+  EXPECT_TRUE(makePlanner("GPMPGraph")->params().hasParam("chains"));
+  EXPECT_FALSE(makePlanner("GPMP2")->params().hasParam("chains"));
+  EXPECT_EQ(asGraph(makePlanner("GPMP2")).settings().graph.chains, 1);
 }
 
 TEST(GraphPlannerParameters, ApplyParametersCarriesTheReason) {

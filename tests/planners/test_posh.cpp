@@ -47,8 +47,9 @@ PlannerFixture makeFixture(const std::string& scene, const std::string& planner_
   return s;
 }
 
-// Executes one step of the last plan as an online app does: the scene advances by dt and the
-// planned state at t = dt becomes the new start. Returns that state.
+// Executes one step of the last plan as an online app does: the scene advances by dt, the
+// planner commits the step to the planned state at t = dt, and that state becomes the new start.
+// Returns that state.
 ob::ScopedState<> executeOneStep(PlannerFixture& s) {
   const double dt = s.dyn->scene().horizon.dt;
   const Eigen::VectorXd planned = s.planner->plannedStateAt(dt);
@@ -56,6 +57,7 @@ ob::ScopedState<> executeOneStep(PlannerFixture& s) {
   next[0] = planned[0];
   next[1] = planned[1];
   s.dyn->advance(dt);
+  s.planner->commitStep(planned.head(2));
   s.pdef->clearStartStates();
   s.pdef->addStartState(next);
   s.pdef->clearSolutionPaths();
@@ -116,10 +118,10 @@ void expectClearOfDisc(const og::PathGeometric& path, double margin) {
 TEST(POSH, SolvesTheNarrowPassageAtTimeZeroWithTheDefaultChains) {
   PlannerFixture s = makeFixture("narrow_passage", "POSH");
   EXPECT_EQ(s.planner->getName(), "POSH");
-  const int chains = s.planner->getChains();
+  const int chains = s.planner->settings().graph.chains;
   EXPECT_EQ(chains, posh::graph::TrajectoryGraphSettings{}.chains);
   // Exact means valid against the obstacles now, so plan against them as they are now.
-  s.planner->setPrediction("none");
+  ASSERT_EQ(s.planner->setParameter("prediction", "none"), "");
   ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
   EXPECT_GE(minClearance(*solution(s.pdef), *s.dyn), 0.0);
   const auto& g = *s.planner->trajectoryGraph();
@@ -286,8 +288,8 @@ TEST(POSH, ReplansOnlineThroughTheProblemDefinition) {
   PlannerFixture s = makeFixture("narrow_passage", "POSH");
   // Exactness is judged against the obstacles now, so plan against them as they are now; the
   // paper's graph (four chains, no class keeping) so that only pruning changes the layout.
-  s.planner->setPrediction("none");
-  s.planner->setChains(4);
+  ASSERT_EQ(s.planner->setParameter("prediction", "none"), "");
+  ASSERT_EQ(s.planner->setParameter("chains", "4"), "");
   posh::planners::applyParameters(*s.planner, {{"ellipse_ratio", "0.6"}, {"keep_classes", "0"}});
   ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
   const auto& graph = *s.planner->trajectoryGraph();
@@ -323,7 +325,7 @@ TEST(POSH, ReplansStopAtTheReplanTolerance) {
   PlannerFixture loose = makeFixture("multi_obstacle", "POSH");
   ASSERT_TRUE(strict.planner->params().setParam("lm_replan_relative_tolerance", "1e-9"));
   ASSERT_TRUE(loose.planner->params().setParam("lm_replan_relative_tolerance", "0.5"));
-  EXPECT_EQ(loose.planner->getLmReplanRelativeTolerance(), 0.5);
+  EXPECT_EQ(loose.planner->settings().graph.replan_relative_tolerance, 0.5);
   EXPECT_FALSE(loose.planner->params().setParam("lm_replan_relative_tolerance", "-1"));
   ASSERT_EQ(strict.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
   ASSERT_EQ(loose.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
@@ -371,7 +373,7 @@ TEST(PlannerRegistry, AllocatesEveryPlannerByName) {
   }
   auto posh = posh::planners::allocatePlanner("POSH", si);
   posh::planners::applyParameters(*posh, {{"chains", "6"}, {"interconnect_ratio", "1"}});
-  EXPECT_EQ(std::dynamic_pointer_cast<GraphPlanner>(posh)->getChains(), 6);
+  EXPECT_EQ(std::dynamic_pointer_cast<GraphPlanner>(posh)->settings().graph.chains, 6);
 }
 
 namespace {
@@ -415,7 +417,7 @@ TEST(Prediction, NoneConstantVelocityAndOracleSeeWhatTheyShould) {
     auto planner =
         std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner("POSH", si));
     posh::planners::applyParameters(*planner, {{"prediction", mode}});
-    EXPECT_EQ(planner->getPrediction(), mode);
+    EXPECT_EQ(planner->getParameter("prediction"), mode);
     planner->setProblemDefinition(pdef);
     planner->setup();
     ASSERT_NE(planner->solve(1.0), ob::PlannerStatus::CRASH);

@@ -15,6 +15,7 @@
 ///               [](PlannerSettings& s, int i) { s.graph.prediction = Prediction(i); },
 ///               "how obstacle factors predict obstacle motion")
 
+#include <Eigen/Core>
 #include <string>
 #include <variant>
 #include <vector>
@@ -24,27 +25,70 @@
 namespace posh::graph {
 
 /// Everything a graph planner can be configured with: the graph's settings and the planner's
-/// own (0 = automatic where noted). The defaults here are the documented defaults.
+/// own (0 = automatic where noted). The defaults here are the documented defaults; what the
+/// graph is built with is resolveGraphSettings() of these. graph.support_states, graph.dt,
+/// graph.time_aware, graph.robot_radius, graph.max_obstacles and the bounds are not parameters:
+/// resolveGraphSettings() derives them, so their values here are never read.
 struct PlannerSettings {
-  /// The graph's settings; graph.time_aware follows `prediction` (on by default).
-  TrajectoryGraphSettings graph = [] {
-    TrajectoryGraphSettings g;
-    g.time_aware = true;
-    return g;
-  }();
-  int support_states = 0;       ///< N; 0 = the scene's horizon layers (or 20)
-  double total_time = 0.0;      ///< start to goal [s]; 0 = the scene's horizon (or 10 s)
-  int path_density = 5;         ///< interpolated states per edge of the returned path
-  double sdf_resolution = 0.0;  ///< cell of the field sampled from isValid [m]; 0 = auto
-  std::string seed_planner;     ///< "" = half-ellipses, "sampler", or an OMPL planner name
-  double seed_time = 0.05;      ///< time for each seeding planner run [s]
+  TrajectoryGraphSettings graph;  ///< the graph's parameters (see the table)
+  int support_states = 0;         ///< N; 0 = the scene's horizon layers (or the fallback)
+  double total_time = 0.0;        ///< start to goal [s]; 0 = the scene's horizon (or fallback)
+  int path_density = 5;           ///< interpolated states per edge of the returned path
+  double sdf_resolution = 0.0;    ///< cell of the field sampled from isValid [m]; 0 = auto
+  std::string seed_planner;       ///< "" = half-ellipses, "sampler", or an OMPL planner name
+  double seed_time = 0.05;        ///< time for each seeding planner run [s]
   /// What the obstacle factors know of the future, an index into none | constant_velocity |
-  /// oracle (planners::Prediction); anything but none also sets graph.time_aware. The default
+  /// oracle (planners::Prediction); anything but none makes the graph time-aware
+  /// (resolveGraphSettings). The default
   /// is constant_velocity: with the robot held to its max_speed, the paper's frozen view (none)
   /// trails it on every generated family (POSH 30 / 75 / 0 % against 50 / 90 / 95 % on
   /// forest / passage / crossing seeds 0-19, docs/benchmarks.md "Speed limit").
   int prediction = 1;
 };
+
+/// What a graph planner does with its graph, so that a parameter is declared only by the
+/// planners where it does something. Bit flags.
+enum PlannerFeature : unsigned {
+  kSeveralChains = 1u,  ///< a graph of N_I chains (POSH, GPMPGraph); GPMP2 has one
+  kKeptGraph = 2u,      ///< the whole graph is kept and stepped online (POSH)
+};
+
+/// One graph planner as the parameter table knows it: its OMPL name and its features.
+struct GraphPlannerKind {
+  const char* name;
+  unsigned features;
+  bool has(unsigned feature_mask) const { return (features & feature_mask) == feature_mask; }
+};
+
+/// POSH, GPMP2 and GPMPGraph, in that order: the one list of the graph planners' features.
+const std::vector<GraphPlannerKind>& graphPlannerKinds();
+/// The kind called `name`. @throws std::invalid_argument for another name.
+const GraphPlannerKind& graphPlannerKind(const std::string& name);
+/// The default settings of a planner of that kind: PlannerSettings{} with one chain for a
+/// planner without kSeveralChains.
+PlannerSettings defaultPlannerSettings(const GraphPlannerKind& kind);
+
+/// What the planner knows of the world it plans in, for resolveGraphSettings().
+struct PlanningWorld {
+  int dimension = 2;
+  double horizon_duration = 0.0;  ///< the scene's horizon [s]; 0 = none known
+  int horizon_layers = 0;         ///< the scene's layers; 0 = none known
+  double robot_radius = 0.0;      ///< [m]; 0 when the distance source includes the robot
+  double robot_max_speed = 0.0;   ///< [m/s]; 0 = unknown
+  int obstacles = 1;              ///< most obstacles one distance query returns
+  /// Whether the distance source can answer at future times (our scene, an app's timed
+  /// checker); a source that cannot is read at the current time whatever `prediction` says.
+  bool knows_time = true;
+  Eigen::Vector3d lower = Eigen::Vector3d::Constant(-1e300);  ///< workspace box [m]
+  Eigen::Vector3d upper = Eigen::Vector3d::Constant(1e300);
+};
+
+/// The settings a graph is built with: the parameters, their automatic values resolved
+/// (support states and total time from the scene or the fallbacks, max_speed from the robot),
+/// time_aware from `prediction`, and the world's robot, obstacle count and bounds. The one
+/// place these are derived.
+TrajectoryGraphSettings resolveGraphSettings(const PlannerSettings& settings,
+                                             const PlanningWorld& world);
 
 enum class ParameterType { Integer, Real, Boolean, Enum, Text };
 
@@ -72,8 +116,13 @@ class ParameterSpec {
   std::string rangeText() const;
   /// OMPL range suggestion ("1:64", "0.:0.1:1.", "0,1", "" for free text).
   std::string omplRange() const;
-  /// Only declared by planners with several chains (not GPMP2).
-  bool multiChainOnly() const { return multi_chain_only_; }
+  /// The PlannerFeature bits a planner needs for this parameter to do something; it is
+  /// declared only by those planners (0: every graph planner).
+  unsigned requiredFeatures() const { return required_features_; }
+  /// Whether a planner of that kind declares this parameter.
+  bool appliesTo(const GraphPlannerKind& kind) const { return kind.has(required_features_); }
+  /// "" when every graph planner declares it, else the names of those that do ("POSH").
+  std::string plannersText() const;
   /// Enum: the valid values (computed when the row is made).
   const std::vector<std::string>& choices() const { return choices_; }
   /// The value in a default-constructed PlannerSettings, formatted as get() does.
@@ -109,8 +158,8 @@ class ParameterSpec {
     zero_is_auto_ = true;
     return *this;
   }
-  ParameterSpec& multiChainOnly(bool on) {
-    multi_chain_only_ = on;
+  ParameterSpec& requires(unsigned feature_mask) {
+    required_features_ = feature_mask;
     return *this;
   }
   /// Step of the OMPL range suggestion of a real (default (max - min) / 10).
@@ -130,7 +179,7 @@ class ParameterSpec {
   std::string description_;
   double min_ = 0.0, max_ = 0.0;
   bool zero_is_auto_ = false;
-  bool multi_chain_only_ = false;
+  unsigned required_features_ = 0;
   double step_ = 0.0;
   std::vector<std::string> choices_;
   std::string range_text_;  // Text rows only
@@ -151,7 +200,7 @@ std::string setPlannerParameter(PlannerSettings& settings, const std::string& na
 std::string checkPlannerSettings(const PlannerSettings& settings);
 
 /// The README table: | parameter | type | default | range | description |, one row per
-/// parameter, the GPMP2-less ones marked.
+/// parameter, those not every planner declares marked with the planners that do.
 std::string plannerParametersMarkdown();
 
 /// A real as the parameters print it: "C" locale, 15 significant digits unless 17 are needed

@@ -23,6 +23,12 @@
 
 namespace posh::graph {
 
+/// N when neither the planner parameter nor a scene gives one (TrajectoryGraphSettings'
+/// default, resolveGraphSettings' fallback).
+inline constexpr int kFallbackSupportStates = 20;
+/// Start-to-goal time [s] when neither the planner parameter nor a scene gives one.
+inline constexpr double kFallbackTotalTime = 10.0;
+
 /// Every setting of the graph planners, with the defaults the planners document. N_I, R_I, Q_I,
 /// ellipse_ratio and keep_classes were tuned together on seeds 1000-1039 of the forest, passage
 /// and crossing families (docs/benchmarks.md, "Settings for every family"); config/bench.yaml
@@ -33,8 +39,8 @@ struct TrajectoryGraphSettings {
   /// Q_I: Qc scale of cross-edge GP priors (> 0). Large values keep chains that went around an
   /// obstacle on different sides from being pulled together by the cross edges.
   double interconnect_noise = 100.0;
-  int support_states = 20;       ///< N: time steps from start to goal (N + 1 states per chain)
-  double dt = 0.5;               ///< time between support states [s]
+  int support_states = kFallbackSupportStates;  ///< N: time steps (N + 1 states per chain)
+  double dt = kFallbackTotalTime / kFallbackSupportStates;  ///< between support states [s]
   int check_inter = 5;           ///< interpolated obstacle points per edge
   double qc = 1.0;               ///< GP acceleration PSD, Qc = qc * I [m^2 s^-3]
   double obstacle_sigma = 0.1;   ///< sigma_obs [m]

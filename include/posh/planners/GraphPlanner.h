@@ -1,33 +1,48 @@
 #pragma once
 /// @file
-/// POSH, GPMP2 and GPMPGraph as OMPL geometric planners: thin adapters over
-/// graph::TrajectoryGraph (docs/design.md §4). One code path, three behaviours:
-///  - POSH: the graph of N_I chains is kept; each online step prunes and re-optimises it.
-///  - GPMP2: one chain (straight-line initialisation), re-optimised every step.
-///  - GPMPGraph: the full graph at the first solve, then only its best path, as GPMP2.
+/// The shared OMPL face of the graph planners (docs/design.md §4): `GraphPlanner` is the base of
+/// POSH, GPMP2 and GPMPGraph (posh/planners/POSH.h, GPMP2.h, GPMPGraph.h), a thin adapter over
+/// graph::TrajectoryGraph. What differs between the planners is in their own classes: their
+/// features (graph::GraphPlannerKind: which parameters they declare, their default chains) and
+/// the hooks afterBestPath() (GPMPGraph keeps only its first best path) and afterCommit()
+/// (POSH grows chains in lost homotopy classes).
 ///
-/// Online replanning through the OMPL interface: after the app advances the DynamicScene, it
-/// replaces the ProblemDefinition's start with the measured state and calls solve() again; the
-/// planner then commits the step (re-root at the next node of its last best path, prune, warm
-/// start) instead of rebuilding. commitStep() does the same explicitly with a full [p; v] state.
-/// clear() forgets the graph, so the next solve() builds afresh.
+/// What a solve() does is decided by the problem, not guessed:
+///  - The first solve, and any solve after the problem definition, its goal or its start
+///    changed (setProblemDefinition, setGoalState, a new start state), or after the plan reached
+///    the goal, builds the graph afresh for the current start and goal. A GoalRegion is sampled
+///    once per problem and goal object.
+///  - Online replanning is explicit: commitStep(measured) re-roots the graph at the next node of
+///    the last best path (prune, warm start); the app then puts the same position as the
+///    ProblemDefinition's start and calls solve(), which re-optimises the stepped graph.
+///  - Another solve() with nothing changed re-optimises the graph where it is.
+/// clear() forgets the graph.
 ///
 /// Distances: with a posh::ompl_bridge::SceneValidityChecker, exact FCL distances and gradients at
-/// the scene's time; with another checker that provides clearance(), that clearance with
-/// finite-difference gradients; with an isValid-only checker, a signed distance field sampled
-/// from isValid on a grid over the bounds (built in setup()).
+/// the scene's time; with a posh::ompl_bridge::TimedValidityChecker (an app's own moving world),
+/// its clearance or validity at the factors' own times; with another checker that provides
+/// clearance(), that clearance with finite-difference gradients; with an isValid-only checker, a
+/// signed distance field sampled from isValid on a grid over the bounds, resampled at every
+/// solve() (the app's world may have changed).
 ///
 /// What solve() reports follows OMPL's conventions, whatever the checker:
 ///  - EXACT_SOLUTION only for a path that the space information itself accepts: every state
-///    inside the bounds, PathGeometric::check() and si->checkMotion() segment by segment. When
-///    the optimised plan fails that check, one chain seeded with it is re-optimised with denser
-///    obstacle checks and a growing safety margin while the termination condition allows.
+///    inside the bounds, PathGeometric::check() and si->checkMotion() segment by segment (with a
+///    time-aware checker or our motion validator, each segment at the times the robot traverses
+///    it). When the optimised plan fails that check, one chain seeded with it is re-optimised
+///    with denser obstacle checks and a growing safety margin while the termination condition
+///    allows.
 ///  - APPROXIMATE_SOLUTION: the longest valid prefix of the best plan (clamped to the bounds),
 ///    so a valid path that stops short; the solution difference is the distance from its end to
-///    the goal. The full plan stays available through lastPathStates().
+///    the goal. The full plan stays available through lastPathStates(). When the plan was made
+///    against predicted motion and only the check against the checker's world rejects it,
+///    lastCheck() and a log line say so.
 ///  - The first state is a copy of the start state, the last of an exact path a copy of the
 ///    goal state; costs (intermediate-solution callback, progress property "best cost",
 ///    PlannerData) are in the problem's optimisation objective (path length without one).
+///  - ABORT when setup() failed (setupError() says why), INVALID_START / INVALID_GOAL /
+///    UNRECOGNIZED_GOAL_TYPE for the problem's faults, TIMEOUT when the termination condition
+///    fired before any path existed.
 ///  - The termination condition is polled from the start of solve(), during graph construction
 ///    and before the first linearisation and symbolic analysis of the solver.
 
@@ -35,6 +50,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <ompl/base/OptimizationObjective.h>
 #include <ompl/base/Planner.h>
@@ -46,25 +62,39 @@
 
 namespace posh::planners {
 
-enum class GraphPlannerMode { POSH, GPMP2, GPMPGraph };
-
 /// What the obstacle factors know of the obstacles' future (parameter `prediction`).
 ///  - None (the paper): every factor reads the obstacles at the current time.
 ///  - ConstantVelocity: a factor at time offset s after the root reads each obstacle
 ///    extrapolated from its pose and velocity at the current time only (what a robot can know).
+///    With an app's TimedValidityChecker, the factors read the checker at their own times: the
+///    app's own prediction.
 ///  - Oracle: the true future poses. No robot has them; it exists as the ceiling of the
 ///    benchmark tables.
-/// Only for our own scene checker (SceneValidityChecker); other checkers know no time, so every
-/// mode reads them as they are.
+/// Checkers that know no time (plain OMPL checkers) are read as they are in every mode.
 enum class Prediction { None, ConstantVelocity, Oracle };
 /// "none", "constant_velocity", "oracle".
 const char* toString(Prediction p);
 /// @throws std::invalid_argument naming the valid values.
 Prediction parsePrediction(const std::string& name);
 
+/// How the last solve's plan fared in the space information's own check (lastCheck()).
+struct PlanCheck {
+  /// The segments were checked at the times the robot traverses them (a time-aware checker
+  /// or our motion validator with a timed plan), not all at the current time.
+  bool at_plan_times = false;
+  /// The plan was made against predicted obstacle motion (prediction != none on a source
+  /// that knows time), so the factors saw a world the check does not.
+  bool planned_against_prediction = false;
+  bool passed = false;  ///< every state and segment accepted (and the goal reached)
+  /// When the check failed: the time after the root [s] of the first rejected segment's
+  /// start, and why in words (empty when it passed).
+  double failed_at = std::numeric_limits<double>::quiet_NaN();
+  std::string reason;
+};
+
+/// The base of the graph planners POSH, GPMP2 and GPMPGraph (see the file comment).
 class GraphPlanner : public ompl::base::Planner {
  public:
-  GraphPlanner(const ompl::base::SpaceInformationPtr& si, GraphPlannerMode mode);
   ~GraphPlanner() override;
 
   using ompl::base::Planner::solve;  // keep solve(seconds) visible
@@ -72,13 +102,24 @@ class GraphPlanner : public ompl::base::Planner {
   void clear() override;
   void setup() override;
   void getPlannerData(ompl::base::PlannerData& data) const override;
+  /// A new problem definition: the next solve() builds afresh.
+  void setProblemDefinition(const ompl::base::ProblemDefinitionPtr& pdef) override;
 
-  GraphPlannerMode mode() const { return mode_; }
+  /// This planner's name and features (which parameters it declares).
+  const graph::GraphPlannerKind& kind() const { return kind_; }
+  /// Why the last setup() failed ("" when it succeeded or has not run).
+  const std::string& setupError() const { return setup_error_; }
 
-  /// Online step with a full measured state [p; v] (2 * dimension entries): commits the step to
-  /// the next node of the last best path. The next solve() re-optimises the pruned graph.
-  /// @throws std::logic_error if there is no graph or no best path yet.
-  void commitStep(const Eigen::VectorXd& measured_state);
+  /// Online step: re-roots the graph at the next node of the last best path with the robot's
+  /// measured state: [p; v] (2 * dimension entries), or the position only (dimension entries),
+  /// which keeps that node's planned velocity. The app then puts the same position as the
+  /// problem's start; the next solve() re-optimises the pruned graph (an invalid start is
+  /// accepted then: the robot is where it is).
+  /// @throws std::logic_error if !canCommitStep(); std::invalid_argument for a wrong size.
+  void commitStep(const Eigen::VectorXd& measured);
+  /// Whether there is a best path to step along (a graph with a best path of two or more
+  /// nodes that has not reached the goal).
+  bool canCommitStep() const;
 
   /// The online step's target: the planned state [p; v] (2 * dimension entries) `t` seconds
   /// after the root along the last best path, i.e. the first state of lastPathStates() at or
@@ -104,11 +145,13 @@ class GraphPlanner : public ompl::base::Planner {
   const std::vector<Eigen::VectorXd>& lastPathStates() const { return last_states_; }
   const std::vector<double>& lastPathTimes() const { return last_times_; }
   bool lastPathFeasible() const { return last_feasible_; }
+  /// How the last solve's plan fared in the space information's check.
+  const PlanCheck& lastCheck() const { return last_check_; }
 
   // ---- parameters: the table in posh/graph/PlannerParameters.h is their single source (names,
-  // ranges, defaults, descriptions). Each is declared to OMPL (params().setParam works; a
-  // rejected value is logged by OMPL with its reason and setParam returns false). The typed
-  // setters throw std::invalid_argument with the reason. -------------------------------------
+  // ranges, defaults, descriptions, which planners declare them). Each is declared to OMPL
+  // (params().setParam works; a rejected value is logged by OMPL with its reason and setParam
+  // returns false). ---------------------------------------------------------------------------
 
   /// Sets a declared parameter from text, strictly parsed and range-checked.
   /// @return "" on success, else the reason (naming the parameter and its range); nothing
@@ -118,68 +161,33 @@ class GraphPlanner : public ompl::base::Planner {
   std::string getParameter(const std::string& name) const;
   /// Every parameter's current value.
   const graph::PlannerSettings& settings() const { return params_; }
-
-  void setChains(int n);
-  int getChains() const { return params_.graph.chains; }
-  void setInterconnectRatio(double r);
-  double getInterconnectRatio() const { return params_.graph.interconnect_ratio; }
-  void setInterconnectNoise(double q);
-  double getInterconnectNoise() const { return params_.graph.interconnect_noise; }
-  /// N time steps; 0 = take the scene's horizon (dt, layers) when the checker has a scene.
-  void setSupportStates(int n);
-  int getSupportStates() const { return params_.support_states; }
-  /// Total time from start to goal [s]; 0 = the scene's horizon duration (or 10 s).
-  void setTotalTime(double t);
-  double getTotalTime() const { return params_.total_time; }
-  void setCheckInter(int k);
-  int getCheckInter() const { return params_.graph.check_inter; }
-  void setQc(double qc);
-  double getQc() const { return params_.graph.qc; }
-  void setObstacleSigma(double s);
-  double getObstacleSigma() const { return params_.graph.obstacle_sigma; }
-  void setSafetyDistance(double e);
-  double getSafetyDistance() const { return params_.graph.safety_distance; }
-  void setEllipseRatio(double r);
-  double getEllipseRatio() const { return params_.graph.ellipse_ratio; }
-  void setLmMaxIterations(int n);
-  int getLmMaxIterations() const { return params_.graph.lm.max_iterations; }
-  void setLmRelativeTolerance(double tol);
-  double getLmRelativeTolerance() const { return params_.graph.lm.relative_tolerance; }
-  void setLmReplanRelativeTolerance(double tol);
-  double getLmReplanRelativeTolerance() const { return params_.graph.replan_relative_tolerance; }
-  void setLmLambdaInitial(double l);
-  double getLmLambdaInitial() const { return params_.graph.lm.lambda_initial; }
-  void setLinearSolver(const std::string& name);
-  std::string getLinearSolver() const { return params_.graph.lm.linear_solver; }
-  /// "none" | "constant_velocity" | "oracle" (see Prediction); takes effect at the next graph
-  /// build. The former boolean `time_aware` is rejected with a pointer here (time_aware=1 was
-  /// constant_velocity).
-  void setPrediction(const std::string& name);
-  std::string getPrediction() const { return toString(prediction()); }
   Prediction prediction() const { return static_cast<Prediction>(params_.prediction); }
-  /// Grid cell [m] of the distance field built from an isValid-only checker; 0 = auto
-  /// (1/256 of the largest bound extent in 2D, 1/64 in 3D).
-  void setSdfResolution(double cell);
-  double getSdfResolution() const { return params_.sdf_resolution; }
-  /// Chain seeding: "" (default) = half-ellipses; the name of an OMPL planner (e.g.
-  /// "RRTConnect") = one path of that planner per chain; "sampler" = one via-point per chain
-  /// from the space's valid-state sampler. Seeds are resampled to the layers.
-  void setSeedPlanner(const std::string& name);
-  std::string getSeedPlanner() const { return params_.seed_planner; }
-  /// Time for each seeding planner run [s].
-  void setSeedTime(double seconds);
-  double getSeedTime() const { return params_.seed_time; }
-  /// Interpolated states per edge in the returned path.
-  void setPathDensity(int k);
-  int getPathDensity() const { return params_.path_density; }
+
+ protected:
+  /// @param kind_name one of graph::graphPlannerKinds(): its defaults and declared parameters.
+  GraphPlanner(const ompl::base::SpaceInformationPtr& si, const std::string& kind_name);
+
+  /// Called once the best path of a solve is known (the graph holds it as best());
+  /// `first_of_graph`: the first best path since the graph was built.
+  virtual void afterBestPath(graph::TrajectoryGraph& /*graph*/, bool /*first_of_graph*/) {}
+  /// Called after every committed step (and after a build, with `committed` false): counts the
+  /// chains' homotopy classes; POSH also grows chains in lost classes.
+  virtual void afterCommit(graph::TrajectoryGraph& graph, graph::ClassKeeper& keeper,
+                           bool committed);
 
  private:
   struct Context;  // distance source and scene access, made in setup()
-  /// `online`: a step of a running episode, where an invalid start is accepted.
+  /// Reads the start (the last one on the problem) and the goal (a GoalState, or a sampleable
+  /// region sampled once per problem and goal object). `stepped`: a step of a running episode,
+  /// where an invalid start, and a goal an obstacle passes over, are accepted.
   bool readStartAndGoal(Eigen::VectorXd& start, Eigen::VectorXd& goal,
-                        ompl::base::PlannerStatus& status, bool online);
+                        ompl::base::PlannerStatus& status, bool stepped);
+  /// Builds the graph for start and goal; false when the condition fired first.
+  bool buildGraph(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                  const ompl::base::PlannerTerminationCondition& ptc,
+                  ompl::base::PlannerStatus& status);
   ompl::base::PlannerStatus optimizeAndReport(const ompl::base::PlannerTerminationCondition& ptc,
-                                              const Eigen::VectorXd& goal, bool online);
+                                              const Eigen::VectorXd& goal, bool stepped);
   /// The dense plan as an OMPL path: states clamped to the bounds, the first a copy of the
   /// start state, the last a copy of the goal state.
   std::shared_ptr<ompl::geometric::PathGeometric> toOmplPath(
@@ -187,19 +195,23 @@ class GraphPlanner : public ompl::base::Planner {
   /// Returns true when the space information accepts all of `path` (states in bounds and
   /// valid, its motion validator per segment: si->checkMotion, or with our
   /// SceneMotionValidator its polyline check validSegments(), which accepts only segments
-  /// checkMotion accepts); `prefix` is then unspecified (the path is its own prefix). Otherwise
-  /// copies into `prefix` the longest accepted prefix (the last valid point of the failing
-  /// segment included) and returns false; also false when `ptc` is given and fires.
-  bool validPrefix(const ompl::geometric::PathGeometric& path,
+  /// checkMotion accepts; with `times` (one per state, after the root) and a time-aware
+  /// checker or validator, each segment at its own times); `prefix` is then unspecified.
+  /// Otherwise copies into `prefix` the longest accepted prefix (the last valid point of the
+  /// failing segment included), sets `failed_segment` to the failing segment's index and
+  /// returns false; also false when `ptc` is given and fires.
+  bool validPrefix(const ompl::geometric::PathGeometric& path, const std::vector<double>* times,
                    ompl::geometric::PathGeometric& prefix,
-                   const ompl::base::PlannerTerminationCondition* ptc) const;
+                   const ompl::base::PlannerTerminationCondition* ptc,
+                   std::size_t* failed_segment = nullptr) const;
   /// Re-optimises one chain seeded with `best` with denser checks and a larger margin until
   /// its path is valid; nullptr when the condition fires first or the rounds run out.
   std::shared_ptr<ompl::geometric::PathGeometric> refine(
       const graph::GraphPath& best, const Eigen::VectorXd& goal,
       const ompl::base::PlannerTerminationCondition& ptc) const;
   ompl::base::OptimizationObjectivePtr objective() const;
-  double sceneTime() const;
+  /// The world's current time [s]: the scene's, or the app's timed checker's; 0 otherwise.
+  double worldTime() const;
   /// Chain seeds from the seed_planner parameter (empty when none or when seeding found nothing).
   std::vector<std::vector<Eigen::VectorXd>> seedChains(
       const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int chains,
@@ -209,46 +221,32 @@ class GraphPlanner : public ompl::base::Planner {
   const graph::ParameterSpec* parameterSpec(const std::string& name) const;
   /// "" or why `name` cannot seed the chains (needs the planner registry, so not in the table).
   static std::string checkSeedPlanner(const std::string& name);
+  /// "" or the reason setup() cannot go on; fills `ctx` on success.
+  std::string makeContext(Context& ctx) const;
+  void makeDistance(Context& ctx) const;
 
-  void makeSceneDistance(Context& ctx) const;
-
-  GraphPlannerMode mode_;
+  const graph::GraphPlannerKind& kind_;
   graph::PlannerSettings params_;
+  std::string setup_error_;
   std::unique_ptr<Context> context_;
   std::unique_ptr<graph::TrajectoryGraph> graph_;
   graph::ClassKeeper class_keeper_;  // counts classes every step; regrows them (POSH only)
-  Eigen::VectorXd last_start_;       // start position the graph's root was given
+  Eigen::VectorXd root_position_;    // the start position the graph's root was given
+  Eigen::VectorXd built_goal_;       // the goal position the graph was built for
+  bool stepped_ = false;             // commitStep() ran since the graph was built
+  bool had_best_path_ = false;       // a best path was found since the graph was built
+  bool problem_changed_ = true;      // setProblemDefinition() since the last build
+  const ompl::base::Goal* sampled_goal_of_ = nullptr;  // the region goal_state_ was drawn from
   solver::LevenbergMarquardtSummary last_summary_;
   std::vector<Eigen::VectorXd> last_states_;
   std::vector<double> last_times_;
   bool last_feasible_ = false;
+  PlanCheck last_check_;
   // The start (owned by the ProblemDefinition) and goal states of the current solve.
   const ompl::base::State* start_state_ = nullptr;
   ompl::base::State* goal_state_ = nullptr;
   double last_cost_ = std::numeric_limits<double>::infinity();  // reported path, objective
-  bool collapsed_ = false;  // GPMPGraph: reduced to one chain already
   int total_iterations_ = 0;
-};
-
-/// The paper's planner.
-class POSH : public GraphPlanner {
- public:
-  explicit POSH(const ompl::base::SpaceInformationPtr& si)
-      : GraphPlanner(si, GraphPlannerMode::POSH) {}
-};
-
-/// GPMP2 (Mukadam et al.): one chain.
-class GPMP2 : public GraphPlanner {
- public:
-  explicit GPMP2(const ompl::base::SpaceInformationPtr& si)
-      : GraphPlanner(si, GraphPlannerMode::GPMP2) {}
-};
-
-/// GPMP-GRAPH (Huang et al.) as the paper runs it online: full graph once, then its best chain.
-class GPMPGraph : public GraphPlanner {
- public:
-  explicit GPMPGraph(const ompl::base::SpaceInformationPtr& si)
-      : GraphPlanner(si, GraphPlannerMode::GPMPGraph) {}
 };
 
 }  // namespace posh::planners
