@@ -15,6 +15,7 @@ namespace posh::ompl_bridge {
 using namespace posh::scene;  // the bridge is the OMPL face of the scene layer
 
 namespace ob = ompl::base;
+using distance::ObstacleDistance;
 
 namespace {
 
@@ -93,7 +94,7 @@ double GridDistanceField::cellCount(const ob::SpaceInformationPtr& si, double ce
 }
 
 GridDistanceField::GridDistanceField(const ob::SpaceInformationPtr& si, double cell,
-                                     std::size_t max_cells)
+                                     std::size_t max_cells, const Validity& validity)
     : dim_(realVectorDimension(si)) {
   if (!(cell > 0) || !std::isfinite(cell)) {
     throw std::invalid_argument("GridDistanceField: cell size must be > 0");
@@ -136,8 +137,8 @@ GridDistanceField::GridDistanceField(const ob::SpaceInformationPtr& si, double c
         for (int a = 0; a < dim_; ++a) p[a] = std::clamp(p[a], bounds.low[a], upper[a]);
         if (dim_ == 2) p.z() = 0;
         fromPosition(p, dim_, s);
-        valid[(static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i] =
-            si->getStateValidityChecker()->isValid(s) ? 1 : 0;
+        const bool ok = validity ? validity(s) : si->getStateValidityChecker()->isValid(s);
+        valid[(static_cast<std::size_t>(k) * n_[1] + j) * n_[0] + i] = ok ? 1 : 0;
       }
     }
   }

@@ -116,12 +116,31 @@ SceneMotionValidator::SceneMotionValidator(const ob::SpaceInformationPtr& si,
       closing_speed_(lipschitz_ * robot_speed_ + obstacle_speed_) {}
 
 double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double t0) const {
+  return fraction(a, b, t0, (b - a).norm() / robot_speed_, closing_speed_);
+}
+
+SceneMotionValidator::Timing SceneMotionValidator::timing(const Vec3& a, const Vec3& b, double ta,
+                                                          double tb) const {
+  const double duration = std::max(0.0, tb - ta);
+  const double length = (b - a).norm();
+  // The robot moves at the segment's own speed; a zero-duration jump at its top speed.
+  const double speed = duration > 0.0 ? length / duration : robot_speed_;
+  return {ta, duration > 0.0 ? duration : length / robot_speed_,
+          lipschitz_ * speed + obstacle_speed_};
+}
+
+double SceneMotionValidator::validFractionAt(const Vec3& a, double ta, const Vec3& b,
+                                             double tb) const {
+  const Timing m = timing(a, b, ta, tb);
+  return fraction(a, b, m.start, m.duration, m.closing);
+}
+
+double SceneMotionValidator::fraction(const Vec3& a, const Vec3& b, double t0, double duration,
+                                      double closing) const {
   const Workspace& ws = checker_->dynamicScene().scene().workspace;
   // The workspace is a box, so a segment between two points inside it stays inside.
   if (!ws.contains(a)) return 0.0;
-  const double length = (b - a).norm();           // [m]
-  const double duration = length / robot_speed_;  // [s]
-  double tau = 0.0;                               // time since t0 [s]
+  double tau = 0.0;  // time since t0 [s]
   double last_valid = 0.0;
   for (;;) {
     const double s = duration > 0.0 ? tau / duration : 1.0;
@@ -129,17 +148,41 @@ double SceneMotionValidator::validFraction(const Vec3& a, const Vec3& b, double 
     if (!(c >= 0.0)) return last_valid;
     last_valid = s;
     if (tau >= duration) break;
-    tau = std::min(duration, tau + std::max(c, tolerance_) / closing_speed_);
+    tau = std::min(duration, tau + std::max(c, tolerance_) / closing);
   }
   return ws.contains(b) ? 1.0 : last_valid;
 }
 
 std::size_t SceneMotionValidator::validSegments(const std::vector<Vec3>& points, double t0,
                                                 const std::function<bool()>& stop) const {
+  // Each segment's motion starts again at t0, at the robot's top speed (as checkMotion).
+  return certifiedSegments(
+      points,
+      [&](std::size_t i) {
+        return Timing{t0, (points[i + 1] - points[i]).norm() / robot_speed_, closing_speed_};
+      },
+      stop);
+}
+
+std::size_t SceneMotionValidator::validSegmentsAt(const std::vector<Vec3>& points,
+                                                  const std::vector<double>& times,
+                                                  const std::function<bool()>& stop) const {
+  if (times.size() != points.size()) {
+    throw std::invalid_argument("validSegmentsAt: one time per point");
+  }
+  return certifiedSegments(
+      points,
+      [&](std::size_t i) { return timing(points[i], points[i + 1], times[i], times[i + 1]); },
+      stop);
+}
+
+std::size_t SceneMotionValidator::certifiedSegments(
+    const std::vector<Vec3>& points, const std::function<Timing(std::size_t)>& segment_timing,
+    const std::function<bool()>& stop) const {
   if (points.size() < 2) return 0;
   const Workspace& ws = checker_->dynamicScene().scene().workspace;
   // The last query: clearance c at (p, t) bounds the clearance at (x, u) from below by
-  // c - L |x - p| - v_obstacle |u - t| (each segment's motion starts again at t0).
+  // c - L |x - p| - v_obstacle |u - t|.
   Vec3 cert_p = Vec3::Zero();
   double cert_t = 0.0;
   double cert_c = -std::numeric_limits<double>::infinity();
@@ -150,13 +193,13 @@ std::size_t SceneMotionValidator::validSegments(const std::vector<Vec3>& points,
     const Vec3& b = points[i + 1];
     // The workspace is a box: a segment between two points inside it stays inside.
     if (!ws.contains(a) || !ws.contains(b)) return i;
-    const double duration = (b - a).norm() / robot_speed_;  // [s]
-    double tau = 0.0;                                       // time since t0 [s]
+    const Timing m = segment_timing(i);
+    double tau = 0.0;  // time since the segment's start [s]
     bool certified = true;
     for (;;) {
-      const double s = duration > 0.0 ? tau / duration : 1.0;
+      const double s = m.duration > 0.0 ? tau / m.duration : 1.0;
       const Vec3 x = a + s * (b - a);
-      const double t = t0 + tau;
+      const double t = m.start + tau;
       double c = cert_c - lipschitz_ * (x - cert_p).norm() - obstacle_speed_ * std::abs(t - cert_t);
       if (!(c >= tolerance_)) {
         c = checker_->clearanceAt(x, t);
@@ -168,14 +211,14 @@ std::size_t SceneMotionValidator::validSegments(const std::vector<Vec3>& points,
         cert_t = t;
         cert_c = c;
       }
-      if (tau >= duration) break;
+      if (tau >= m.duration) break;
       // Until then the clearance stays above the margin.
-      tau = std::min(duration, tau + (c - margin) / closing_speed_);
+      tau = std::min(m.duration, tau + (c - margin) / m.closing);
     }
     if (!certified) {
       // Near contact: the validator's own samples decide.
       cert_c = -std::numeric_limits<double>::infinity();
-      if (validFraction(a, b, t0) < 1.0) return i;
+      if (fraction(a, b, m.start, m.duration, m.closing) < 1.0) return i;
     }
     ++valid_;
   }

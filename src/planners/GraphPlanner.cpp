@@ -21,6 +21,7 @@
 #include "posh/graph/PlannerParameters.h"
 #include "posh/ompl_bridge/CheckerDistance.h"
 #include "posh/ompl_bridge/OmplScene.h"
+#include "posh/ompl_bridge/TimedValidity.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneDistance.h"
 #include "posh/util/Limits.h"
@@ -57,7 +58,9 @@ struct GraphPlanner::Context {
   // app gives the space information another checker before calling setup() again.
   ob::StateValidityCheckerPtr checker;
   const scene::DynamicScene* scene = nullptr;  // owned by `checker`; null for others' checkers
-  Prediction prediction = Prediction::None;    // what `distance` was made for (our scene only)
+  // The app's own moving world (owned by `checker`), or null.
+  const ompl_bridge::TimedValidityChecker* timed = nullptr;
+  Prediction prediction = Prediction::None;  // what `distance` was made for (our scene only)
   std::unique_ptr<distance::DistanceSource> distance;
   const char* source_kind = "scene";
   double grid_cell = 0.0;  // [m], for an isValid-only checker's field
@@ -196,12 +199,14 @@ std::string GraphPlanner::makeContext(Context& ctx) const {
     makeDistance(ctx);
     return "";
   }
-  // Someone else's checker: its clearance or validity already includes the robot's extent.
+  // Someone else's checker: its clearance or validity already includes the robot's extent. A
+  // TimedValidityChecker answers at any time of the app's clock; any other only for now.
   w.robot_radius = 0.0;
   w.obstacles = 1;
-  w.knows_time = false;
+  ctx.timed = dynamic_cast<const ompl_bridge::TimedValidityChecker*>(base_checker.get());
+  w.knows_time = ctx.timed != nullptr;
   if (base_checker->getSpecs().clearanceComputationType != ob::StateValidityCheckerSpecs::NONE) {
-    ctx.source_kind = "clearance";
+    ctx.source_kind = ctx.timed ? "timed clearance" : "clearance";
     makeDistance(ctx);
     return "";
   }
@@ -230,7 +235,7 @@ std::string GraphPlanner::makeContext(Context& ctx) const {
                   cell, cells, util::kMaxDistanceFieldCells, 1.01 * finest);
     return text;
   }
-  ctx.source_kind = "grid";
+  ctx.source_kind = ctx.timed ? "timed grid" : "grid";
   ctx.grid_cell = cell;
   try {
     makeDistance(ctx);
@@ -250,11 +255,30 @@ void GraphPlanner::makeDistance(Context& ctx) const {
       options.poses = scene::SceneDistanceOptions::Poses::Predicted;
     }
     ctx.distance = std::make_unique<scene::SceneDistance>(*ctx.scene, options);
+  } else if (ctx.timed) {
+    if (ctx.checker->getSpecs().clearanceComputationType != ob::StateValidityCheckerSpecs::NONE) {
+      ctx.distance = std::make_unique<ompl_bridge::TimedClearanceDistance>(si_, ctx.timed);
+    } else {
+      // Fields every dt of the graph, sampled when a query first needs them.
+      const double dt = graph::resolveGraphSettings(params_, ctx.world).dt;
+      ctx.distance =
+          std::make_unique<ompl_bridge::TimedGridField>(si_, ctx.timed, ctx.grid_cell, dt);
+    }
   } else if (std::string(ctx.source_kind) == "clearance") {
     ctx.distance = std::make_unique<ompl_bridge::ClearanceDistance>(si_);
   } else {
     // isValid sampled now: a field made at setup() would keep the app's world as it was then.
     ctx.distance = std::make_unique<ompl_bridge::GridDistanceField>(si_, ctx.grid_cell);
+  }
+}
+
+void GraphPlanner::resampleWorld() {
+  // A field sampled from isValid is the app's world when it was sampled; the graph keeps its
+  // pointer to the source, so the source is refreshed in place.
+  if (auto* timed = dynamic_cast<ompl_bridge::TimedGridField*>(context_->distance.get())) {
+    timed->forget();
+  } else if (auto* grid = dynamic_cast<ompl_bridge::GridDistanceField*>(context_->distance.get())) {
+    *grid = ompl_bridge::GridDistanceField(si_, context_->grid_cell);
   }
 }
 
@@ -285,7 +309,9 @@ const distance::DistanceSource* GraphPlanner::distanceSource() const {
 }
 
 double GraphPlanner::worldTime() const {
-  return context_ && context_->scene ? context_->scene->time() : 0.0;
+  if (!context_) return 0.0;
+  if (context_->scene) return context_->scene->time();
+  return context_->timed ? context_->timed->now() : 0.0;
 }
 
 bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::PlannerStatus& status,
@@ -374,6 +400,8 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
   const bool keep = may_keep && start == root_position_ && goal == built_goal_;
   if (!keep) {
     if (!buildGraph(start, goal, ptc, status)) return status;
+  } else {
+    resampleWorld();
   }
   return optimizeAndReport(ptc, goal, keep && stepped_);
 }
@@ -386,8 +414,7 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   had_best_path_ = false;
   // `prediction` changed after setup(), or an isValid-only checker's world may have moved since
   // the last build: the distance source follows before the graph uses it.
-  if ((context_->scene && context_->prediction != prediction()) ||
-      std::string(context_->source_kind) == "grid") {
+  if ((context_->scene && context_->prediction != prediction()) || context_->grid_cell > 0) {
     makeDistance(*context_);
   }
   const graph::TrajectoryGraphSettings s = graph::resolveGraphSettings(params_, context_->world);
@@ -546,32 +573,59 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::toOmplPath(
   return path;
 }
 
+bool GraphPlanner::timedCheckAvailable() const {
+  return context_->timed != nullptr ||
+         dynamic_cast<const ompl_bridge::SceneMotionValidator*>(si_->getMotionValidator().get());
+}
+
 bool GraphPlanner::validPrefix(const og::PathGeometric& path, const std::vector<double>* times,
                                og::PathGeometric& prefix,
                                const ob::PlannerTerminationCondition* ptc,
                                std::size_t* failed_segment) const {
-  (void)times;
   prefix.clear();
   const std::size_t n = path.getStateCount();
   if (n == 0) return true;
+  if (times && times->size() != n) times = nullptr;  // not this path's times: check at now
+  const auto* scene_mv =
+      dynamic_cast<const ompl_bridge::SceneMotionValidator*>(si_->getMotionValidator().get());
+  const ompl_bridge::TimedValidityChecker* timed = times ? context_->timed : nullptr;
+  const int d = context_->world.dimension;
+  // The motion from a at ta to b at tb: with times at the robot's times (our validator's
+  // continuous check or the app's timed checker), else as the space information checks it.
+  auto motionOk = [&](const ob::State* a, double ta, const ob::State* b, double tb,
+                      std::pair<ob::State*, double>* last_valid) {
+    if (times && scene_mv) {
+      const double f = scene_mv->validFractionAt(ompl_bridge::toPosition(a, d), ta,
+                                                 ompl_bridge::toPosition(b, d), tb);
+      if (f >= 1.0) return true;
+      if (last_valid) {
+        si_->getStateSpace()->interpolate(a, b, f, last_valid->first);
+        last_valid->second = f;
+      }
+      return false;
+    }
+    if (timed) return ompl_bridge::checkTimedMotion(*si_, *timed, a, ta, b, tb, last_valid);
+    return last_valid ? si_->checkMotion(a, b, *last_valid) : si_->checkMotion(a, b);
+  };
   const ob::State* first = path.getState(0);
   if (failed_segment) *failed_segment = 0;
-  if (!si_->satisfiesBounds(first) || !si_->isValid(first)) {
+  const bool first_valid = timed ? timed->isValidAt(first, (*times)[0]) : si_->isValid(first);
+  if (!si_->satisfiesBounds(first) || !first_valid) {
     prefix.append(first);
     return false;
   }
   std::size_t i = 0;  // path states 0..i are in bounds and joined by valid segments
   // With our own motion validator, its polyline check accepts the leading segments with far
   // fewer distance queries than one checkMotion per segment (it reuses each query across
-  // segment ends); the first segment it does not accept goes through checkMotion below.
-  if (const auto* scene_mv =
-          dynamic_cast<const ompl_bridge::SceneMotionValidator*>(si_->getMotionValidator().get())) {
-    const int d = context_->world.dimension;
+  // segment ends); the first segment it does not accept goes through motionOk below.
+  if (scene_mv) {
     std::vector<scene::Vec3> points(n);
     for (std::size_t k = 0; k < n; ++k) points[k] = ompl_bridge::toPosition(path.getState(k), d);
     std::function<bool()> stop;
     if (ptc) stop = [ptc] { return static_cast<bool>(*ptc); };
-    const std::size_t certified = scene_mv->validSegments(points, scene_mv->sceneTime(), stop);
+    const std::size_t certified =
+        times ? scene_mv->validSegmentsAt(points, *times, stop)
+              : scene_mv->validSegments(points, scene_mv->sceneTime(), stop);
     while (i < certified && si_->satisfiesBounds(path.getState(i + 1))) ++i;
     if (i + 1 == n) return true;  // all of it: no prefix to copy
   }
@@ -586,15 +640,17 @@ bool GraphPlanner::validPrefix(const og::PathGeometric& path, const std::vector<
     }
     const ob::State* a = path.getState(i);
     const ob::State* b = path.getState(i + 1);
+    const double ta = times ? (*times)[i] : 0.0;
+    const double tb = times ? (*times)[i + 1] : 0.0;
     last_valid.second = 0.0;
-    if (si_->satisfiesBounds(b) && si_->checkMotion(a, b, last_valid)) {
+    if (si_->satisfiesBounds(b) && motionOk(a, ta, b, tb, &last_valid)) {
       prefix.append(b);
       continue;
     }
     // The validator's last valid point of the failing segment, if it got anywhere; checked
     // again because a validator may only report an interpolation fraction.
     if (last_valid.second > 0.0 && si_->satisfiesBounds(last_valid.first) &&
-        si_->checkMotion(a, last_valid.first)) {
+        motionOk(a, ta, last_valid.first, ta + last_valid.second * (tb - ta), nullptr)) {
       prefix.append(last_valid.first);
     }
     if (failed_segment) *failed_segment = i;
@@ -635,9 +691,13 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::refine(
     const graph::GraphPath* b_or_null = g.updateBestPath(stop);
     if (!b_or_null || b_or_null->nodes.empty()) return nullptr;
     const graph::GraphPath& b = *b_or_null;
-    auto path = toOmplPath(g.densePath(b, 2 * params_.path_density + 1));
+    std::vector<double> times;
+    auto path = toOmplPath(g.densePath(b, 2 * params_.path_density + 1, &times));
+    // Checked as the plan it repairs was: at the robot's times when the plan is timed.
+    const bool timed = s.time_aware && timedCheckAvailable();
+    for (double& t : times) t += worldTime();
     og::PathGeometric prefix(si_);
-    if (validPrefix(*path, nullptr, prefix, &ptc) &&
+    if (validPrefix(*path, timed ? &times : nullptr, prefix, &ptc) &&
         pdef_->getGoal()->isSatisfied(path->getStates().back())) {
       OMPL_DEBUG("%s: plan repaired in %d refinement round(s)", getName().c_str(), round);
       return path;
@@ -686,27 +746,72 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
     return ob::PlannerStatus::TIMEOUT;
   }
   // Exactness is decided by the space information's own checks, not by the graph's sampled
-  // distances: an app's checker, motion validator or resolution can disagree with them.
+  // distances: an app's checker, motion validator or resolution can disagree with them. A plan
+  // whose factors read the world at their own times is checked at those times when the check
+  // can take them (our motion validator, an app's timed checker); a frozen plan at now.
   std::shared_ptr<og::PathGeometric> path = toOmplPath(last_states_);
   auto prefix = std::make_shared<og::PathGeometric>(si_);
   const ob::GoalPtr& goal_region = pdef_->getGoal();
+  const bool timed_plan = graph_->settings().time_aware;
+  const bool timed_check = timed_plan && timedCheckAvailable();
+  std::vector<double> times;
+  if (timed_check) {
+    for (double t : last_times_) times.push_back(worldTime() + t);
+  }
+  last_check_.at_plan_times = timed_check;
+  // Our scene's oracle is the truth the check reads; constant velocity, and whatever an app's
+  // checker says of its future, are predictions.
+  last_check_.planned_against_prediction =
+      timed_plan && !(context_->scene && prediction() == Prediction::Oracle);
   // Outside an online step the check stops when the condition fires (what is checked by then
   // is a valid prefix, so an approximate answer); a replan's check runs to the end, since it
   // is what tells the online loop whether the step's plan is collision-free.
   const ob::PlannerTerminationCondition* check_ptc = online ? nullptr : &ptc;
-  const bool all_valid = validPrefix(*path, nullptr, *prefix, check_ptc);
+  std::size_t failed_segment = 0;
+  const bool all_valid =
+      validPrefix(*path, timed_check ? &times : nullptr, *prefix, check_ptc, &failed_segment);
   if (all_valid) prefix = path;  // a valid path that misses the goal is its own valid prefix
   bool exact = all_valid && goal_region->isSatisfied(path->getStates().back());
-  // A plan against predicted motion crosses where obstacles are now on purpose; the frozen
-  // check cannot be repaired into agreeing with it.
-  const bool planned_for_now = !context_->scene || prediction() == Prediction::None;
-  if (!exact && best.feasible && !online && !ptc && planned_for_now) {
+  // Repair only where the check sees the world the plan was made for: a frozen plan checked
+  // frozen, a plan on the truth checked on the truth. A plan against predicted motion that
+  // the check rejects disagrees with it on purpose; no margin repairs that.
+  const bool check_sees_the_plans_world =
+      timed_check ? !last_check_.planned_against_prediction : !timed_plan;
+  if (!exact && best.feasible && !online && !ptc && check_sees_the_plans_world) {
     // The graph thinks the plan is collision-free but the app's check says no: penetrations
     // between obstacle checks or a field's resolution. Repair while time is left. (Not mid
     // episode: a replan's budget is the step's, and the executed plan is the graph's.)
     if (auto repaired = refine(best, goal, ptc)) {
       path = repaired;
       exact = true;
+    }
+  }
+  last_check_.passed = exact;
+  if (!exact) {
+    if (!all_valid && failed_segment < last_times_.size()) {
+      last_check_.failed_at = last_times_[failed_segment];
+    }
+    last_check_.reason = !all_valid
+                             ? (ptc && !online ? "the termination condition fired during the check"
+                                               : "the space information rejects a segment")
+                             : "the plan does not reach the goal region";
+    if (!all_valid && last_check_.planned_against_prediction && best.feasible) {
+      last_check_.reason +=
+          timed_check
+              ? " at the time the robot would be there: the obstacles' predicted motion "
+                "(prediction=" +
+                    getParameter("prediction") + ") differs from the checker's"
+              : ", checked at the current time: the plan was made against predicted motion "
+                "(prediction=" +
+                    getParameter("prediction") + ") and crosses where obstacles are now on purpose";
+    }
+    // One-shot plans explain themselves; a step of an episode would say it every step.
+    if (!online && last_check_.planned_against_prediction) {
+      OMPL_WARN(
+          "%s: APPROXIMATE: %s (t = %.3g s after now). Against a world that does not "
+          "move, use prediction=none; against moving obstacles, check the plan at its "
+          "times (posh::ompl_bridge::TimedValidityChecker, SceneMotionValidator)",
+          getName().c_str(), last_check_.reason.c_str(), last_check_.failed_at);
     }
   }
   const ob::OptimizationObjectivePtr obj = objective();

@@ -11,6 +11,7 @@
 /// checker's own notion of the robot's extent is inside its clearance / validity, so planners use
 /// robot radius 0 with these sources.
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -21,19 +22,16 @@
 
 namespace posh::ompl_bridge {
 
-using distance::DistanceSource;
-using distance::ObstacleDistance;
-
-class ClearanceDistance final : public DistanceSource {
+class ClearanceDistance final : public distance::DistanceSource {
  public:
   /// @param step finite-difference step [m].
   explicit ClearanceDistance(ompl::base::SpaceInformationPtr si, double step = 1e-4);
   ~ClearanceDistance() override;
 
   void distances(const Eigen::Vector3d& p, double cutoff, double t,
-                 std::vector<ObstacleDistance>& out) const override;
+                 std::vector<distance::ObstacleDistance>& out) const override;
   double minDistance(const Eigen::Vector3d& p, double t,
-                     ObstacleDistance* nearest = nullptr) const override;
+                     distance::ObstacleDistance* nearest = nullptr) const override;
   int dimension() const override { return dim_; }
 
  private:
@@ -44,13 +42,17 @@ class ClearanceDistance final : public DistanceSource {
   ompl::base::State* scratch_;
 };
 
-class GridDistanceField final : public DistanceSource {
+class GridDistanceField final : public distance::DistanceSource {
  public:
-  /// Samples si's validity checker at the centres of a grid with cells of `cell` metres over the
-  /// state-space bounds (at most `max_cells` cells in all; the cell grows to fit).
+  /// Whether a state is valid (the grid's samples).
+  using Validity = std::function<bool(const ompl::base::State*)>;
+  /// Samples `valid` (default: si's validity checker) at the centres of a grid with cells of
+  /// `cell` metres over the state-space bounds (at most `max_cells` cells in all; the cell
+  /// grows to fit).
   /// @throws std::invalid_argument if the space is not a 2D/3D RealVectorStateSpace.
   GridDistanceField(const ompl::base::SpaceInformationPtr& si, double cell,
-                    std::size_t max_cells = util::kMaxDistanceFieldCells);
+                    std::size_t max_cells = util::kMaxDistanceFieldCells,
+                    const Validity& valid = {});
 
   /// The number of cells a field of `cell` metres over si's bounds has (at least 2 per axis),
   /// as a double so that no extent / cell ratio overflows; +inf for a non-finite ratio.
@@ -58,9 +60,9 @@ class GridDistanceField final : public DistanceSource {
   static double cellCount(const ompl::base::SpaceInformationPtr& si, double cell);
 
   void distances(const Eigen::Vector3d& p, double cutoff, double t,
-                 std::vector<ObstacleDistance>& out) const override;
+                 std::vector<distance::ObstacleDistance>& out) const override;
   double minDistance(const Eigen::Vector3d& p, double t,
-                     ObstacleDistance* nearest = nullptr) const override;
+                     distance::ObstacleDistance* nearest = nullptr) const override;
   int dimension() const override { return dim_; }
 
   double cellSize() const { return cell_; }

@@ -26,24 +26,19 @@
 
 namespace posh::ompl_bridge {
 
-using scene::DynamicScene;
-using scene::Scene;
-using scene::SceneDistance;
-using scene::Vec3;
-
 /// A RealVectorStateSpace of the scene's dimension with bounds = the workspace.
-std::shared_ptr<ompl::base::RealVectorStateSpace> makeStateSpace(const Scene& scene);
+std::shared_ptr<ompl::base::RealVectorStateSpace> makeStateSpace(const scene::Scene& scene);
 
 /// State space + SceneValidityChecker + SceneMotionValidator, set up. The scene is shared.
-ompl::base::SpaceInformationPtr makeSpaceInformation(std::shared_ptr<DynamicScene> scene);
+ompl::base::SpaceInformationPtr makeSpaceInformation(std::shared_ptr<scene::DynamicScene> scene);
 
 /// Position of a RealVectorStateSpace state (z = 0 for 2D).
-Vec3 toPosition(const ompl::base::State* state, int dimension);
+scene::Vec3 toPosition(const ompl::base::State* state, int dimension);
 /// Writes p into a RealVectorStateSpace state of the given dimension.
-void fromPosition(const Vec3& p, int dimension, ompl::base::State* state);
+void fromPosition(const scene::Vec3& p, int dimension, ompl::base::State* state);
 
 /// Largest speed any obstacle of the scene can have [m/s] (0 for a static scene).
-double maxObstacleSpeed(const Scene& scene);
+double maxObstacleSpeed(const scene::Scene& scene);
 
 /// Validity of a robot centre against a DynamicScene: inside the workspace bounds and at least
 /// the robot radius away from every obstacle surface. clearance() = min signed distance − radius
@@ -51,31 +46,31 @@ double maxObstacleSpeed(const Scene& scene);
 class SceneValidityChecker : public ompl::base::StateValidityChecker {
  public:
   SceneValidityChecker(const ompl::base::SpaceInformationPtr& si,
-                       std::shared_ptr<const DynamicScene> scene);
+                       std::shared_ptr<const scene::DynamicScene> scene);
 
   bool isValid(const ompl::base::State* state) const override;
   bool isValid(const ompl::base::State* state, double& dist) const override;
   double clearance(const ompl::base::State* state) const override;
 
   /// Validity / clearance [m] of position p at an explicit time t [s].
-  bool isValidAt(const Vec3& p, double t) const;
-  double clearanceAt(const Vec3& p, double t) const;
+  bool isValidAt(const scene::Vec3& p, double t) const;
+  double clearanceAt(const scene::Vec3& p, double t) const;
 
-  const DynamicScene& dynamicScene() const { return *scene_; }
+  const scene::DynamicScene& dynamicScene() const { return *scene_; }
   /// Lipschitz constant of clearanceAt() in the position: 1 for distances to shapes; sqrt(2)
   /// with an occupancy map, whose distance is bilinear in cell samples of a distance function.
   /// Every walk that skips samples on a clearance bound (the motion validator, path checks)
   /// takes it from here.
   double clearanceLipschitz() const { return lipschitz_; }
   /// The distance source behind the checker (exact FCL distances and gradients).
-  const SceneDistance& distance() const { return distance_; }
+  const scene::SceneDistance& distance() const { return distance_; }
   /// Lock held while using distance() from several threads.
   std::mutex& mutex() const { return mutex_; }
 
  private:
-  std::shared_ptr<const DynamicScene> scene_;
+  std::shared_ptr<const scene::DynamicScene> scene_;
   int dimension_;
-  SceneDistance distance_;
+  scene::SceneDistance distance_;
   double lipschitz_;
   mutable std::mutex mutex_;
 };
@@ -98,7 +93,7 @@ class SceneMotionValidator : public ompl::base::MotionValidator {
 
   /// The same check on positions, starting at time t0 [s]; returns the fraction of the segment
   /// that is valid (1 when all of it is).
-  double validFraction(const Vec3& a, const Vec3& b, double t0) const;
+  double validFraction(const scene::Vec3& a, const scene::Vec3& b, double t0) const;
 
   /// The number of leading segments of the polyline `points` that this validator accepts, each
   /// segment i taken as checkMotion(points[i], points[i + 1]) takes it (the robot leaves
@@ -113,12 +108,31 @@ class SceneMotionValidator : public ompl::base::MotionValidator {
   /// and the first segment not counted is one it may reject: the caller checks it with
   /// checkMotion. Stops early (returning the segments certified so far) when `stop` returns true;
   /// it is polled before each segment.
-  std::size_t validSegments(const std::vector<Vec3>& points, double t0,
+  std::size_t validSegments(const std::vector<scene::Vec3>& points, double t0,
                             const std::function<bool()>& stop = {}) const;
+  /// The same for a timed polyline: segment i is traversed from times[i] to times[i + 1] [s]
+  /// (the scene's clock) at its own constant speed, as a timed plan executes it.
+  /// @throws std::invalid_argument unless there is one time per point.
+  std::size_t validSegmentsAt(const std::vector<scene::Vec3>& points,
+                              const std::vector<double>& times,
+                              const std::function<bool()>& stop = {}) const;
+  /// validFraction() of the motion from a at time ta to b at time tb [s].
+  double validFractionAt(const scene::Vec3& a, double ta, const scene::Vec3& b, double tb) const;
   /// The time [s] checkMotion starts a motion at: the scene's current time.
   double sceneTime() const { return checker_->dynamicScene().time(); }
 
  private:
+  // One segment's motion: its start time [s], duration [s] and the fastest its clearance can
+  // fall [m/s] (the robot's speed along it through a Lipschitz field, plus the obstacles').
+  struct Timing {
+    double start, duration, closing;
+  };
+  Timing timing(const scene::Vec3& a, const scene::Vec3& b, double ta, double tb) const;
+  double fraction(const scene::Vec3& a, const scene::Vec3& b, double t0, double duration,
+                  double closing) const;
+  std::size_t certifiedSegments(const std::vector<scene::Vec3>& points,
+                                const std::function<Timing(std::size_t)>& segment_timing,
+                                const std::function<bool()>& stop) const;
   std::shared_ptr<const SceneValidityChecker> checker_;
   double tolerance_;
   double robot_speed_;

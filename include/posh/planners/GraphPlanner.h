@@ -204,6 +204,9 @@ class GraphPlanner : public ompl::base::Planner {
                    ompl::geometric::PathGeometric& prefix,
                    const ompl::base::PlannerTerminationCondition* ptc,
                    std::size_t* failed_segment = nullptr) const;
+  /// Whether the space information can check a segment at the times the robot traverses it
+  /// (our scene's motion validator, or an app's TimedValidityChecker).
+  bool timedCheckAvailable() const;
   /// Re-optimises one chain seeded with `best` with denser checks and a larger margin until
   /// its path is valid; nullptr when the condition fires first or the rounds run out.
   std::shared_ptr<ompl::geometric::PathGeometric> refine(
@@ -224,6 +227,8 @@ class GraphPlanner : public ompl::base::Planner {
   /// "" or the reason setup() cannot go on; fills `ctx` on success.
   std::string makeContext(Context& ctx) const;
   void makeDistance(Context& ctx) const;
+  /// Samples an isValid-only checker's world again (a kept graph's next solve).
+  void resampleWorld();
 
   const graph::GraphPlannerKind& kind_;
   graph::PlannerSettings params_;
