@@ -127,3 +127,15 @@ TEST(Demos, OnlineReplanningReachesTheGoalOneStepAtATime) {
   EXPECT_NE(r.output.find("horizon reached"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("no collision; success"), std::string::npos) << r.output;
 }
+
+// An OMPL application with its own moving obstacle (a TimedValidityChecker, no POSH scene): the
+// door closes the short gap after the first plan went through it, POSH switches to the other
+// gap and reaches the goal without touching the door's true motion.
+TEST(Demos, AppMovingWorldSwitchesGapWhenTheDoorCloses) {
+  const RunResult r = run(demo("app_moving_world"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(countLines(r.output, std::regex(R"(\s*0\.00 .* upper .*)")), 1) << r.output;
+  EXPECT_GE(countLines(r.output, std::regex(R"(.* lower .*)")), 1) << r.output;
+  EXPECT_EQ(countLines(r.output, std::regex(R"(gap switches: [1-9][0-9]*; .* success)")), 1)
+      << r.output;
+}
