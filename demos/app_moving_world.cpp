@@ -30,6 +30,7 @@
 #include "posh/ompl_bridge/TimedValidity.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
+#include "posh/util/Limits.h"
 
 namespace ob = ompl::base;
 
@@ -126,7 +127,7 @@ int main() {
   start[1] = 9.0;
   goal[0] = 18.0;
   goal[1] = 9.0;
-  pdef->setStartAndGoalStates(start, goal, 0.05);
+  pdef->setStartAndGoalStates(start, goal, posh::util::kGoalThreshold);
 
   // 20 s to the goal in 0.5 s steps; six chains, so both gaps have chains; the app's checker
   // is read at the factors' own times (prediction other than none).

@@ -26,6 +26,7 @@
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneLoader.h"
+#include "posh/util/Limits.h"
 
 // The committed scenes; CMakeLists.txt defines this for the demos. A copy built elsewhere falls
 // back to ./scenes, or uses ${POSH_SCENES_DIR} from find_package(posh) (the installed scenes).
@@ -71,7 +72,7 @@ int main(int argc, char** argv) {
   ob::ScopedState<> start(si), goal(si);
   posh::ompl_bridge::fromPosition(scene->start, scene->dimension(), start.get());
   posh::ompl_bridge::fromPosition(scene->goal, scene->dimension(), goal.get());
-  setup.setStartAndGoalStates(start, goal, 0.05);
+  setup.setStartAndGoalStates(start, goal, posh::util::kGoalThreshold);
 
   ot::Benchmark benchmark(setup, "posh_" + scene->name);
   benchmark.addExperimentParameter("scene", "STRING", scene->name);

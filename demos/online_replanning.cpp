@@ -33,6 +33,7 @@
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneLoader.h"
+#include "posh/util/Limits.h"
 
 // The committed scenes; CMakeLists.txt defines this for the demos. A copy built elsewhere falls
 // back to ./scenes, or uses ${POSH_SCENES_DIR} from find_package(posh) (the installed scenes).
@@ -97,7 +98,7 @@ int main(int argc, char** argv) {
   ob::ScopedState<> start(si), goal(si);
   posh::ompl_bridge::fromPosition(scene->start, d, start.get());
   posh::ompl_bridge::fromPosition(scene->goal, d, goal.get());
-  pdef->setStartAndGoalStates(start, goal, 0.05);
+  pdef->setStartAndGoalStates(start, goal, posh::util::kGoalThreshold);
 
   ob::PlannerPtr planner = posh::planners::allocatePlanner("POSH", si);
   posh::planners::applyParameters(*planner, {{"chains", "4"}, {"interconnect_ratio", "0.5"}});

@@ -19,6 +19,7 @@
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneLoader.h"
+#include "posh/util/Limits.h"
 
 // The committed scenes; CMakeLists.txt defines this for the demos. A copy built elsewhere falls
 // back to ./scenes, or uses ${POSH_SCENES_DIR} from find_package(posh) (the installed scenes).
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
   ob::ScopedState<> start(si), goal(si);
   posh::ompl_bridge::fromPosition(scene->start, scene->dimension(), start.get());
   posh::ompl_bridge::fromPosition(scene->goal, scene->dimension(), goal.get());
-  setup.setStartAndGoalStates(start, goal, 0.05);  // goal tolerance 5 cm
+  setup.setStartAndGoalStates(start, goal, posh::util::kGoalThreshold);
 
   // 3. The planner, chosen by name (any of posh::planners::plannerNames() works here, including
   //    OMPL's own planners). Parameters are OMPL ParamSet entries, so they can come straight

@@ -52,6 +52,7 @@
 #include "posh/scene/DynamicScene.h"
 #include "posh/scene/SceneDistance.h"
 #include "posh/scene/SceneLoader.h"
+#include "posh/util/Limits.h"
 
 namespace {
 
@@ -134,7 +135,7 @@ struct Setup {
     ompl_bridge::fromPosition(s.start, s.dimension(), start.get());
     ompl_bridge::fromPosition(s.goal, s.dimension(), goal.get());
     pdef->clearSolutionPaths();
-    pdef->setStartAndGoalStates(start, goal, 0.05);
+    pdef->setStartAndGoalStates(start, goal, posh::util::kGoalThreshold);
   }
 
   // One solve, timed in CPU seconds of this thread (see threadSeconds). The LM stops on its own

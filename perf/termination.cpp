@@ -28,6 +28,7 @@
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneLoader.h"
+#include "posh/util/Limits.h"
 
 namespace ob = ompl::base;
 
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
         std::vector<double> overshoot;
         for (int r = 0; r < runs; ++r) {
           auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-          pdef->setStartAndGoalStates(start, goal, 0.05);
+          pdef->setStartAndGoalStates(start, goal, posh::util::kGoalThreshold);
           ob::PlannerPtr planner = posh::planners::allocatePlanner(planner_name, si);
           planner->setProblemDefinition(pdef);
           overshoot.push_back(overshootMs(planner, limit));
@@ -139,7 +140,7 @@ int main(int argc, char** argv) {
           goal[0] = g.x();
           goal[1] = g.y();
           auto pdef = std::make_shared<ob::ProblemDefinition>(env.si);
-          pdef->setStartAndGoalStates(start, goal, 0.05);
+          pdef->setStartAndGoalStates(start, goal, posh::util::kGoalThreshold);
           ob::PlannerPtr planner = posh::planners::allocatePlanner(planner_name, env.si);
           for (const auto& [key, value] : env.params) planner->params().setParam(key, value);
           planner->setProblemDefinition(pdef);

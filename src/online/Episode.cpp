@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
+#include "posh/util/Limits.h"
 #include "posh/util/Random.h"
 
 namespace posh::online {
@@ -245,6 +247,12 @@ void finishMetrics(EpisodeMetrics& m, const Vector3d& final_position, const Vect
 
 // ---- the episode ----------------------------------------------------------------------------
 
+namespace {
+// Salt of the execution-noise stream (util::mixSeed), so it differs from the obstacles' stream
+// of the same scene seed and run. Changing it changes every benchmark table.
+constexpr std::uint64_t kExecutionNoiseStream = 0x6E015E;
+}  // namespace
+
 EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOptions& options) {
   if (!sc) throw std::invalid_argument("runEpisode: no scene");
   if (!(options.budget > 0)) throw std::invalid_argument("runEpisode: budget must be > 0");
@@ -266,7 +274,7 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   ob::ScopedState<> start_state(si), goal_state(si);
   ompl_bridge::fromPosition(sc->start, d, start_state.get());
   ompl_bridge::fromPosition(sc->goal, d, goal_state.get());
-  pdef->setStartAndGoalStates(start_state, goal_state, 0.05);
+  pdef->setStartAndGoalStates(start_state, goal_state, posh::util::kGoalThreshold);
   // A robot that starts in collision has nothing to plan from: every planner would answer
   // INVALID_START at every step, one error line each, and the episode would run its horizon out.
   if (!si->isValid(start_state.get())) {
@@ -280,7 +288,7 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
 
   // Noise has its own stream, separate from the obstacles', so every planner of run r sees the
   // same noise sequence as long as it takes the same number of steps.
-  util::Rng rng(util::mixSeed(sc->seed, options.run, 0x6E015E));
+  util::Rng rng(util::mixSeed(sc->seed, options.run, kExecutionNoiseStream));
   const scene::SceneDistance truth(*dyn);  // true poses at any time
 
   EpisodeResult result;

@@ -23,6 +23,10 @@ constexpr double kMaxSpeed = 1e4;
 /// can be configured for (a slower robot used to load and then fail every plan).
 constexpr double kMinRobotSpeed = 1e-3;
 
+/// Goal threshold [m] of the OMPL problems POSH's tools pose (posh plan, posh run, posh bench,
+/// the demos and perf programs): a path is EXACT when it ends this close to the goal state.
+constexpr double kGoalThreshold = 0.05;
+
 /// Most cells of the signed distance field a graph planner samples from an isValid-only validity
 /// checker (parameter sdf_resolution, checked in setup() against the state-space bounds). Every
 /// cell costs one isValid call and about 17 bytes (validity, distance, transform scratch), so
