@@ -2,7 +2,8 @@
 //            [--first-run K] [--threads N]
 //            [--budget S]
 //            [--set key=value ...] [--config FILE] [--json FILE] [--markdown FILE]
-//            [--ompl-log FILE] [--plots DIR]
+//            [--ompl-log FILE] [--plots DIR] [--shard K/N]
+// posh bench merge A.json B.json ... --json OUT [--markdown OUT] [--plots DIR]
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -20,6 +21,7 @@
 #include "posh/bench/BenchConfig.h"
 #include "posh/bench/Benchmark.h"
 #include "posh/bench/Report.h"
+#include "posh/bench/Shards.h"
 #include "posh/scene/SceneFamilies.h"
 #include "posh/scene/SceneLoader.h"
 #include "posh/scene/TrackImport.h"
@@ -37,7 +39,8 @@ const char* kBenchUsage =
     "                  [--threads N] [--budget SECONDS] [--set key=value ...]\n"
     "                  [--config FILE | --no-config] [--json FILE] [--markdown FILE]\n"
     "                  [--ompl-log FILE] [--plots DIR] [--windows SECONDS [--window-step S]]\n"
-    "                  [--quiet] [--verbose]\n"
+    "                  [--shard K/N] [--quiet] [--verbose]\n"
+    "       posh bench merge SHARD.json... --json FILE [--markdown FILE] [--plots DIR]\n"
     "  Monte-Carlo benchmark (docs/design.md §9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
     "  over threads. Prints the paper's tables (Markdown) at the end.\n"
@@ -68,6 +71,11 @@ const char* kBenchUsage =
     "               scene NAME_wKKK per window start (k * --window-step, default SECONDS):\n"
     "               a recording gives as many worlds as it has windows (use --runs 1 for\n"
     "               one episode per window); the tables group them as the NAME family\n"
+    "  --shard      run shard K of N (K from 0): the episodes whose index is K modulo N\n"
+    "               (scene-major, then planner, then run); needs --json, which then holds\n"
+    "               the shard's episodes for `posh bench merge` (Slurm arrays, GNU parallel)\n"
+    "  merge        combine the --json files of shards of one campaign into the outputs of\n"
+    "               the unsharded run (tables on stdout, --json, --markdown, --plots)\n"
     "  --quiet      no progress lines on stderr\n"
     "  --verbose    OMPL's messages (off by default)\n"
     "exit codes: 0 benchmark ran, 1 runtime failure, 2 invalid input\n";
@@ -118,6 +126,74 @@ void checkWritableFolder(const std::string& dir) {
   if (!ok) throw UsageError("folder " + dir + " for --plots is not writable");
 }
 
+/// The tables (stdout), --json, --markdown and --plots of a whole result.
+int writeOutputs(const bench::BenchResult& result, const std::string& json,
+                 const std::string& markdown, const std::string& plots) {
+  const std::string md = bench::toMarkdown(result);
+  std::cout << md;
+  if (!json.empty()) {
+    writeFile(json, bench::toJson(result));
+    std::cout << "\njson: " << json << "\n";
+  }
+  if (!markdown.empty()) {
+    writeFile(markdown, md);
+    std::cout << "markdown: " << markdown << "\n";
+  }
+  if (!plots.empty()) {
+    try {
+      const auto files = viz::writeBenchPlots(result, plots);
+      std::cout << "plots: " << files.size() - 1 << " charts, " << files.back() << "\n";
+    } catch (const std::runtime_error& e) {
+      std::cerr << "posh bench: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 0;
+}
+
+// posh bench merge SHARD.json... --json OUT [--markdown OUT] [--plots DIR]
+int mergeCommand(const Args& args) {
+  std::vector<std::string> files;
+  std::string json, markdown, plots;
+  try {
+    ArgParser()
+        .positional([&](const std::string& f) { files.push_back(f); })
+        .option("--json", json)
+        .option("--markdown", markdown)
+        .option("--plots", plots)
+        .parse(args);
+    if (files.empty()) throw UsageError("merge needs the shard files");
+    if (json.empty()) throw UsageError("merge needs --json FILE");
+    for (const std::string* out : {&json, &markdown}) requireOutputFolder(*out);
+    if (!plots.empty()) checkWritableFolder(plots);
+  } catch (const UsageError& e) {
+    std::cerr << "posh bench merge: " << e.what() << "\n" << kBenchUsage;
+    return 2;
+  }
+  std::vector<bench::ShardText> shards;
+  for (const auto& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    if (!in) {
+      std::cerr << "posh bench merge: cannot read " << f << "\n";
+      return 2;
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    shards.push_back({f, text.str()});
+  }
+  bench::BenchResult result;
+  try {
+    result = bench::mergeShards(shards);
+  } catch (const bench::BenchError& e) {
+    std::cerr << "posh bench merge: " << e.what() << "\n";
+    return 2;
+  }
+  const int rc = writeOutputs(result, json, markdown, plots);
+  std::cout << "merged " << files.size() << " shard file(s), " << result.episodes.size()
+            << " episodes\n";
+  return rc;
+}
+
 }  // namespace
 
 int benchCommand(const Args& args) {
@@ -125,11 +201,12 @@ int benchCommand(const Args& args) {
     std::cout << kBenchUsage;
     return 0;
   }
+  if (!args.empty() && args[0] == "merge") return mergeCommand(Args(args.begin() + 1, args.end()));
   bench::BenchOptions options;
   std::vector<std::string> scene_files, families;
   std::uint64_t seed_first = 0, seed_last = 19;
   std::string config_file, json, markdown, ompl_log, plots;
-  bool no_config = false, quiet = false, verbose = false;
+  bool no_config = false, quiet = false, verbose = false, sharded = false;
   double window_length = 0.0, window_step = 0.0;
   try {
     ArgParser()
@@ -193,6 +270,17 @@ int benchCommand(const Args& args) {
         .option("--markdown", markdown)
         .option("--ompl-log", ompl_log)
         .option("--plots", plots)
+        .option("--shard",
+                [&](const std::string& v) {
+                  try {
+                    const bench::ShardSpec shard = bench::parseShard(v);
+                    options.shard_index = shard.index;
+                    options.shard_count = shard.count;
+                    sharded = true;
+                  } catch (const bench::BenchError& e) {
+                    throw UsageError(e.what());
+                  }
+                })
         .option("--windows",
                 [&](const std::string& v) { window_length = parsePositive("--windows", v); })
         .option("--window-step",
@@ -200,6 +288,10 @@ int benchCommand(const Args& args) {
         .parse(args);
     if (no_config && !config_file.empty()) {
       throw UsageError("--config and --no-config exclude each other");
+    }
+    if (sharded && json.empty()) throw UsageError("--shard needs --json FILE for the shard");
+    if (sharded && (!markdown.empty() || !plots.empty() || !ompl_log.empty())) {
+      throw UsageError("--shard writes only --json; `posh bench merge` makes the tables and plots");
     }
     // Outputs are written after the whole run: check their folders now.
     for (const std::string* out : {&json, &markdown, &ompl_log}) requireOutputFolder(*out);
@@ -274,30 +366,26 @@ int benchCommand(const Args& args) {
     std::cerr << "posh bench: " << e.what() << "\n";
     return 2;
   }
-  const std::string md = bench::toMarkdown(result);
-  std::cout << md;
-  if (!json.empty()) {
-    writeFile(json, bench::toJson(result));
-    std::cout << "\njson: " << json << "\n";
-  }
-  if (!markdown.empty()) {
-    writeFile(markdown, md);
-    std::cout << "markdown: " << markdown << "\n";
-  }
-  if (!ompl_log.empty()) {
-    for (std::size_t s = 0; s < result.scenes.size(); ++s) {
-      const std::string path = bench::omplLogPath(ompl_log, result.scenes[s], result.scenes.size());
-      writeFile(path, bench::toOmplLog(result, s));
-      std::cout << "ompl log: " << path << "\n";
+  if (sharded) {
+    writeFile(json, bench::toShardJson(result));
+    std::size_t ran = 0;
+    for (const auto& e : result.episodes) ran += e.scene.empty() ? 0 : 1;
+    std::cout << "shard " << options.shard_index << "/" << options.shard_count << ": " << ran
+              << " of " << result.episodes.size() << " episodes\njson: " << json << "\n";
+  } else {
+    if (!ompl_log.empty()) {
+      for (std::size_t s = 0; s < result.scenes.size(); ++s) {
+        const std::string path =
+            bench::omplLogPath(ompl_log, result.scenes[s], result.scenes.size());
+        writeFile(path, bench::toOmplLog(result, s));
+      }
     }
-  }
-  if (!plots.empty()) {
-    try {
-      const auto files = viz::writeBenchPlots(result, plots);
-      std::cout << "plots: " << files.size() - 1 << " charts, " << files.back() << "\n";
-    } catch (const std::runtime_error& e) {
-      std::cerr << "posh bench: " << e.what() << "\n";
-      return 1;
+    if (const int rc = writeOutputs(result, json, markdown, plots); rc != 0) return rc;
+    if (!ompl_log.empty()) {
+      for (std::size_t s = 0; s < result.scenes.size(); ++s) {
+        std::cout << "ompl log: "
+                  << bench::omplLogPath(ompl_log, result.scenes[s], result.scenes.size()) << "\n";
+      }
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

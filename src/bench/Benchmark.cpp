@@ -163,6 +163,9 @@ BenchResult runBenchmark(const BenchOptions& options) {
     throw BenchError("budget must be a positive number of seconds");
   }
   if (options.samples_per_step < 1) throw BenchError("samples_per_step must be >= 1");
+  if (options.shard_count < 1 || options.shard_index >= options.shard_count) {
+    throw BenchError("shard K/N needs 0 <= K < N");
+  }
   BenchResult result;
   std::set<std::string> names;
   for (const auto& sc : options.scenes) {
@@ -183,9 +186,15 @@ BenchResult runBenchmark(const BenchOptions& options) {
   const std::size_t n_runs = static_cast<std::size_t>(options.runs);
   const std::size_t total = result.scenes.size() * n_planners * n_runs;
   result.episodes.resize(total);
+  result.shard_index = options.shard_index;
+  result.shard_count = options.shard_count;
+  // The shard's episodes: shard_index, shard_index + shard_count, ... below total.
+  const std::size_t in_shard =
+      total > options.shard_index ? (total - options.shard_index - 1) / options.shard_count + 1 : 0;
   unsigned threads = options.threads;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, total));
+  threads =
+      static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(threads, in_shard)));
   result.threads = threads;
 
   std::atomic<std::size_t> next{0};
@@ -197,8 +206,9 @@ BenchResult runBenchmark(const BenchOptions& options) {
 
   auto worker = [&] {
     while (!failed.load()) {
-      const std::size_t index = next.fetch_add(1);
-      if (index >= total) return;
+      const std::size_t k = next.fetch_add(1);
+      if (k >= in_shard) return;
+      const std::size_t index = options.shard_index + k * options.shard_count;
       const std::size_t run = index % n_runs;
       const std::size_t planner = (index / n_runs) % n_planners;
       const std::size_t scene = index / (n_runs * n_planners);
@@ -230,7 +240,7 @@ BenchResult runBenchmark(const BenchOptions& options) {
       if (options.progress) {
         const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
         std::ostringstream line;
-        line << "[" << done << "/" << total << "] " << out.scene << " " << out.planner << " run "
+        line << "[" << done << "/" << in_shard << "] " << out.scene << " " << out.planner << " run "
              << eo.run << ": " << outcome(out.metrics) << ", " << std::fixed << std::setprecision(1)
              << elapsed << " s elapsed\n";
         *options.progress << line.str() << std::flush;

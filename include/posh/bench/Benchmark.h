@@ -37,6 +37,10 @@ struct BenchOptions {
   std::vector<std::pair<std::string, std::string>> parameters;
   BenchConfig config;                ///< per-planner settings (config/bench.yaml)
   std::ostream* progress = nullptr;  ///< one line per finished episode, if set
+  /// Shard shard_index of shard_count (posh bench --shard K/N, posh/bench/Shards.h): only the
+  /// episodes whose index (BenchResult::at's order) is shard_index modulo shard_count run.
+  std::size_t shard_index = 0;
+  std::size_t shard_count = 1;
 };
 
 /// A planner column of the benchmark with its final parameters.
@@ -76,6 +80,10 @@ struct BenchResult {
   double budget = 0.0;
   double wall_seconds = 0.0;
   std::string started;  ///< local date and time the benchmark started
+  /// BenchOptions::shard_index / shard_count; episodes outside the shard are left default
+  /// (empty scene name) and must not be aggregated (posh/bench/Shards.h merges shards).
+  std::size_t shard_index = 0;
+  std::size_t shard_count = 1;
 
   /// `run` counts from 0 (the episode's run index is first_run + run).
   const EpisodeOutcome& at(std::size_t scene, std::size_t planner, std::size_t run) const {
