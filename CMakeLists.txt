@@ -206,6 +206,12 @@ if(POSH_BUILD_TESTS)
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 300 LABELS install)
 endif()
 
+# ---- Python module posh: python/CMakeLists.txt (pybind11; skipped if not found) -------------
+option(POSH_BUILD_PYTHON "Build the Python module posh (pybind11-dev, python3-dev)" ON)
+if(POSH_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 # ---- performance benchmarks: one executable perf_<name> per file under perf/ -----------------
 if(POSH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
