@@ -1,0 +1,58 @@
+"""posh.plan and posh.run equal `posh plan --json` and `posh run --json` (apart from timing
+fields), are deterministic, and release the GIL while planning."""
+
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import posh
+from conftest import cli_json, scene_path, without_timing
+
+
+@pytest.mark.parametrize("planner,params", [("POSH", {"chains": 3}), ("GPMP2", {})])
+def test_plan_equals_the_cli(tmp_path, planner, params):
+    path = scene_path("narrow_passage.yaml")
+    sets = [a for k, v in params.items() for a in ("--set", "%s=%s" % (k, v))]
+    expected = cli_json(tmp_path, "plan", path, "--planner", planner, "--time-limit", 1.0, *sets)
+    result = posh.plan(posh.load_scene(path), planner=planner, params=params, time_limit=1.0)
+    assert without_timing(result.json) == without_timing(expected)
+    assert result.status == expected["status"] and result.cost == expected["cost"]
+    assert result.path.shape == (len(expected["path"]), 2)
+    np.testing.assert_array_equal(result.path, np.array(expected["path"]))
+    assert result.time_ms > 0
+
+
+def test_run_equals_the_cli(tmp_path, multi_obstacle):
+    expected = cli_json(tmp_path, "run", scene_path("multi_obstacle.yaml"), "--planner", "POSH",
+                        "--seed", 3, "--budget", 0.5)
+    result = posh.run(multi_obstacle, planner="POSH", seed=3, budget=0.5)
+    assert without_timing(result.json) == without_timing(expected)
+    assert set(result.metrics) == set(expected) - {"trajectory", "steps_detail"}
+    assert result.success == expected["success"] and result.collided == expected["collided"]
+    assert result.trajectory.shape == (len(expected["trajectory"]), 5)
+    assert len(result.steps) == expected["steps"]
+
+
+def test_run_is_deterministic():
+    scene = posh.generate("crossing", 2)
+    a = posh.run(scene, planner="GPMP2", seed=5, budget=0.5)
+    b = posh.run(scene, planner="GPMP2", seed=5, budget=0.5)
+    assert without_timing(a.json) == without_timing(b.json)
+    c = posh.run(scene, planner="GPMP2", seed=6, budget=0.5)
+    assert not np.array_equal(a.trajectory[:, 1:4], c.trajectory[:, 1:4])  # another world
+
+
+def test_plan_releases_the_gil(multi_obstacle):
+    # RRTstar plans for its whole time limit; with the GIL held, this thread could not count.
+    done = threading.Event()
+    worker = threading.Thread(target=lambda: (posh.plan(multi_obstacle, planner="RRTstar",
+                                                        time_limit=0.5), done.set()))
+    worker.start()
+    time.sleep(0.05)
+    count = 0
+    while not done.is_set():
+        count += 1
+    worker.join()
+    assert count > 10000

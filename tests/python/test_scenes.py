@@ -1,0 +1,63 @@
+"""Scenes from Python: loading, generating, importing tracks, YAML and pickle round trips, all
+equal to what the CLI writes."""
+
+import glob
+import os
+import pickle
+
+import numpy as np
+import pytest
+
+import posh
+from conftest import SOURCE_DIR, cli, scene_path
+
+
+def committed_scenes():
+    return sorted(glob.glob(os.path.join(SOURCE_DIR, "scenes", "**", "*.yaml"), recursive=True))
+
+
+@pytest.mark.parametrize("path", [p for p in committed_scenes() if "/maps/" not in p],
+                         ids=os.path.basename)
+def test_committed_scene_round_trips_through_yaml(path):
+    scene = posh.load_scene(path)
+    again = posh.scene_from_yaml(scene.to_yaml(), path)
+    assert again.to_yaml() == scene.to_yaml()
+    assert again.name == scene.name and again.dimension == scene.dimension
+    np.testing.assert_array_equal(again.start, scene.start)
+    assert len(again.obstacles) == len(scene.obstacles)
+
+
+@pytest.mark.parametrize("family", ["forest", "passage", "crossing"])
+def test_generate_equals_the_cli_and_round_trips(family):
+    scene = posh.generate(family, 7)
+    _, out, _ = cli("scene", family, "--seed", 7)
+    assert scene.to_yaml() == posh.scene_from_yaml(out).to_yaml()
+    assert posh.scene_from_yaml(scene.to_yaml()).to_yaml() == scene.to_yaml()
+    assert posh.families() == ["forest", "passage", "crossing"]
+
+
+def test_pickle_keeps_the_scene(multi_obstacle):
+    again = pickle.loads(pickle.dumps(multi_obstacle))
+    assert again.to_yaml() == multi_obstacle.to_yaml()
+
+
+def test_import_tracks_equals_the_cli(tmp_path):
+    tracks = scene_path("tracks/building_people.txt")
+    out = tmp_path / "rec.yaml"
+    cli("scene", "import-tracks", tracks, "--fps", 25, "--radius", 0.3, "--start", 15, 3,
+        "--goal", 15, 17, "--window", 10, 40, "--name", "rec", "--output", out)
+    scene = posh.import_tracks(tracks, fps=25, radius=0.3, start=(15, 3), goal=(15, 17),
+                               window=(10, 40), name="rec")
+    assert scene.to_yaml() == posh.load_scene(str(out)).to_yaml()
+    assert scene.horizon == 30.0 and scene.name == "rec"
+
+
+def test_obstacle_poses_follow_the_motion():
+    scene = posh.generate("crossing", 3)
+    at0 = scene.obstacle_poses(0.0)
+    at2 = scene.obstacle_poses(2.0)
+    assert len(at0) == len(scene.obstacles)
+    moved = [np.linalg.norm(a[0] - b[0]) for a, b in zip(at0, at2)]
+    assert max(moved) > 0.5  # crossing obstacles move at >= 0.8 m/s
+    centers = [o for o in scene.obstacles]
+    assert all(isinstance(o["shape"], str) for o in centers)
