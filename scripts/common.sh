@@ -13,6 +13,8 @@ POSH_PACKAGES=(
   libboost-system-dev
   libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
   ompl-demos  # ompl_benchmark_statistics, to turn posh bench --ompl-log into a database
+  # The Python module posh (python/) and its tests, campaigns on Dask and the plotting demo.
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-distributed python3-matplotlib
 )
 
 posh_install_packages() {
