@@ -1,8 +1,8 @@
-// posh._posh: the C++ side of the Python module posh (python/posh/__init__.py wraps it). Every
-// call goes to the library code the `posh` CLI runs (scene loader, bench::planOnce,
-// online::runEpisode, bench::runBenchmark, bench::mergeShards) and returns what the CLI writes
-// (its JSON text), so the Python results are the CLI's by construction. The GIL is released
-// while planning, running and merging.
+// posh._posh (docs/design.md §14): the C++ side of the Python module posh, which
+// python/posh/__init__.py wraps. Every call goes to the library code the `posh` CLI runs (scene
+// loader, bench::planOnce, online::runEpisode, bench::runBenchmark, bench::mergeShards) and
+// returns what the CLI writes (its JSON text), so the Python results are the CLI's by
+// construction. The GIL is released while planning, running and merging.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>

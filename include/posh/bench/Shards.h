@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Benchmark shards (docs/design.md §9): a campaign split by episode index, run on several
+/// Benchmark shards (docs/design.md §14): a campaign split by episode index, run on several
 /// machines, processes or Dask tasks, and merged back into the one BenchResult an unsharded
 /// run gives (apart from timing fields).
 ///
