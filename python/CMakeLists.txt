@@ -39,8 +39,10 @@ foreach(py ${POSH_PYTHON_SOURCES})
   configure_file(${py} ${POSH_PYTHON_DIR}/posh/${name} COPYONLY)
 endforeach()
 
+# lib/, not CMAKE_INSTALL_LIBDIR: Debian's python3 looks in /usr/local/lib/python3.X/dist-packages,
+# while GNUInstallDirs would give lib/x86_64-linux-gnu for the prefix /usr.
 set(POSH_PYTHON_INSTALL_DIR
-  "${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+  "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
   CACHE STRING "Where cmake --install puts the posh package (relative to the prefix)")
 install(TARGETS posh_python LIBRARY DESTINATION ${POSH_PYTHON_INSTALL_DIR}/posh)
 install(FILES ${POSH_PYTHON_SOURCES} DESTINATION ${POSH_PYTHON_INSTALL_DIR}/posh)

@@ -13,9 +13,8 @@ released while planning, so threads can plan in parallel.
 """
 
 import json as _json
+import numbers as _numbers
 import os as _os
-
-import numpy as _np
 
 from ._errors import BenchError, ParameterError, PoshError, SceneError
 from . import _posh
@@ -116,8 +115,8 @@ class PlanResult:
         self.collision_free = data["collision_free"]
         self.iterations = data["iterations"]
         self.time_ms = data["time_ms"]
-        self.path = _np.array(data["path"], dtype=float).reshape(-1, 2 if not data["path"] else
-                                                                 len(data["path"][0]))
+        width = len(data["path"][0]) if data["path"] else 2
+        self.path = _numpy().array(data["path"], dtype=float).reshape(-1, width)
 
     def __repr__(self):
         return "<posh.PlanResult %s %s: %s, cost %g, %d states>" % (
@@ -134,7 +133,7 @@ class RunResult:
         self.metrics = {k: v for k, v in data.items() if k not in ("trajectory", "steps_detail")}
         self.success = data["success"]
         self.collided = data["collided"]
-        self.trajectory = _np.array(data["trajectory"], dtype=float).reshape(-1, 5)
+        self.trajectory = _numpy().array(data["trajectory"], dtype=float).reshape(-1, 5)
         self.steps = data["steps_detail"]
 
     def __repr__(self):
@@ -251,7 +250,7 @@ def _seconds(v):
 
 
 def _check_int(name, v, lo):
-    if isinstance(v, bool) or not isinstance(v, (int, _np.integer)) or v < lo:
+    if isinstance(v, bool) or not isinstance(v, _numbers.Integral) or v < lo:
         raise ParameterError("%s must be an integer >= %d, got %r" % (name, lo, v))
 
 
@@ -260,6 +259,13 @@ def _pair(name, v):
     if len(v) != 2:
         raise ParameterError(name + " must be two numbers")
     return v
+
+
+def _numpy():
+    # Imported when an array is made, so that `import posh` works without numpy (an
+    # interpreter other than the one with Debian's python3-numpy, e.g. a pyenv python3).
+    import numpy
+    return numpy
 
 
 def _number(v):

@@ -153,6 +153,10 @@ int writeOutputs(const bench::BenchResult& result, const std::string& json,
 
 // posh bench merge SHARD.json... --json OUT [--markdown OUT] [--plots DIR]
 int mergeCommand(const Args& args) {
+  if (!args.empty() && (args[0] == "--help" || args[0] == "-h")) {
+    std::cout << kBenchUsage;
+    return 0;
+  }
   std::vector<std::string> files;
   std::string json, markdown, plots;
   try {
