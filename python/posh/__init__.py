@@ -21,7 +21,7 @@ from . import _posh
 
 __all__ = [
     "Scene", "load_scene", "scene_from_yaml", "generate", "families", "import_tracks",
-    "planners", "plan", "run", "bench", "merge_shards", "PlanResult", "RunResult",
+    "planners", "parameters", "plan", "run", "bench", "merge_shards", "PlanResult", "RunResult",
     "PoshError", "SceneError", "ParameterError", "BenchError",
 ]
 
@@ -98,6 +98,11 @@ def import_tracks(path, fps, radius, start, goal, window=None, transform=None, m
 def planners():
     """The planner names posh.plan, posh.run and posh.bench accept."""
     return list(_posh.planner_names())
+
+
+def parameters(planner="POSH"):
+    """{name: default value (text)} of a planner's parameters: the keys `params` takes."""
+    return dict(_posh.planner_parameters(str(planner)))
 
 
 # ---- planning --------------------------------------------------------------------------------

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Console.h>
 
 #include "CliUtil.h"
@@ -160,6 +162,15 @@ PYBIND11_MODULE(_posh, m) {
   });
   m.def("families", &scene::sceneFamilies);
   m.def("planner_names", &planners::plannerNames);
+  // A planner's parameters and their default values, as OMPL reports them (posh params).
+  m.def("planner_parameters", [](const std::string& name) {
+    auto space = std::make_shared<ompl::base::RealVectorStateSpace>(2);
+    space->setBounds(0.0, 1.0);
+    auto si = std::make_shared<ompl::base::SpaceInformation>(space);
+    std::map<std::string, std::string> values;
+    planners::allocatePlanner(name, si)->params().getParams(values);
+    return values;
+  });
 
   m.def(
       "obstacle_poses",

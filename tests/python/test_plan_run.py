@@ -56,3 +56,15 @@ def test_plan_releases_the_gil(multi_obstacle):
         count += 1
     worker.join()
     assert count > 10000
+
+
+def test_parameters_are_the_planners_own(multi_obstacle):
+    defaults = posh.parameters("POSH")
+    assert defaults["chains"] == "6" and "safety_distance" in defaults
+    assert set(posh.planners()) >= {"POSH", "GPMP2", "GPMPGraph", "RRTstar"}
+    # Every listed parameter is accepted back with its default value, which changes nothing.
+    explicit = posh.plan(multi_obstacle, params=defaults, time_limit=1.0)
+    implicit = posh.plan(multi_obstacle, time_limit=1.0)
+    assert without_timing(explicit.json) == without_timing(implicit.json)
+    with pytest.raises(posh.ParameterError, match="unknown planner"):
+        posh.parameters("Nope")

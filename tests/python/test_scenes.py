@@ -61,3 +61,16 @@ def test_obstacle_poses_follow_the_motion():
     assert max(moved) > 0.5  # crossing obstacles move at >= 0.8 m/s
     centers = [o for o in scene.obstacles]
     assert all(isinstance(o["shape"], str) for o in centers)
+
+
+def test_import_tracks_on_a_map_gives_the_committed_recording():
+    # scenes/tracks/building_recording.yaml was written by the CLI (its first line says how).
+    committed = scene_path("tracks/building_recording.yaml")
+    scene = posh.import_tracks(scene_path("tracks/building_people.txt"), fps=25, radius=0.3,
+                               map=scene_path("maps/building.yaml"), start=(15, 3),
+                               goal=(15, 17), name="building_recording", output=committed)
+    assert scene.to_yaml() == posh.load_scene(committed).to_yaml()
+    with pytest.raises(posh.SceneError, match="is in the map's walls"):
+        posh.import_tracks(scene_path("tracks/building_people.txt"), fps=25, radius=0.3,
+                           map=scene_path("maps/building.yaml"), start=(0.1, 0.1),
+                           goal=(15, 17))
