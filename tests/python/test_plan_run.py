@@ -45,17 +45,25 @@ def test_run_is_deterministic():
 
 
 def test_plan_releases_the_gil(multi_obstacle):
-    # RRTstar plans for its whole time limit; with the GIL held, this thread could not count.
-    done = threading.Event()
-    worker = threading.Thread(target=lambda: (posh.plan(multi_obstacle, planner="RRTstar",
-                                                        time_limit=0.5), done.set()))
+    # RRTstar plans for its whole time limit (0.6 s). With the GIL held, this thread would stop
+    # for all of it; released, it keeps running, with gaps of a thread switch at most.
+    started, done = threading.Event(), threading.Event()
+
+    def plan():
+        started.set()
+        posh.plan(multi_obstacle, planner="RRTstar", time_limit=0.6)
+        done.set()
+
+    worker = threading.Thread(target=plan)
     worker.start()
-    time.sleep(0.05)
-    count = 0
+    started.wait()
+    stamps = [time.perf_counter()]
     while not done.is_set():
-        count += 1
+        stamps.append(time.perf_counter())
     worker.join()
-    assert count > 10000
+    gaps = np.diff(stamps)
+    assert stamps[-1] - stamps[0] > 0.4
+    assert gaps.max() < 0.25, "this thread stopped for %.3f s" % gaps.max()
 
 
 def test_parameters_are_the_planners_own(multi_obstacle):
