@@ -153,7 +153,10 @@ PYBIND11_MODULE(_posh, m) {
     return std::const_pointer_cast<scene::Scene>(share(scene::loadScene(path)));
   });
   m.def("parse_scene", [](const std::string& text, const std::string& file) {
-    return std::const_pointer_cast<scene::Scene>(share(scene::parseScene(text, file)));
+    scene::Scene s = scene::parseScene(text, file);
+    // A scene read back from a file's YAML (a pickle) keeps the file: its map is found from it.
+    if (s.source_file.empty() && !file.empty() && file.front() != '<') s.source_file = file;
+    return std::const_pointer_cast<scene::Scene>(share(std::move(s)));
   });
   m.def("generate", [](const std::string& family, std::uint64_t seed) {
     scene::Scene s = scene::generateFamilyScene(family, seed);

@@ -74,3 +74,9 @@ def test_import_tracks_on_a_map_gives_the_committed_recording():
         posh.import_tracks(scene_path("tracks/building_people.txt"), fps=25, radius=0.3,
                            map=scene_path("maps/building.yaml"), start=(0.1, 0.1),
                            goal=(15, 17))
+
+
+def test_a_scene_on_a_map_survives_pickles():
+    scene = posh.load_scene(scene_path("building.yaml"))  # refers to maps/building.yaml
+    twice = pickle.loads(pickle.dumps(pickle.loads(pickle.dumps(scene))))
+    assert twice.to_yaml() == scene.to_yaml() and twice.source_file == scene.source_file
