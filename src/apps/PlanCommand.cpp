@@ -1,14 +1,9 @@
 // posh plan SCENE --planner NAME [--set key=value ...] [--json FILE] [--svg FILE]
-#include <algorithm>
-#include <chrono>
 #include <iomanip>
 #include <iostream>
-#include <limits>
 #include <map>
 #include <memory>
 
-#include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/ScopedState.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -18,14 +13,11 @@
 #include "posh/bench/PlanOnce.h"
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/GraphPlanner.h"
-#include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneLoader.h"
-#include "posh/util/JsonWriter.h"
 #include "posh/viz/SceneDrawing.h"
 
 namespace posh::apps {
 
-namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 namespace {
