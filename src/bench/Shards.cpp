@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -55,6 +56,22 @@ const BoolField kBoolFields[] = {
     {"collided", &EpisodeMetrics::collided},
     {"reached_goal", &EpisodeMetrics::reached_goal},
 };
+
+// Tripwire: EpisodeMetrics' fields as of the tables above, in its declaration order. A field
+// added to EpisodeMetrics changes its size (unless it fits in padding): add it to the tables
+// (or shard files would drop it and merged aggregates would miss it), then here.
+struct MetricsAsTabled {
+  bool success, collided, reached_goal;
+  double collision_intensity, distance;
+  int homotopy_switches;
+  double time_first_ms, time_step_median_ms, time_step_p95_ms;
+  std::vector<double> step_times_ms;
+  double time_to_goal, min_clearance;
+  int infeasible_steps, steps;
+  double final_goal_distance;
+};
+static_assert(sizeof(MetricsAsTabled) == sizeof(EpisodeMetrics),
+              "online::EpisodeMetrics changed: update the field tables of the shard files");
 
 // JSON has no NaN or infinity (JsonWriter writes null): those go as strings, so that they read
 // back as they were.
