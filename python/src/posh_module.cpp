@@ -7,8 +7,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <map>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -39,13 +39,12 @@ namespace {
 using ScenePtr = std::shared_ptr<const scene::Scene>;
 using Params = std::map<std::string, std::string>;
 
-// Raises the Python exception class `name` of posh._errors with the message (and attributes).
-[[noreturn]] void raise(const char* name, const std::string& message, py::dict attributes = {}) {
+// Sets the Python error: class `name` of posh._errors with the message (and attributes).
+void raise(const char* name, const std::string& message, py::dict attributes = {}) {
   py::object cls = py::module_::import("posh._errors").attr(name);
   py::object error = cls(message);
   for (const auto& [key, value] : attributes) py::setattr(error, key, value);
   PyErr_SetObject(cls.ptr(), error.ptr());
-  throw py::error_already_set();
 }
 
 void translate(std::exception_ptr p) {
