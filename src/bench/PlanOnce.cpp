@@ -11,6 +11,7 @@
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/util/JsonWriter.h"
+#include "posh/util/Limits.h"
 
 namespace posh::bench {
 
@@ -72,7 +73,7 @@ PlanOutcome planOnce(std::shared_ptr<const scene::Scene> sc, const PlanRequest& 
   ob::ScopedState<> start(si), goal(si);
   ompl_bridge::fromPosition(sc->start, sc->dimension(), start.get());
   ompl_bridge::fromPosition(sc->goal, sc->dimension(), goal.get());
-  pdef->setStartAndGoalStates(start, goal, 0.05);
+  pdef->setStartAndGoalStates(start, goal, util::kGoalThreshold);
   planner->setProblemDefinition(pdef);
   planner->setup();
 
