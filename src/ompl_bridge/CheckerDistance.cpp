@@ -8,6 +8,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 
 #include "posh/ompl_bridge/OmplScene.h"
+#include "posh/ompl_bridge/TimedValidity.h"
 #include "posh/util/DistanceTransform.h"
 
 namespace posh::ompl_bridge {
@@ -33,8 +34,10 @@ int realVectorDimension(const ob::SpaceInformationPtr& si) {
 
 // ---- ClearanceDistance ----------------------------------------------------------------------
 
-ClearanceDistance::ClearanceDistance(ob::SpaceInformationPtr si, double step)
+ClearanceDistance::ClearanceDistance(ob::SpaceInformationPtr si, const TimedValidityChecker* timed,
+                                     double step)
     : si_(std::move(si)),
+      timed_(timed),
       dim_(realVectorDimension(si_)),
       step_(step),
       scratch_(si_->allocState()) {}
@@ -43,7 +46,7 @@ ClearanceDistance::~ClearanceDistance() {
   si_->freeState(scratch_);
 }
 
-double ClearanceDistance::clearance(const Eigen::Vector3d& p) const {
+double ClearanceDistance::clearance(const Eigen::Vector3d& p, double t) const {
   // The optimiser's iterates (and the finite-difference probes around them) may leave the
   // bounds; the app's checker is only asked about the nearest state inside them, and the
   // workspace-bounds factor is what pulls the iterate back.
@@ -51,7 +54,8 @@ double ClearanceDistance::clearance(const Eigen::Vector3d& p) const {
   const auto& bounds = si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
   for (int k = 0; k < dim_; ++k) q[k] = std::clamp(q[k], bounds.low[k], bounds.high[k]);
   fromPosition(q, dim_, scratch_);
-  return si_->getStateValidityChecker()->clearance(scratch_);
+  return timed_ ? timed_->clearanceAt(scratch_, t)
+                : si_->getStateValidityChecker()->clearance(scratch_);
 }
 
 void ClearanceDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
@@ -61,9 +65,9 @@ void ClearanceDistance::distances(const Eigen::Vector3d& p, double cutoff, doubl
   if (minDistance(p, t, &d) < cutoff) out.push_back(d);
 }
 
-double ClearanceDistance::minDistance(const Eigen::Vector3d& p, double,
+double ClearanceDistance::minDistance(const Eigen::Vector3d& p, double t,
                                       ObstacleDistance* nearest) const {
-  const double c = clearance(p);
+  const double c = clearance(p, t);
   if (nearest) {
     nearest->obstacle = 0;
     nearest->distance = c;
@@ -72,7 +76,7 @@ double ClearanceDistance::minDistance(const Eigen::Vector3d& p, double,
       Eigen::Vector3d a = p, b = p;
       a[k] += step_;
       b[k] -= step_;
-      g[k] = (clearance(a) - clearance(b)) / (2.0 * step_);
+      g[k] = (clearance(a, t) - clearance(b, t)) / (2.0 * step_);
     }
     nearest->gradient = g;  // derivative of the clearance, as the hinge's Jacobian needs
   }

@@ -53,54 +53,6 @@ bool checkTimedMotion(const ob::SpaceInformation& si, const TimedValidityChecker
   return ok;
 }
 
-// ---- TimedClearanceDistance -----------------------------------------------------------------
-
-TimedClearanceDistance::TimedClearanceDistance(ob::SpaceInformationPtr si,
-                                               const TimedValidityChecker* checker, double step)
-    : si_(std::move(si)),
-      checker_(checker),
-      dim_(dimensionOf(si_)),
-      step_(step),
-      scratch_(si_->allocState()) {}
-
-TimedClearanceDistance::~TimedClearanceDistance() {
-  si_->freeState(scratch_);
-}
-
-double TimedClearanceDistance::clearance(const Eigen::Vector3d& p, double t) const {
-  // As ClearanceDistance: the checker is only asked about states inside the bounds.
-  Eigen::Vector3d q = p;
-  const auto& bounds = si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
-  for (int k = 0; k < dim_; ++k) q[k] = std::clamp(q[k], bounds.low[k], bounds.high[k]);
-  fromPosition(q, dim_, scratch_);
-  return checker_->clearanceAt(scratch_, t);
-}
-
-void TimedClearanceDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
-                                       std::vector<ObstacleDistance>& out) const {
-  out.clear();
-  ObstacleDistance d;
-  if (minDistance(p, t, &d) < cutoff) out.push_back(d);
-}
-
-double TimedClearanceDistance::minDistance(const Eigen::Vector3d& p, double t,
-                                           ObstacleDistance* nearest) const {
-  const double c = clearance(p, t);
-  if (nearest) {
-    nearest->obstacle = 0;
-    nearest->distance = c;
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    for (int k = 0; k < dim_; ++k) {
-      Eigen::Vector3d a = p, b = p;
-      a[k] += step_;
-      b[k] -= step_;
-      g[k] = (clearance(a, t) - clearance(b, t)) / (2.0 * step_);
-    }
-    nearest->gradient = g;
-  }
-  return c;
-}
-
 // ---- TimedGridField -------------------------------------------------------------------------
 
 TimedGridField::TimedGridField(ob::SpaceInformationPtr si, const TimedValidityChecker* checker,

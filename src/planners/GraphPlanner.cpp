@@ -257,7 +257,7 @@ void GraphPlanner::makeDistance(Context& ctx) const {
     ctx.distance = std::make_unique<scene::SceneDistance>(*ctx.scene, options);
   } else if (ctx.timed) {
     if (ctx.checker->getSpecs().clearanceComputationType != ob::StateValidityCheckerSpecs::NONE) {
-      ctx.distance = std::make_unique<ompl_bridge::TimedClearanceDistance>(si_, ctx.timed);
+      ctx.distance = std::make_unique<ompl_bridge::ClearanceDistance>(si_, ctx.timed);
     } else {
       // Fields every dt of the graph, sampled when a query first needs them.
       const double dt = graph::resolveGraphSettings(params_, ctx.world).dt;

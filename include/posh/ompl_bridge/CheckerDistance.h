@@ -3,7 +3,8 @@
 /// Distance sources over plain OMPL validity checkers, so the graph planners work with any app's
 /// checker (docs/design.md §4):
 ///  - ClearanceDistance: the checker's clearance() as the signed distance, gradient by central
-///    finite differences. For checkers that provide clearance (specs != NONE).
+///    finite differences. For checkers that provide clearance (specs != NONE); with an app's
+///    TimedValidityChecker, its clearanceAt at the query's time.
 ///  - GridDistanceField: isValid() sampled on a grid over the state-space bounds, turned into a
 ///    signed Euclidean distance field (exact distance transform), bilinear / trilinear
 ///    interpolation with its analytic gradient. For isValid-only checkers.
@@ -22,10 +23,14 @@
 
 namespace posh::ompl_bridge {
 
+class TimedValidityChecker;  // posh/ompl_bridge/TimedValidity.h
+
 class ClearanceDistance final : public distance::DistanceSource {
  public:
-  /// @param step finite-difference step [m].
-  explicit ClearanceDistance(ompl::base::SpaceInformationPtr si, double step = 1e-4);
+  /// @param timed when given (it outlives this source), its clearanceAt(·, t) at the query's
+  /// time t instead of si's clearance() (now). @param step finite-difference step [m].
+  explicit ClearanceDistance(ompl::base::SpaceInformationPtr si,
+                             const TimedValidityChecker* timed = nullptr, double step = 1e-4);
   ~ClearanceDistance() override;
 
   void distances(const Eigen::Vector3d& p, double cutoff, double t,
@@ -35,8 +40,9 @@ class ClearanceDistance final : public distance::DistanceSource {
   int dimension() const override { return dim_; }
 
  private:
-  double clearance(const Eigen::Vector3d& p) const;
+  double clearance(const Eigen::Vector3d& p, double t) const;
   ompl::base::SpaceInformationPtr si_;
+  const TimedValidityChecker* timed_;
   int dim_;
   double step_;
   ompl::base::State* scratch_;

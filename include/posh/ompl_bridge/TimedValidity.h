@@ -15,9 +15,10 @@
 /// future t is the application's own prediction of its obstacles. OMPL's other planners see an
 /// ordinary checker: isValid() and clearance() answer for now().
 ///
-/// Distance sources over it: TimedClearanceDistance (clearanceAt with finite-difference
-/// gradients) when the specs say clearance is computed, TimedGridField (isValidAt sampled on a
-/// grid at the times the graph needs, linear in time between them) otherwise.
+/// Distance sources over it: ClearanceDistance given the checker (clearanceAt with
+/// finite-difference gradients) when the specs say clearance is computed, TimedGridField
+/// (isValidAt sampled on a grid at the times the graph needs, linear in time between them)
+/// otherwise.
 
 #include <map>
 #include <memory>
@@ -57,30 +58,6 @@ class TimedValidityChecker : public ompl::base::StateValidityChecker {
 bool checkTimedMotion(const ompl::base::SpaceInformation& si, const TimedValidityChecker& checker,
                       const ompl::base::State* a, double ta, const ompl::base::State* b, double tb,
                       std::pair<ompl::base::State*, double>* last_valid = nullptr);
-
-/// The checker's clearanceAt(·, t) as the signed distance of one pseudo-obstacle, gradients by
-/// central finite differences; queries are clamped to the bounds as ClearanceDistance does.
-class TimedClearanceDistance final : public distance::DistanceSource {
- public:
-  /// @param checker outlives this source. @param step finite-difference step [m].
-  TimedClearanceDistance(ompl::base::SpaceInformationPtr si, const TimedValidityChecker* checker,
-                         double step = 1e-4);
-  ~TimedClearanceDistance() override;
-
-  void distances(const Eigen::Vector3d& p, double cutoff, double t,
-                 std::vector<distance::ObstacleDistance>& out) const override;
-  double minDistance(const Eigen::Vector3d& p, double t,
-                     distance::ObstacleDistance* nearest = nullptr) const override;
-  int dimension() const override { return dim_; }
-
- private:
-  double clearance(const Eigen::Vector3d& p, double t) const;
-  ompl::base::SpaceInformationPtr si_;
-  const TimedValidityChecker* checker_;
-  int dim_;
-  double step_;
-  ompl::base::State* scratch_;
-};
 
 /// isValidAt sampled into signed distance fields (GridDistanceField) at times k * period [s]
 /// on the checker's clock, each made the first time a query needs it; a query at t is linear in
