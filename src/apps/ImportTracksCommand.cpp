@@ -1,5 +1,6 @@
 // posh scene import-tracks FILE --fps F --radius R [--window T0 T1] [--transform S A TX TY]
-//                          [--map MAP.yaml] --start X Y --goal X Y [--output SCENE.yaml] ...
+//                          [--map MAP.yaml] --start X Y --goal X Y [--columns LAYOUT]
+//                          [--output SCENE.yaml] ...
 // Turns a frame/id/x/y track file into a scene with one track obstacle per person.
 #include <cmath>
 #include <filesystem>
@@ -22,8 +23,12 @@ const char* kImportUsage =
     "usage: posh scene import-tracks FILE --fps F --radius R --start X Y --goal X Y\n"
     "           [--window T0 T1] [--transform SCALE ROTATION TX TY] [--map MAP.yaml]\n"
     "           [--name NAME] [--robot-radius R] [--robot-speed V] [--dt DT]\n"
-    "           [--output SCENE.yaml]\n"
-    "  FILE: one observation per line, 'frame id x y' (white space or commas; '#' comments).\n"
+    "           [--columns LAYOUT] [--output SCENE.yaml]\n"
+    "  FILE: one observation per line, 'frame id x y' and optionally more columns, which are\n"
+    "  ignored (the ETH / UCY files as distributed: frame id x y vx vy); white space or\n"
+    "  commas; '#' comments. --columns names another layout, one name per column, frame, id,\n"
+    "  x and y once each, other names skipped, e.g. BIWI's obsmat: --columns 'frame id x z y\n"
+    "  vx vz vy'; every row then has exactly that many fields.\n"
     "  Time is frame / F [s]; --window keeps [T0, T1] of it (default: the whole recording),\n"
     "  times relative to T0. --transform maps (x, y) to SCALE * R(ROTATION [rad]) (x, y) +\n"
     "  (TX, TY). --map names a map_server YAML: the workspace is the map's extent and the\n"
@@ -88,6 +93,14 @@ int importTracksCommand(const Args& args) {
                   have_fps = true;
                 })
         .option("--radius", [&](const std::string& v) { positive("--radius", v, radius, true); })
+        .option("--columns",
+                [&](const std::string& v) {
+                  try {
+                    read.columns = scene::parseTrackColumns(v);
+                  } catch (const std::invalid_argument& e) {
+                    throw UsageError(std::string("--columns: ") + e.what());
+                  }
+                })
         .option("--map", map_path)
         .option("--output", output)
         .option("--name", name)

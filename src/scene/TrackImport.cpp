@@ -52,7 +52,62 @@ struct Observation {
   int line;
 };
 
+// Where frame, id, x and y are in a row, and how many fields a row has (0: at least 4).
+struct Layout {
+  std::size_t frame = 0, id = 1, x = 2, y = 3;
+  std::size_t fields = 0;
+  std::string text = "frame id x y";
+};
+
+Layout layoutOf(const std::vector<std::string>& columns) {
+  Layout l;
+  if (columns.empty()) return l;
+  const auto checked = parseTrackColumns([&] {
+    std::string joined;
+    for (const auto& c : columns) joined += (joined.empty() ? "" : " ") + c;
+    return joined;
+  }());
+  for (std::size_t i = 0; i < checked.size(); ++i) {
+    if (checked[i] == "frame") l.frame = i;
+    if (checked[i] == "id") l.id = i;
+    if (checked[i] == "x") l.x = i;
+    if (checked[i] == "y") l.y = i;
+  }
+  l.fields = checked.size();
+  l.text.clear();
+  for (const auto& c : checked) l.text += (l.text.empty() ? "" : " ") + c;
+  return l;
+}
+
 }  // namespace
+
+std::vector<std::string> parseTrackColumns(const std::string& text) {
+  std::string spaced = text;
+  for (char& ch : spaced) {
+    if (ch == ',' || ch == '\t') ch = ' ';
+  }
+  std::istringstream in(spaced);
+  std::vector<std::string> names;
+  std::string name;
+  while (in >> name) {
+    if (names.size() == kMaxTrackColumns) {
+      throw std::invalid_argument("more than " + std::to_string(kMaxTrackColumns) + " columns");
+    }
+    names.push_back(name);
+  }
+  for (const char* required : {"frame", "id", "x", "y"}) {
+    const auto n = std::count(names.begin(), names.end(), required);
+    if (n == 0) {
+      throw std::invalid_argument("the columns '" + text + "' name no '" + required +
+                                  "' (needed: frame, id, x and y, once each)");
+    }
+    if (n > 1) {
+      throw std::invalid_argument("the columns '" + text + "' name '" + required + "' " +
+                                  std::to_string(n) + " times");
+    }
+  }
+  return names;
+}
 
 std::string TrackReport::summary() const {
   std::ostringstream o;
@@ -72,6 +127,12 @@ std::vector<TrackSegment> readTracks(const std::string& path, const TrackReadOpt
   if (!std::isfinite(options.scale) || !(options.scale > 0.0) || !std::isfinite(options.rotation) ||
       !options.translation.allFinite()) {
     throw SceneError(path, 0, "transform", "needs a finite scale > 0, rotation and translation");
+  }
+  Layout layout;
+  try {
+    layout = layoutOf(options.columns);
+  } catch (const std::invalid_argument& e) {
+    throw SceneError(path, 0, "columns", e.what());
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
@@ -93,21 +154,31 @@ std::vector<TrackSegment> readTracks(const std::string& path, const TrackReadOpt
     std::istringstream fields(text);
     std::vector<std::string> f;
     std::string tok;
-    while (fields >> tok && f.size() < 5) f.push_back(tok);
+    // At most one field more than needed, to tell a row that is too long.
+    const std::size_t keep = layout.fields > 0 ? layout.fields + 1 : 4;
+    while (fields >> tok && f.size() < keep) f.push_back(tok);
     if (f.empty() || f[0][0] == '#') continue;
-    if (f.size() != 4) {
+    if (layout.fields == 0 && f.size() < 4) {
       throw SceneError(path, line, "",
-                       "expected 4 fields (frame id x y), got " +
-                           (f.size() > 4 ? std::string("more") : std::to_string(f.size())));
+                       "expected at least 4 fields (frame id x y, then any more), got " +
+                           std::to_string(f.size()));
+    }
+    if (layout.fields > 0 && f.size() != layout.fields) {
+      throw SceneError(
+          path, line, "",
+          "expected " + std::to_string(layout.fields) + " fields (" + layout.text + "), got " +
+              (f.size() > layout.fields ? std::string("more") : std::to_string(f.size())));
     }
     double frame = 0.0, x = 0.0, y = 0.0;
-    if (!parseToken(f[0], frame) || !std::isfinite(frame)) {
-      throw SceneError(path, line, "frame", "expected a finite number, got '" + f[0] + "'");
+    const std::string& id = f[layout.id];
+    if (!parseToken(f[layout.frame], frame) || !std::isfinite(frame)) {
+      throw SceneError(path, line, "frame",
+                       "expected a finite number, got '" + f[layout.frame] + "'");
     }
-    if (!parseToken(f[2], x))
-      throw SceneError(path, line, "x", "expected a number, got '" + f[2] + "'");
-    if (!parseToken(f[3], y))
-      throw SceneError(path, line, "y", "expected a number, got '" + f[3] + "'");
+    if (!parseToken(f[layout.x], x))
+      throw SceneError(path, line, "x", "expected a number, got '" + f[layout.x] + "'");
+    if (!parseToken(f[layout.y], y))
+      throw SceneError(path, line, "y", "expected a number, got '" + f[layout.y] + "'");
     if (++count > kMaxTrackObservations) {
       throw SceneError(path, line, "",
                        "more than " + std::to_string(kMaxTrackObservations) + " observations");
@@ -115,13 +186,13 @@ std::vector<TrackSegment> readTracks(const std::string& path, const TrackReadOpt
     ++report.lines;
     if (!std::isfinite(x) || !std::isfinite(y)) {
       ++report.dropped_nonfinite;
-      note(report, path + ":" + std::to_string(line) + ": person " + f[1] +
-                       ": non-finite position dropped");
+      note(report,
+           path + ":" + std::to_string(line) + ": person " + id + ": non-finite position dropped");
       continue;
     }
     const Eigen::Vector2d p =
         options.scale * Eigen::Vector2d(c * x - s * y, s * x + c * y) + options.translation;
-    by_id[f[1]].push_back({frame, p, line});
+    by_id[id].push_back({frame, p, line});
   }
   if (in.bad()) throw SceneError(path, line, "", "cannot read the file");
   report.people = by_id.size();

@@ -76,12 +76,14 @@ TEST(TrackImport, ReadsSplitsAndReports) {
 }
 
 void expectReadError(const std::string& text, int line, const std::string& field,
-                     const std::string& words, double fps = 25.0) {
+                     const std::string& words, double fps = 25.0,
+                     const std::vector<std::string>& columns = {}) {
   SCOPED_TRACE(words);
   ScratchDir dir("bad");
   const std::string file = dir.write("t.txt", text);
   TrackReadOptions options;
   options.fps = fps;
+  options.columns = columns;
   TrackReport report;
   try {
     readTracks(file, options, report);
@@ -95,8 +97,12 @@ void expectReadError(const std::string& text, int line, const std::string& field
 }
 
 TEST(TrackImport, MalformedInputNamesFileAndLine) {
-  expectReadError("0 1 1 1\n10 1 1\n", 2, "", "expected 4 fields");
-  expectReadError("0 1 1 1\n10 1 1 1 7\n", 2, "", "expected 4 fields");
+  expectReadError("0 1 1 1\n10 1 1\n", 2, "", "expected at least 4 fields");
+  // An explicit layout wants exactly its fields.
+  const std::vector<std::string> obsmat = parseTrackColumns("frame id x z y vx vz vy");
+  expectReadError("0 1 1 0 1 0 0 0\n10 1 1 0 1 0 0\n", 2, "", "expected 8 fields", 25.0, obsmat);
+  expectReadError("0 1 1 0 1 0 0 0 9\n", 1, "", "expected 8 fields", 25.0, obsmat);
+  expectReadError("0 1 1 0 1 0 0 0\n10 1 1 0 y 0 0 0\n", 2, "y", "expected a number", 25.0, obsmat);
   expectReadError("0 1 1 1\nten 1 1 1\n", 2, "frame", "finite number");
   expectReadError("0 1 1 1\nnan 1 1 1\n", 2, "frame", "finite number");
   expectReadError("0 1 1 1\n10 1 x 1\n", 2, "x", "expected a number");
@@ -148,6 +154,39 @@ int runCli(const std::string& args, std::string& err, const ScratchDir& dir) {
   return WEXITSTATUS(status);
 }
 
+TEST(TrackImport, ExtraColumnsAndOtherLayouts) {
+  ScratchDir dir("columns");
+  // As the ETH / UCY files ship: frame id x y vx vy, tab-separated.
+  const std::string six = dir.write("six.txt",
+                                    "0\t1\t1.0\t2.0\t0.5\t0.0\n"
+                                    "10\t1\t1.2\t2.0\t0.5\t0.0\n"
+                                    "0\t2\t4.0\t4.0\t0.0\t0.1\n"
+                                    "10\t2\t4.0\t4.04\t0.0\t0.1\n");
+  TrackReadOptions options;
+  options.fps = 25.0;
+  TrackReport report;
+  auto segs = readTracks(six, options, report);
+  ASSERT_EQ(segs.size(), 2u);
+  EXPECT_EQ(report.lines, 4u);
+  EXPECT_DOUBLE_EQ(segs[0].points[1].x(), 1.2);
+  EXPECT_DOUBLE_EQ(segs[1].points[1].y(), 4.04);
+  EXPECT_DOUBLE_EQ(segs[0].times[1], 0.4);
+  // BIWI obsmat: frame id x z y vx vz vy; y is the fifth column.
+  const std::string obsmat = dir.write("obsmat.txt",
+                                       "0 7 1.0 0.0 2.0 0 0 0\n"
+                                       "10 7 1.5 0.0 2.5 0 0 0\n");
+  options.columns = parseTrackColumns("frame id x z y vx vz vy");
+  segs = readTracks(obsmat, options, report);
+  ASSERT_EQ(segs.size(), 1u);
+  EXPECT_EQ(segs[0].id, "7");
+  EXPECT_DOUBLE_EQ(segs[0].points[1].x(), 1.5);
+  EXPECT_DOUBLE_EQ(segs[0].points[1].y(), 2.5);
+  // Layouts must name frame, id, x and y once each.
+  EXPECT_THROW(parseTrackColumns("frame id x"), std::invalid_argument);
+  EXPECT_THROW(parseTrackColumns("frame id x y x"), std::invalid_argument);
+  EXPECT_EQ(parseTrackColumns("id,frame,y,x").size(), 4u);
+}
+
 TEST(ImportTracksCli, WritesAValidSceneWithTheMapAndReportsDrops) {
   ScratchDir dir("cli");
   const std::string tracks = dir.write("t.txt", kTracks);
@@ -181,7 +220,20 @@ TEST(ImportTracksCli, BadInputExitsTwoWithFileAndLine) {
   EXPECT_EQ(runCli("scene import-tracks " + bad + " --fps 25 --radius 0.3 --start 0 0 --goal 1 1",
                    err, dir),
             2);
-  EXPECT_NE(err.find("bad.txt:2: expected 4 fields"), std::string::npos) << err;
+  EXPECT_NE(err.find("bad.txt:2: expected at least 4 fields"), std::string::npos) << err;
+  // --columns: a layout the rows do not match names the line; a bad layout is a usage error.
+  const std::string five = dir.write("five.txt", "0 1 1 0 1\n10 1 1 0 1 5\n");
+  EXPECT_EQ(runCli("scene import-tracks " + five +
+                       " --columns 'frame id x z y' --fps 25 --radius 0.3 --start 0 0 --goal 1 1",
+                   err, dir),
+            2);
+  EXPECT_NE(err.find("five.txt:2: expected 5 fields (frame id x z y)"), std::string::npos) << err;
+  EXPECT_EQ(runCli("scene import-tracks " + five +
+                       " --columns 'frame id x z' --fps 25 --radius 0.3 --start 0 0 --goal 1 1",
+                   err, dir),
+            2);
+  EXPECT_NE(err.find("--columns: "), std::string::npos) << err;
+  EXPECT_NE(err.find("no 'y'"), std::string::npos) << err;
   const std::string good = dir.write("good.txt", kTracks);
   EXPECT_EQ(runCli("scene import-tracks " + good + " --fps 0 --radius 0.3 --start 0 0 --goal 1 1",
                    err, dir),

@@ -1,8 +1,9 @@
 #pragma once
 // Recorded pedestrian tracks in the plain text format that crowd-navigation datasets share (one
-// observation per line: frame, person id, x [m], y [m]; white space or commas between fields;
-// '#' comments and blank lines ignored), read at a fixed frame rate and turned into track
-// obstacles of a scene.
+// observation per line: frame, person id, x [m], y [m], then optionally more columns such as
+// the velocities of the ETH / UCY files as distributed, `frame id x y vx vy`; or another column
+// layout, TrackReadOptions::columns; white space or commas between fields; '#' comments and
+// blank lines ignored), read at a fixed frame rate and turned into track obstacles of a scene.
 
 #include <Eigen/Core>
 #include <string>
@@ -46,10 +47,23 @@ struct TrackReadOptions {
   Eigen::Vector2d translation = Eigen::Vector2d::Zero();
   /// A gap of more than this many times the file's frame step splits an id.
   double max_gap_steps = 2.0;
+  /// Column layout (parseTrackColumns()): a name per column, frame, id, x and y once each, any
+  /// other name a column that is read past; every row then has exactly that many fields.
+  /// Empty: frame id x y, and any further columns are ignored.
+  std::vector<std::string> columns;
 };
 
-/// Reads the file. Throws SceneError(file, line, field, message) for a line that is not four
-/// numbers-or-words, a non-finite frame, fps <= 0, too many observations or an unreadable file.
+/// Most columns a layout may name.
+constexpr std::size_t kMaxTrackColumns = 32;
+
+/// A column layout from its text, names separated by white space or commas (e.g. BIWI's obsmat
+/// "frame id x z y vx vz vy"). Throws std::invalid_argument when frame, id, x or y is missing
+/// or repeated, or for more than kMaxTrackColumns names.
+std::vector<std::string> parseTrackColumns(const std::string& text);
+
+/// Reads the file. Throws SceneError(file, line, field, message) for a line with fewer than
+/// four fields (or not the layout's number of fields), a field that is not a number, a
+/// non-finite frame, fps <= 0, a bad layout, too many observations or an unreadable file.
 std::vector<TrackSegment> readTracks(const std::string& path, const TrackReadOptions& options,
                                      TrackReport& report);
 
