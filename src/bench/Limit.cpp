@@ -1,0 +1,100 @@
+#include "posh/bench/Limit.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "posh/scene/DynamicScene.h"
+#include "posh/scene/SceneDistance.h"
+#include "posh/scene/Track.h"
+
+namespace posh::bench {
+
+std::vector<double> episodeCheckTimes(const scene::Scene& sc, int samples_per_step) {
+  if (samples_per_step < 1) throw std::invalid_argument("samples_per_step must be >= 1");
+  const double dt = sc.horizon.dt;
+  const int steps = sc.horizon.layers();
+  std::vector<double> times;
+  times.reserve(static_cast<std::size_t>(steps) * samples_per_step + 1);
+  // As runEpisode: the scene time advances by dt per step (DynamicScene::advance adds it), the
+  // samples sit at t + (i / samples_per_step) dt, and the final position is checked at the end.
+  double t = 0.0;
+  for (int step = 0; step < steps; ++step) {
+    for (int i = 0; i < samples_per_step; ++i) {
+      const double s = static_cast<double>(i) / samples_per_step;
+      times.push_back(t + s * dt);
+    }
+    t += dt;
+  }
+  times.push_back(t);
+  return times;
+}
+
+LimitOutcome computeLimit(const std::shared_ptr<const scene::Scene>& sc, std::uint64_t run,
+                          int samples_per_step, double goal_tolerance,
+                          const graph::SpaceTimeOptions& options) {
+  if (!sc) throw std::invalid_argument("computeLimit: no scene");
+  const auto t0 = std::chrono::steady_clock::now();
+  const scene::DynamicScene world(sc, run);
+  const scene::SceneDistance truth(world);  // true poses at any time, as the episode checks
+  graph::SpaceTimeProblem problem;
+  problem.dimension = sc->dimension();
+  problem.lower = sc->workspace.lower;
+  problem.upper = sc->workspace.upper;
+  problem.start = sc->start;
+  problem.goal = sc->goal;
+  problem.goal_tolerance = goal_tolerance > 0 ? goal_tolerance : sc->robot.radius;
+  problem.robot_radius = sc->robot.radius;
+  problem.max_speed = sc->robot.max_speed;
+  problem.times = episodeCheckTimes(*sc, samples_per_step);
+  problem.arrival_stride = samples_per_step;
+  // Static obstacles always present, and the map (index obstacles.size()), never move.
+  problem.static_obstacles.assign(sc->obstacles.size() + 1, 1);
+  for (std::size_t i = 0; i < sc->obstacles.size(); ++i) {
+    const auto& motion = sc->obstacles[i].motion;
+    const bool always = std::isinf(motion.present_from) && std::isinf(motion.present_until);
+    problem.static_obstacles[i] = !sc->obstacles[i].isMoving() && always;
+  }
+  // What lets the search reuse a distance over nearby times: the fastest obstacle, and the
+  // times at which obstacles appear or vanish.
+  problem.max_obstacle_speed = 0.0;
+  for (const auto& o : sc->obstacles) {
+    const auto& motion = o.motion;
+    double speed = 0.0;
+    switch (motion.kind) {
+      case scene::MotionKind::Static:
+        break;
+      case scene::MotionKind::Bounce:
+        speed = motion.velocity.norm();
+        break;
+      case scene::MotionKind::RandomAcceleration:
+        speed = std::max(motion.max_speed, motion.initial_velocity.norm());
+        break;
+      case scene::MotionKind::Waypoints:
+        speed = motion.speed;
+        break;
+      case scene::MotionKind::Track:
+        speed = scene::trackMaxSpeed(motion);
+        break;
+    }
+    problem.max_obstacle_speed = std::max(problem.max_obstacle_speed, speed);
+    if (std::isfinite(motion.present_from)) problem.appear_times.push_back(motion.present_from);
+    if (std::isfinite(motion.present_until)) problem.vanish_times.push_back(motion.present_until);
+  }
+  graph::SpaceTimeSearch search(truth, options);
+  const graph::SpaceTimeResult r = search.solve(problem);
+  LimitOutcome out;
+  out.computed = true;
+  out.feasible = r.feasible;
+  out.time_to_goal = r.feasible ? r.arrival_time : std::numeric_limits<double>::quiet_NaN();
+  out.resolution = r.resolution;
+  out.layer_stride = r.layer_stride;
+  out.distance_queries = r.distance_queries;
+  out.wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace posh::bench
