@@ -2,7 +2,7 @@
 //            [--first-run K] [--threads N]
 //            [--budget S]
 //            [--set key=value ...] [--config FILE] [--json FILE] [--markdown FILE]
-//            [--ompl-log FILE] [--plots DIR]
+//            [--ompl-log FILE] [--plots DIR] [--strict] [--no-limit]
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -37,7 +37,7 @@ const char* kBenchUsage =
     "                  [--threads N] [--budget SECONDS] [--set key=value ...]\n"
     "                  [--config FILE | --no-config] [--json FILE] [--markdown FILE]\n"
     "                  [--ompl-log FILE] [--plots DIR] [--windows SECONDS [--window-step S]]\n"
-    "                  [--quiet] [--verbose]\n"
+    "                  [--strict] [--no-limit] [--quiet] [--verbose]\n"
     "  Monte-Carlo benchmark (docs/design.md §9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
     "  over threads. Prints the paper's tables (Markdown) at the end.\n"
@@ -68,6 +68,10 @@ const char* kBenchUsage =
     "               scene NAME_wKKK per window start (k * --window-step, default SECONDS):\n"
     "               a recording gives as many worlds as it has windows (use --runs 1 for\n"
     "               one episode per window); the tables group them as the NAME family\n"
+    "  --strict     stop with an error at a scene whose start is in collision at t = 0\n"
+    "               (default: skip it, counted and named in the tables and the JSON)\n"
+    "  --no-limit   do not compute the limit (the feasible row: whether a collision-free\n"
+    "               trajectory exists in each episode's world, and its earliest arrival)\n"
     "  --quiet      no progress lines on stderr\n"
     "  --verbose    OMPL's messages (off by default)\n"
     "exit codes: 0 benchmark ran, 1 runtime failure, 2 invalid input\n";
@@ -129,13 +133,15 @@ int benchCommand(const Args& args) {
   std::vector<std::string> scene_files, families;
   std::uint64_t seed_first = 0, seed_last = 19;
   std::string config_file, json, markdown, ompl_log, plots;
-  bool no_config = false, quiet = false, verbose = false;
+  bool no_config = false, quiet = false, verbose = false, strict = false, no_limit = false;
   double window_length = 0.0, window_step = 0.0;
   try {
     ArgParser()
         .flag("--quiet", quiet)
         .flag("--verbose", verbose)
         .flag("--no-config", no_config)
+        .flag("--strict", strict)
+        .flag("--no-limit", no_limit)
         .list("--scenes", "FILE", [&](const std::string& f) { scene_files.push_back(f); })
         .option("--planners",
                 [&](const std::string& v) {
@@ -216,6 +222,8 @@ int benchCommand(const Args& args) {
     std::cerr << "posh bench: " << e.what() << "\n" << kBenchUsage;
     return 2;
   }
+  options.strict = strict;
+  options.limit = !no_limit;
   if (options.threads == 0) options.threads = std::max(1u, std::thread::hardware_concurrency());
   // Before the planners are probed: OMPL reports every parameter it sets at debug level, and
   // sampling planners an error at every step whose measured start is in collision (the

@@ -14,7 +14,10 @@
 #include <sstream>
 #include <thread>
 
+#include <ompl/base/ScopedState.h>
+
 #include "PlannerParams.h"
+#include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/TrackImport.h"
 
@@ -66,6 +69,20 @@ std::string outcome(const online::EpisodeMetrics& m) {
 
 double mean(double sum, int n) {
   return n > 0 ? sum / n : 0.0;
+}
+
+// Why the episode of run `run` would refuse to start ("" if it would not): the start in
+// collision at t = 0, decided by the same validity checker runEpisode asks.
+std::string startProblem(const std::shared_ptr<const scene::Scene>& sc, std::uint64_t run) {
+  auto dyn = std::make_shared<scene::DynamicScene>(sc, run);
+  const auto si = ompl_bridge::makeSpaceInformation(dyn);
+  ompl::base::ScopedState<> start(si);
+  ompl_bridge::fromPosition(sc->start, sc->dimension(), start.get());
+  if (si->isValid(start.get())) return "";
+  std::ostringstream s;
+  s << "the start is in collision at t = 0 (run " << run << ", clearance " << std::setprecision(3)
+    << si->getStateValidityChecker()->clearance(start.get()) << " m, robot radius included)";
+  return s.str();
 }
 
 }  // namespace
@@ -165,15 +182,33 @@ BenchResult runBenchmark(const BenchOptions& options) {
   if (options.samples_per_step < 1) throw BenchError("samples_per_step must be >= 1");
   BenchResult result;
   std::set<std::string> names;
+  std::vector<std::shared_ptr<const scene::Scene>> scenes;  // the ones that run
   for (const auto& sc : options.scenes) {
     if (!sc) throw BenchError("null scene");
     if (!names.insert(sc->name).second) {
       throw BenchError("two scenes are named '" + sc->name + "' (" + sc->source_file + ")");
     }
-    result.scenes.push_back(sc->name);
-    result.scene_data.push_back(sc);
   }
   result.planners = resolvePlanners(options);
+  for (const auto& sc : options.scenes) {
+    std::string problem;
+    for (int r = 0; r < options.runs && problem.empty(); ++r) {
+      problem = startProblem(sc, options.first_run + static_cast<std::uint64_t>(r));
+    }
+    if (!problem.empty()) {
+      if (options.strict) throw BenchError("scene " + sc->name + ": " + problem);
+      result.skipped.push_back({sc->name, problem});
+      if (options.progress) *options.progress << "skipped " << sc->name << ": " << problem << "\n";
+      continue;
+    }
+    result.scenes.push_back(sc->name);
+    result.scene_data.push_back(sc);
+    scenes.push_back(sc);
+  }
+  if (scenes.empty()) {
+    throw BenchError("every scene was skipped: " + std::to_string(result.skipped.size()) +
+                     " start(s) in collision at t = 0");
+  }
   result.runs = options.runs;
   result.first_run = options.first_run;
   result.budget = options.budget;
@@ -183,9 +218,13 @@ BenchResult runBenchmark(const BenchOptions& options) {
   const std::size_t n_runs = static_cast<std::size_t>(options.runs);
   const std::size_t total = result.scenes.size() * n_planners * n_runs;
   result.episodes.resize(total);
+  // The limits go first in the work queue, one per (scene, run).
+  const std::size_t n_limits = options.limit ? result.scenes.size() * n_runs : 0;
+  result.limits.resize(n_limits);
+  const std::size_t tasks = n_limits + total;
   unsigned threads = options.threads;
   if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = static_cast<unsigned>(std::min<std::size_t>(threads, total));
+  threads = static_cast<unsigned>(std::min<std::size_t>(threads, tasks));
   result.threads = threads;
 
   std::atomic<std::size_t> next{0};
@@ -197,8 +236,22 @@ BenchResult runBenchmark(const BenchOptions& options) {
 
   auto worker = [&] {
     while (!failed.load()) {
-      const std::size_t index = next.fetch_add(1);
-      if (index >= total) return;
+      const std::size_t task = next.fetch_add(1);
+      if (task >= tasks) return;
+      if (task < n_limits) {
+        const std::size_t run = task % n_runs, scene = task / n_runs;
+        try {
+          result.limits[task] =
+              computeLimit(scenes[scene], options.first_run + run, options.samples_per_step);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(mutex);
+          if (!error) error = std::current_exception();
+          failed = true;
+          return;
+        }
+        continue;
+      }
+      const std::size_t index = task - n_limits;
       const std::size_t run = index % n_runs;
       const std::size_t planner = (index / n_runs) % n_planners;
       const std::size_t scene = index / (n_runs * n_planners);
@@ -213,7 +266,7 @@ BenchResult runBenchmark(const BenchOptions& options) {
       EpisodeOutcome& out = result.episodes[index];
       try {
         const auto t0 = Clock::now();
-        online::EpisodeResult r = online::runEpisode(options.scenes[scene], eo);
+        online::EpisodeResult r = online::runEpisode(scenes[scene], eo);
         out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         out.scene = result.scenes[scene];
         out.planner = spec.label;
@@ -253,10 +306,29 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
   a.scene = scene_label;
   double intensity_collided = 0.0, intensity_all = 0.0, distance = 0.0, switches = 0.0;
   double first = 0.0, to_goal = 0.0, clearance = 0.0, infeasible = 0.0, steps = 0.0;
+  double limit_to_goal = 0.0, ratio = 0.0, limit_ms = 0.0, episode_ms = 0.0;
+  int feasible_successes = 0, ratios = 0, limits = 0;
   std::vector<double> step_times;
   for (const std::size_t s : scenes) {
     for (int r = 0; r < result.runs; ++r) {
-      const auto& m = result.at(s, planner, static_cast<std::size_t>(r)).metrics;
+      const EpisodeOutcome& e = result.at(s, planner, static_cast<std::size_t>(r));
+      const auto& m = e.metrics;
+      episode_ms += 1000.0 * e.wall_seconds;
+      if (const LimitOutcome* limit = result.limitAt(s, static_cast<std::size_t>(r))) {
+        ++limits;
+        limit_ms += limit->wall_ms;
+        if (limit->feasible) {
+          ++a.feasible_runs;
+          limit_to_goal += limit->time_to_goal;
+          if (m.success) {
+            ++feasible_successes;
+            if (limit->time_to_goal > 0 && m.time_to_goal > 0) {
+              ratio += m.time_to_goal / limit->time_to_goal;
+              ++ratios;
+            }
+          }
+        }
+      }
       ++a.runs;
       if (m.success) {
         ++a.successes;
@@ -289,6 +361,19 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
   a.min_clearance = mean(clearance, a.runs);
   a.infeasible_steps = mean(infeasible, a.runs);
   a.steps = mean(steps, a.runs);
+  a.episode_ms = mean(episode_ms, a.runs);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (limits > 0) {
+    a.feasible_rate = static_cast<double>(a.feasible_runs) / limits;
+    a.limit_ms = limit_ms / limits;
+    a.limit_time_to_goal = a.feasible_runs > 0 ? limit_to_goal / a.feasible_runs : nan;
+    a.success_among_feasible =
+        a.feasible_runs > 0 ? static_cast<double>(feasible_successes) / a.feasible_runs : nan;
+    a.time_to_goal_ratio = ratios > 0 ? ratio / ratios : nan;
+  } else {
+    a.feasible_rate = a.limit_time_to_goal = a.success_among_feasible = nan;
+    a.time_to_goal_ratio = a.limit_ms = nan;
+  }
   return a;
 }
 

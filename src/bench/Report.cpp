@@ -47,8 +47,15 @@ void jsonEntry(util::JsonWriter& j, const Aggregate& a) {
            {"homotopy_switches", &Aggregate::homotopy_switches},
            {"time_first_ms", &Aggregate::time_first_ms},
            {"time_step_ms", &Aggregate::time_step_ms},
-           {"time_step_p95_ms", &Aggregate::time_step_p95_ms}});
+           {"time_step_p95_ms", &Aggregate::time_step_p95_ms},
+           {"feasible_rate", &Aggregate::feasible_rate},
+           {"limit_time_to_goal", &Aggregate::limit_time_to_goal}});
   j.key("extra").beginObject();
+  j.key("feasible_runs").value(a.feasible_runs);
+  metrics({{"success_among_feasible", &Aggregate::success_among_feasible},
+           {"time_to_goal_ratio", &Aggregate::time_to_goal_ratio},
+           {"limit_ms", &Aggregate::limit_ms},
+           {"episode_ms", &Aggregate::episode_ms}});
   j.key("successes").value(a.successes);
   j.key("collided_runs").value(a.collided_runs);
   metrics({{"collision_intensity_all_runs", &Aggregate::collision_intensity_all},
@@ -100,6 +107,15 @@ std::vector<Row> paperRows() {
        [](const Aggregate& a) { return fixed(a.min_clearance, 2); }, 2},
       {"*Infeasible Steps*", Best::None, nullptr,
        [](const Aggregate& a) { return fixed(a.infeasible_steps, 2); }, 2},
+      // The limit (bench/Limit.h): the same for every planner of a set.
+      {"*Feasible (limit) (%)*", Best::None, nullptr,
+       [](const Aggregate& a) { return fixed(100.0 * a.feasible_rate, 1); }, 1},
+      {"*Success among feasible (%)*", Best::None, nullptr,
+       [](const Aggregate& a) { return fixed(100.0 * a.success_among_feasible, 1); }, 1},
+      {"*Earliest arrival (limit) (s)*", Best::None, nullptr,
+       [](const Aggregate& a) { return fixed(a.limit_time_to_goal, 2); }, 2},
+      {"*Time to goal / earliest arrival, successes*", Best::None, nullptr,
+       [](const Aggregate& a) { return fixed(a.time_to_goal_ratio, 2); }, 2},
   };
 }
 
@@ -170,6 +186,15 @@ std::string toJson(const BenchResult& result) {
   };
   list("results", perScene(result));
   list("totals", totals(result));
+  j.lineBreak(1).key("skipped_scenes").value(static_cast<int>(result.skipped.size()));
+  j.lineBreak(1).key("skipped").beginArray();
+  for (const auto& skip : result.skipped) {
+    j.lineBreak(2).beginObject();
+    j.key("scene").value(skip.scene);
+    j.key("reason").value(skip.reason);
+    j.endObject();
+  }
+  j.lineBreak(1).endArray();
   j.endObject();
   return j.str() + "\n";
 }
@@ -189,6 +214,26 @@ std::string toMarkdown(const BenchResult& result) {
      << "Computation time at t>0: median (95th percentile) over all steps of all runs. Bold: "
      << "the best value (success rate and homotopy switches highest, the rest lowest), as the "
      << "paper bolds. Rows in italics are beyond the paper.\n\n";
+  if (!result.limits.empty()) {
+    double limit_ms = 0.0, episode_ms = 0.0;
+    for (const auto& l : result.limits) limit_ms += l.wall_ms;
+    for (const auto& e : result.episodes) episode_ms += 1000.0 * e.wall_seconds;
+    md << "Feasible (limit): a collision-free trajectory exists for the episode's world (a "
+       << "space-time search with the true obstacle motion, the speed limit, the episode's "
+       << "collision samples and goal tolerance, no noise; conservative: a feasible verdict is "
+       << "proven). Earliest arrival: its earliest time within the goal tolerance. Cost: "
+       << fixed(limit_ms / static_cast<double>(result.limits.size()), 1)
+       << " ms per (scene, run) against "
+       << fixed(episode_ms / static_cast<double>(std::max<std::size_t>(1, result.episodes.size())),
+                1)
+       << " ms per episode (means).\n\n";
+  }
+  if (!result.skipped.empty()) {
+    md << "Skipped " << result.skipped.size() << " scene" << (result.skipped.size() == 1 ? "" : "s")
+       << " (start in collision at t = 0):\n\n";
+    for (const auto& skip : result.skipped) md << "- " << skip.scene << ": " << skip.reason << "\n";
+    md << "\n";
+  }
   md << "Planner parameters (config and command line):\n\n";
   for (const auto& p : result.planners) {
     md << "- " << p.label << (p.label != p.planner ? " (" + p.planner + ")" : std::string())
@@ -214,15 +259,18 @@ std::string toMarkdown(const BenchResult& result) {
   md << "## Per scene\n\n"
      << "| Scene | Planner | Success (%) | Coll. Int. (%) | Distance (m) | Hom. Switches | "
         "t=0 (ms) | t>0 median (p95) (ms) | Time to Goal (s) | Min. Clearance (m) | "
-        "Infeasible Steps |\n"
-     << "|:---|:---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        "Infeasible Steps | Feasible (limit) (%) | Success among feasible (%) | "
+        "Earliest Arrival (s) |\n"
+     << "|:---|:---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const auto& a : perScene(result)) {
     md << "| " << a.scene << " | " << a.planner << " | " << fixed(100.0 * a.success_rate, 1)
        << " | " << fixed(a.collision_intensity, 2) << " | " << fixed(a.distance, 2) << " | "
        << fixed(a.homotopy_switches, 2) << " | " << fixed(a.time_first_ms, 1) << " | "
        << fixed(a.time_step_ms, 1) << " (" << fixed(a.time_step_p95_ms, 1) << ") | "
        << fixed(a.time_to_goal, 2) << " | " << fixed(a.min_clearance, 2) << " | "
-       << fixed(a.infeasible_steps, 2) << " |\n";
+       << fixed(a.infeasible_steps, 2) << " | " << fixed(100.0 * a.feasible_rate, 1) << " | "
+       << fixed(100.0 * a.success_among_feasible, 1) << " | " << fixed(a.limit_time_to_goal, 2)
+       << " |\n";
   }
   return md.str();
 }

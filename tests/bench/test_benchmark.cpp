@@ -226,6 +226,8 @@ const std::vector<std::string> kEntryKeys = {"planner",
                                              "time_first_ms",
                                              "time_step_ms",
                                              "time_step_p95_ms",
+                                             "feasible_rate",
+                                             "limit_time_to_goal",
                                              "extra"};
 
 TEST(Benchmark, SmokeRunFillsEveryEpisode) {
@@ -254,7 +256,9 @@ TEST(Benchmark, JsonHasExactlyThePaperShape) {
   const std::string text = bench::toJson(r);
   const Json doc = JsonReader(text).document();
   ASSERT_EQ(doc.kind, Json::Object);
-  EXPECT_EQ(doc.keys(), (std::vector<std::string>{"runs_per_scene", "results", "totals"}));
+  EXPECT_EQ(doc.keys(), (std::vector<std::string>{"runs_per_scene", "results", "totals",
+                                                  "skipped_scenes", "skipped"}));
+  EXPECT_EQ(doc.get("skipped_scenes")->number, 0.0);
   ASSERT_EQ(doc.get("runs_per_scene")->kind, Json::Number);
   EXPECT_EQ(doc.get("runs_per_scene")->number, 2.0);
   const Json* results = doc.get("results");
@@ -278,6 +282,10 @@ TEST(Benchmark, JsonHasExactlyThePaperShape) {
       }
       EXPECT_EQ(e.get("extra")->kind, Json::Object);
       EXPECT_NE(e.get("extra")->get("min_clearance"), nullptr);
+      // The narrow passage is feasible in both worlds (the guard leaves an entrance open).
+      EXPECT_EQ(e.get("feasible_rate")->number, 1.0);
+      EXPECT_EQ(e.get("limit_time_to_goal")->kind, Json::Number);
+      EXPECT_NE(e.get("extra")->get("success_among_feasible"), nullptr);
     }
   }
   EXPECT_EQ(results->array[0].get("scene")->string, "narrow_passage");
@@ -335,6 +343,102 @@ TEST(Benchmark, FirstRunSelectsTheSameWorldsAsAnOffsetInALongerRun) {
   // ... and run 0 is a different world.
   EXPECT_NE(a.at(0, 1, 0).metrics.distance, y.distance);
   EXPECT_NE(bench::toMarkdown(b).find("run indices 1 to 1"), std::string::npos);
+}
+
+TEST(Benchmark, LimitOncePerSceneAndRun) {
+  const auto& r = singleThreaded();
+  ASSERT_EQ(r.limits.size(), 2u);  // one scene x two runs, not per planner
+  for (std::size_t run = 0; run < 2; ++run) {
+    const bench::LimitOutcome* limit = r.limitAt(0, run);
+    ASSERT_NE(limit, nullptr);
+    EXPECT_TRUE(limit->computed);
+    EXPECT_TRUE(limit->feasible);
+    // No robot arrives before its straight run at full speed: 21 m minus the goal tolerance
+    // at 3 m/s; and at a step boundary.
+    EXPECT_GE(limit->time_to_goal, (21.0 - 0.5) / 3.0);
+    EXPECT_DOUBLE_EQ(std::fmod(limit->time_to_goal, 0.5), 0.0);
+    // Computed for this run's world: the same as on its own.
+    const auto alone = bench::computeLimit(narrowPassage(), run, 10);
+    EXPECT_EQ(alone.feasible, limit->feasible);
+    EXPECT_EQ(alone.time_to_goal, limit->time_to_goal);
+  }
+  // Every success of a planner is on a feasible episode: the limit is never beaten.
+  for (const auto& e : r.episodes) {
+    if (!e.metrics.success) continue;
+    const auto* limit = r.limitAt(0, e.run);
+    EXPECT_TRUE(limit->feasible);
+  }
+}
+
+TEST(Benchmark, StartInCollisionIsSkippedUnlessStrict) {
+  auto blocked = std::make_shared<scene::Scene>(*narrowPassage());
+  blocked->name = "blocked";
+  blocked->start = Eigen::Vector3d(12.0, 13.0, 0.0);  // inside the front wall
+  auto o = smallOptions(1);
+  o.scenes = {blocked, narrowPassage()};
+  o.planners = {"GPMP2"};
+  o.runs = 1;
+  const auto r = bench::runBenchmark(o);
+  ASSERT_EQ(r.skipped.size(), 1u);
+  EXPECT_EQ(r.skipped[0].scene, "blocked");
+  EXPECT_NE(r.skipped[0].reason.find("in collision at t = 0"), std::string::npos);
+  EXPECT_EQ(r.scenes, std::vector<std::string>{"narrow_passage"});
+  EXPECT_EQ(r.episodes.size(), 1u);
+  const std::string md = bench::toMarkdown(r);
+  EXPECT_NE(md.find("Skipped 1 scene (start in collision at t = 0)"), std::string::npos) << md;
+  EXPECT_NE(md.find("- blocked: "), std::string::npos) << md;
+  const Json doc = JsonReader(bench::toJson(r)).document();
+  EXPECT_EQ(doc.get("skipped_scenes")->number, 1.0);
+  ASSERT_EQ(doc.get("skipped")->array.size(), 1u);
+  EXPECT_EQ(doc.get("skipped")->array[0].get("scene")->string, "blocked");
+  o.strict = true;
+  try {
+    bench::runBenchmark(o);
+    ADD_FAILURE() << "strict ran a scene whose start is in collision";
+  } catch (const bench::BenchError& e) {
+    EXPECT_NE(std::string(e.what()).find("scene blocked"), std::string::npos) << e.what();
+  }
+  o.strict = false;
+  o.scenes = {blocked};
+  EXPECT_THROW(bench::runBenchmark(o), bench::BenchError);  // nothing left to run
+}
+
+TEST(Aggregate, LimitRowsCountOnlyFeasibleEpisodes) {
+  bench::BenchResult r;
+  r.runs = 4;
+  r.scenes = {"crossing_1"};
+  r.scene_data = {nullptr};
+  r.planners.resize(1);
+  r.planners[0].label = "POSH";
+  r.episodes.resize(4);
+  r.limits.resize(4);
+  // Runs 0-2 feasible (earliest 10, 10, 20 s), run 3 not. POSH succeeds in runs 0 and 3 (3 is
+  // impossible for the limit's conservative grid but not for the robot: it still counts as a
+  // success, not as one among feasible) and fails run 1.
+  for (std::size_t i = 0; i < 4; ++i) {
+    r.limits[i].computed = true;
+    r.limits[i].feasible = i < 3;
+    r.limits[i].time_to_goal = i < 2 ? 10.0 : (i == 2 ? 20.0 : NAN);
+    r.limits[i].wall_ms = 2.0;
+    r.episodes[i].wall_seconds = 0.1;
+    auto& m = r.episodes[i].metrics;
+    m.success = i == 0 || i == 3 || i == 2;
+    m.time_to_goal = m.success ? 15.0 : -1.0;
+  }
+  const auto a = bench::aggregate(r, 0, {0}, "crossing");
+  EXPECT_EQ(a.feasible_runs, 3);
+  EXPECT_DOUBLE_EQ(a.feasible_rate, 0.75);
+  EXPECT_DOUBLE_EQ(a.limit_time_to_goal, 40.0 / 3.0);
+  EXPECT_DOUBLE_EQ(a.success_among_feasible, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(a.time_to_goal_ratio, (15.0 / 10.0 + 15.0 / 20.0) / 2.0);
+  EXPECT_DOUBLE_EQ(a.limit_ms, 2.0);
+  EXPECT_DOUBLE_EQ(a.episode_ms, 100.0);
+  const std::string md = bench::toMarkdown(r);
+  EXPECT_NE(md.find("| *Feasible (limit) (%)* | 75.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| *Success among feasible (%)* | 66.7 |"), std::string::npos) << md;
+  // Without limits the rows are blank, not zero.
+  r.limits.clear();
+  EXPECT_TRUE(std::isnan(bench::aggregate(r, 0, {0}, "crossing").feasible_rate));
 }
 
 TEST(Benchmark, MarkdownHasThePaperRows) {

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "posh/bench/BenchConfig.h"
+#include "posh/bench/Limit.h"
 #include "posh/online/Episode.h"
 #include "posh/scene/Scene.h"
 
@@ -35,7 +36,12 @@ struct BenchOptions {
   /// Command-line parameters, applied last. "key=value" goes to every selected planner that
   /// declares `key` (an error if none does); "PLANNER.key=value" to that planner only.
   std::vector<std::pair<std::string, std::string>> parameters;
-  BenchConfig config;                ///< per-planner settings (config/bench.yaml)
+  BenchConfig config;  ///< per-planner settings (config/bench.yaml)
+  /// Compute the limit (bench/Limit.h) once per (scene, run).
+  bool limit = true;
+  /// A scene whose start is in collision at t = 0 (in any of the runs' worlds) aborts the
+  /// benchmark with BenchError; otherwise it is skipped and listed in BenchResult::skipped.
+  bool strict = false;
   std::ostream* progress = nullptr;  ///< one line per finished episode, if set
 };
 
@@ -62,6 +68,12 @@ struct EpisodeOutcome {
   double wall_seconds = 0.0;  ///< wall time of the whole episode
 };
 
+/// A scene left out because its start is in collision at t = 0.
+struct SkippedScene {
+  std::string scene;
+  std::string reason;
+};
+
 struct BenchResult {
   int runs = 0;
   std::uint64_t first_run = 0;      ///< run index of the first run (BenchOptions::first_run)
@@ -72,6 +84,10 @@ struct BenchResult {
   std::vector<PlannerSpec> planners;
   /// Index (scene * planners + planner) * runs + run.
   std::vector<EpisodeOutcome> episodes;
+  /// The limit per (scene, run), index scene * runs + run; empty when not computed.
+  std::vector<LimitOutcome> limits;
+  /// Scenes not run (start in collision at t = 0), in input order; not in `scenes`.
+  std::vector<SkippedScene> skipped;
   unsigned threads = 1;
   double budget = 0.0;
   double wall_seconds = 0.0;
@@ -81,10 +97,18 @@ struct BenchResult {
   const EpisodeOutcome& at(std::size_t scene, std::size_t planner, std::size_t run) const {
     return episodes[(scene * planners.size() + planner) * static_cast<std::size_t>(runs) + run];
   }
+  /// The limit of (scene, run); null when limits were not computed.
+  const LimitOutcome* limitAt(std::size_t scene, std::size_t run) const {
+    const std::size_t i = scene * static_cast<std::size_t>(runs) + run;
+    return i < limits.size() ? &limits[i] : nullptr;
+  }
 };
 
-/// Runs every episode. @throws BenchError for invalid input (before any episode runs), and
-/// rethrows the first exception an episode raised (the other workers stop early).
+/// Runs every episode, and the limit of every (scene, run) first. Scenes whose start is in
+/// collision at t = 0 are skipped (BenchResult::skipped) unless options.strict.
+/// @throws BenchError for invalid input (before any episode runs; every scene skipped; with
+/// strict, a start in collision), and rethrows the first exception an episode raised (the other
+/// workers stop early).
 BenchResult runBenchmark(const BenchOptions& options);
 
 /// The paper's metrics over a group of episodes of one planner.
@@ -108,6 +132,15 @@ struct Aggregate {
   double min_clearance = 0.0;            ///< mean [m]
   double infeasible_steps = 0.0;         ///< mean
   double steps = 0.0;                    ///< mean
+  // ---- the limit (NaN / 0 when it was not computed) ----
+  int feasible_runs = 0;                ///< episodes the limit found feasible
+  double feasible_rate = 0.0;           ///< feasible_runs / runs
+  double limit_time_to_goal = 0.0;      ///< mean earliest arrival over the feasible [s]
+  double success_among_feasible = 0.0;  ///< successes on feasible episodes / feasible_runs
+  /// Mean over the successes on feasible episodes of time to goal / earliest arrival.
+  double time_to_goal_ratio = 0.0;
+  double limit_ms = 0.0;    ///< mean cost of the limit per episode [ms]
+  double episode_ms = 0.0;  ///< mean wall time of this planner's episodes [ms]
 };
 
 /// Aggregates the episodes of planner `planner` over the scenes `scenes` (indices).
