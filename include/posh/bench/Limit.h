@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The benchmark's limit row (docs/design.md §9): for one (scene, run), whether a collision-free
+/// The benchmark's limit row (docs/design.md §9.1): for one (scene, run), whether a collision-free
 /// trajectory to the goal exists at all and its earliest arrival, by a space-time search
 /// (graph::SpaceTimeSearch) with full knowledge of the true obstacle motion of that run's world,
 /// at the episode's own collision-check times, speed limit and goal tolerance, execution noise

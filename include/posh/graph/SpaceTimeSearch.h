@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// Space-time feasibility search ("the limit", docs/design.md §9): does a collision-free
+/// Space-time feasibility search ("the limit", docs/design.md §9.1): does a collision-free
 /// trajectory exist from a start to a goal ball, for a disc / sphere robot with a speed limit,
 /// among obstacles whose signed distances at any time a distance::DistanceSource gives, checked
 /// at a given list of times? It answers feasible and the earliest arrival in the goal ball, and
