@@ -307,7 +307,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
   double intensity_collided = 0.0, intensity_all = 0.0, distance = 0.0, switches = 0.0;
   double first = 0.0, to_goal = 0.0, clearance = 0.0, infeasible = 0.0, steps = 0.0;
   double limit_to_goal = 0.0, ratio = 0.0, limit_ms = 0.0, episode_ms = 0.0;
-  int feasible_successes = 0, ratios = 0, limits = 0;
+  int feasible_successes = 0, ratios = 0, limits = 0, undecided = 0;
   std::vector<double> step_times;
   for (const std::size_t s : scenes) {
     for (int r = 0; r < result.runs; ++r) {
@@ -317,6 +317,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
       if (const LimitOutcome* limit = result.limitAt(s, static_cast<std::size_t>(r))) {
         ++limits;
         limit_ms += limit->wall_ms;
+        undecided += !limit->feasible && !limit->proven_infeasible ? 1 : 0;
         if (limit->feasible) {
           ++a.feasible_runs;
           limit_to_goal += limit->time_to_goal;
@@ -365,6 +366,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (limits > 0) {
     a.feasible_rate = static_cast<double>(a.feasible_runs) / limits;
+    a.limit_undecided_rate = static_cast<double>(undecided) / limits;
     a.limit_ms = limit_ms / limits;
     a.limit_time_to_goal = a.feasible_runs > 0 ? limit_to_goal / a.feasible_runs : nan;
     a.success_among_feasible =
@@ -372,6 +374,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
     a.time_to_goal_ratio = ratios > 0 ? ratio / ratios : nan;
   } else {
     a.feasible_rate = a.limit_time_to_goal = a.success_among_feasible = nan;
+    a.limit_undecided_rate = nan;
     a.time_to_goal_ratio = a.limit_ms = nan;
   }
   return a;

@@ -84,9 +84,32 @@ LimitOutcome computeLimit(const std::shared_ptr<const scene::Scene>& sc, std::ui
     if (std::isfinite(motion.present_until)) problem.vanish_times.push_back(motion.present_until);
   }
   graph::SpaceTimeSearch search(truth, options);
-  const graph::SpaceTimeResult r = search.solve(problem);
+  graph::SpaceTimeResult r = search.solve(problem);
   LimitOutcome out;
   out.computed = true;
+  out.searches = 1;
+  const bool automatic = options.layer_stride == 0 && !(options.resolution > 0) &&
+                         options.bound == graph::SpaceTimeOptions::Bound::Conservative;
+  if (!r.feasible && automatic) {
+    // Inflation between checks is what misses tight passes most (measured on forest seeds 6
+    // and 9 of `posh bench --family forest`): again with a check per layer.
+    graph::SpaceTimeOptions exact = options;
+    exact.max_inflation_per_radius = 0.0;
+    exact.reach_cells = 1.0;
+    graph::SpaceTimeSearch retry(truth, exact);
+    const graph::SpaceTimeResult again = retry.solve(problem);
+    ++out.searches;
+    if (again.feasible) {
+      r = again;
+    } else {
+      graph::SpaceTimeOptions optimistic = options;
+      optimistic.bound = graph::SpaceTimeOptions::Bound::Optimistic;
+      optimistic.layer_stride = samples_per_step;
+      graph::SpaceTimeSearch bound(truth, optimistic);
+      out.proven_infeasible = !bound.solve(problem).feasible;
+      ++out.searches;
+    }
+  }
   out.feasible = r.feasible;
   out.time_to_goal = r.feasible ? r.arrival_time : std::numeric_limits<double>::quiet_NaN();
   out.resolution = r.resolution;

@@ -52,7 +52,8 @@ void jsonEntry(util::JsonWriter& j, const Aggregate& a) {
            {"limit_time_to_goal", &Aggregate::limit_time_to_goal}});
   j.key("extra").beginObject();
   j.key("feasible_runs").value(a.feasible_runs);
-  metrics({{"success_among_feasible", &Aggregate::success_among_feasible},
+  metrics({{"limit_undecided_rate", &Aggregate::limit_undecided_rate},
+           {"success_among_feasible", &Aggregate::success_among_feasible},
            {"time_to_goal_ratio", &Aggregate::time_to_goal_ratio},
            {"limit_ms", &Aggregate::limit_ms},
            {"episode_ms", &Aggregate::episode_ms}});
@@ -110,6 +111,8 @@ std::vector<Row> paperRows() {
       // The limit (bench/Limit.h): the same for every planner of a set.
       {"*Feasible (limit) (%)*", Best::None, nullptr,
        [](const Aggregate& a) { return fixed(100.0 * a.feasible_rate, 1); }, 1},
+      {"*Limit undecided (%)*", Best::None, nullptr,
+       [](const Aggregate& a) { return fixed(100.0 * a.limit_undecided_rate, 1); }, 1},
       {"*Success among feasible (%)*", Best::None, nullptr,
        [](const Aggregate& a) { return fixed(100.0 * a.success_among_feasible, 1); }, 1},
       {"*Earliest arrival (limit) (s)*", Best::None, nullptr,
@@ -221,7 +224,8 @@ std::string toMarkdown(const BenchResult& result) {
     md << "Feasible (limit): a collision-free trajectory exists for the episode's world (a "
        << "space-time search with the true obstacle motion, the speed limit, the episode's "
        << "collision samples and goal tolerance, no noise; conservative: a feasible verdict is "
-       << "proven). Earliest arrival: its earliest time within the goal tolerance. Cost: "
+       << "proven; undecided: not found and not proven impossible by the optimistic bound). "
+       << "Earliest arrival: its earliest time within the goal tolerance. Cost: "
        << fixed(limit_ms / static_cast<double>(result.limits.size()), 1)
        << " ms per (scene, run) against "
        << fixed(episode_ms / static_cast<double>(std::max<std::size_t>(1, result.episodes.size())),

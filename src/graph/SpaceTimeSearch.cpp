@@ -108,30 +108,45 @@ void SpaceTimeSearch::build(const SpaceTimeProblem& p) {
   for (int a = 0; a < dim_; ++a) volume *= p.upper[a] - p.lower[a];
   const double h_cap = std::pow(
       volume / static_cast<double>(std::max<std::size_t>(1, options_.max_cells)), 1.0 / dim_);
+  if (!(options_.reach_cells > 0) || !(options_.max_inflation_per_radius >= 0)) {
+    fail("reach_cells must be > 0 and max_inflation_per_radius >= 0");
+  }
   if (options_.resolution > 0) {
     h_ = options_.resolution;
   } else {
-    h_ = std::max(p.robot_radius * SpaceTimeOptions::kCellPerRadius, h_cap);
+    h_ = std::max(p.robot_radius * options_.cell_per_radius, h_cap);
   }
-  // Check times per layer: the fewest (the least inflation) whose reach spans kReachCells cells,
-  // so that grid directions lose little speed.
   m_ = options_.layer_stride;
   if (m_ < 0) fail("layer_stride must be >= 0");
   if (m_ > 0 && p.arrival_stride % m_ != 0) fail("layer_stride must divide arrival_stride");
   if (m_ == 0) {
-    // ... but an inflation v m dt / 2 of at most kMaxInflationPerRadius robot radii: then the
-    // cells shrink to keep the reach.
-    const double max_inflation = SpaceTimeOptions::kMaxInflationPerRadius * p.robot_radius;
-    m_ = 1;
+    // Check times per layer: the fewest whose reach spans reach_cells cells (grid directions
+    // then lose little speed) ...
+    const auto reach_of = [&](int m) { return p.max_speed * m * dt_check; };
+    const auto inflation_of = [&](int m) { return p.max_speed * (m / 2) * dt_check; };
+    int m_reach = p.arrival_stride;
     for (int m = 1; m <= p.arrival_stride; ++m) {
-      if (p.arrival_stride % m != 0) continue;
-      if (m > 1 && p.max_speed * (m / 2) * dt_check > max_inflation * (1 + 1e-9)) break;
-      m_ = m;
-      if (p.max_speed * m * dt_check >= SpaceTimeOptions::kReachCells * h_) break;
+      if (p.arrival_stride % m == 0 && reach_of(m) >= options_.reach_cells * h_) {
+        m_reach = m;
+        break;
+      }
     }
-    if (options_.resolution <= 0) {
-      h_ = std::max(std::min(h_, p.max_speed * m_ * dt_check / SpaceTimeOptions::kReachCells),
-                    h_cap);
+    m_ = m_reach;
+    // ... unless that inflates by more than max_inflation_per_radius robot radii: then fewer
+    // check times and smaller cells, if the cell count allows them.
+    const double max_inflation = options_.max_inflation_per_radius * p.robot_radius;
+    if (inflation_of(m_reach) > max_inflation * (1 + 1e-9) && options_.resolution <= 0) {
+      int m_small = 1;
+      for (int m = 1; m < m_reach; ++m) {
+        if (p.arrival_stride % m == 0 && inflation_of(m) <= max_inflation * (1 + 1e-9)) {
+          m_small = m;
+        }
+      }
+      const double h_small = reach_of(m_small) / options_.reach_cells;
+      if (h_small >= h_cap) {
+        m_ = m_small;
+        h_ = std::min(h_, h_small);
+      }
     }
   }
   layer_count_ = K / static_cast<std::size_t>(m_) + 1;

@@ -6,8 +6,8 @@
 
 #include <cmath>
 #include <memory>
-#include <queue>
 #include <string>
+#include <vector>
 
 #include "posh/bench/Limit.h"
 #include "posh/graph/SpaceTimeSearch.h"
@@ -125,6 +125,20 @@ TEST(Limit, GapThatOpensLateNeedsWaiting) {
   EXPECT_LE(coarse.time_to_goal, 21.5);
 }
 
+TEST(Limit, RetriesWithoutInflationThenProvesWhatItCan) {
+  // The default grid's layers are half a second apart here, and the door's appearance at 9.25 s
+  // falls between them, where the check is inflated by 0.25 m: the retry with a layer per check
+  // finds the way.
+  const auto just = computeLimit(doorScene(9.25, 100, 20), 0, kSamples);
+  EXPECT_TRUE(just.feasible);
+  EXPECT_EQ(just.searches, 2);
+  // Closing at 5 s leaves no way even for the optimistic bound: proven infeasible.
+  const auto shut = computeLimit(doorScene(5, 100, 20), 0, kSamples);
+  EXPECT_FALSE(shut.feasible);
+  EXPECT_TRUE(shut.proven_infeasible);
+  EXPECT_EQ(shut.searches, 3);
+}
+
 // Runs the search directly (for its path) on a scene at run 0 with the episode's check times.
 posh::graph::SpaceTimeResult solveScene(const std::shared_ptr<const posh::scene::Scene>& sc,
                                         SpaceTimeOptions options,
@@ -179,19 +193,29 @@ void expectRealTrajectory(const std::shared_ptr<const posh::scene::Scene>& sc,
 }
 
 TEST(Limit, ConservativePathsAreRealTrajectories) {
-  for (const auto& sc : {doorScene(9.25, 100, 20), doorScene(0, 12, 25)}) {
-    posh::graph::SpaceTimeProblem p;
-    const auto r = solveScene(sc, {}, &p);
-    expectRealTrajectory(sc, r, p);
-  }
+  // The default grid and the one computeLimit retries with (no inflation between checks): what
+  // either finds is a real trajectory, and one of them finds one on each of these scenes.
+  SpaceTimeOptions retry;
+  retry.max_inflation_per_radius = 0.0;
+  retry.reach_cells = 1.0;
+  std::vector<std::shared_ptr<const posh::scene::Scene>> scenes = {doorScene(9.25, 100, 20),
+                                                                   doorScene(0, 12, 25)};
   // A committed scene with a moving guard, and a 3D one.
   for (const char* file : {"/scenes/narrow_passage.yaml", "/scenes/pillars_3d.yaml"}) {
-    auto sc = std::make_shared<const posh::scene::Scene>(
-        posh::scene::loadScene(std::string(POSH_SOURCE_DIR) + file));
-    posh::graph::SpaceTimeProblem p;
-    const auto r = solveScene(sc, {}, &p);
-    SCOPED_TRACE(file);
-    expectRealTrajectory(sc, r, p);
+    scenes.push_back(std::make_shared<const posh::scene::Scene>(
+        posh::scene::loadScene(std::string(POSH_SOURCE_DIR) + file)));
+  }
+  for (const auto& sc : scenes) {
+    SCOPED_TRACE(sc->name);
+    bool found = false;
+    for (const SpaceTimeOptions& options : {SpaceTimeOptions{}, retry}) {
+      posh::graph::SpaceTimeProblem p;
+      const auto r = solveScene(sc, options, &p);
+      if (!r.feasible) continue;
+      found = true;
+      expectRealTrajectory(sc, r, p);
+    }
+    EXPECT_TRUE(found);
   }
 }
 

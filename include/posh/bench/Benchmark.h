@@ -133,8 +133,10 @@ struct Aggregate {
   double infeasible_steps = 0.0;         ///< mean
   double steps = 0.0;                    ///< mean
   // ---- the limit (NaN / 0 when it was not computed) ----
-  int feasible_runs = 0;                ///< episodes the limit found feasible
-  double feasible_rate = 0.0;           ///< feasible_runs / runs
+  int feasible_runs = 0;       ///< episodes the limit found feasible
+  double feasible_rate = 0.0;  ///< feasible_runs / runs
+  /// Runs neither found feasible nor proven infeasible / runs (LimitOutcome::proven_infeasible).
+  double limit_undecided_rate = 0.0;
   double limit_time_to_goal = 0.0;      ///< mean earliest arrival over the feasible [s]
   double success_among_feasible = 0.0;  ///< successes on feasible episodes / feasible_runs
   /// Mean over the successes on feasible episodes of time to goal / earliest arrival.

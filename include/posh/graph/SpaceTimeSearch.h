@@ -72,24 +72,23 @@ struct SpaceTimeOptions {
   enum class Bound { Conservative, Optimistic };
   Bound bound = Bound::Conservative;
   /// Check times per layer (a divisor of the problem's arrival_stride); 0: the fewest whose
-  /// reach v m dt spans kReachCells cells, but with an inflation v (m / 2) dt of at most
-  /// kMaxInflationPerRadius robot radii (and with resolution 0 the cells shrink to keep the
-  /// reach).
+  /// reach v m dt spans reach_cells cells, unless that inflates by more than
+  /// max_inflation_per_radius robot radii (v (m / 2) dt): then fewer and, with resolution 0,
+  /// smaller cells that keep the reach, if max_cells allows them.
   int layer_stride = 0;
-  /// Cell side [m]; 0: kCellPerRadius robot radii, coarser if the layer would have more than
+  /// Cell side [m]; 0: cell_per_radius robot radii, coarser if the layer would have more than
   /// max_cells cells or the layers would exceed max_memory_bytes.
   double resolution = 0.0;
+  double cell_per_radius = 0.25;
+  /// A reach of 3 cells keeps the worst grid direction near 90 % of the speed limit.
+  double reach_cells = 3.0;
+  double max_inflation_per_radius = 0.5;
   /// Return one trajectory (SpaceTimeResult::path).
   bool path = false;
   /// With resolution 0: cells per layer at most (the cell side grows to fit).
-  std::size_t max_cells = std::size_t{1} << 20;
+  std::size_t max_cells = std::size_t{1} << 18;
   /// Refuse problems whose layers would need more memory than this [bytes].
   std::size_t max_memory_bytes = std::size_t{1} << 30;
-
-  /// Defaults. A reach of 3 cells keeps the worst grid direction near 90 % of the speed limit.
-  static constexpr double kCellPerRadius = 0.25;
-  static constexpr double kReachCells = 3.0;
-  static constexpr double kMaxInflationPerRadius = 0.3;
 };
 
 struct SpaceTimeResult {
