@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -44,6 +46,16 @@ Word blockMask(int x0, int s, int nx) {
 
 SpaceTimeSearch::SpaceTimeSearch(const distance::DistanceSource& source, SpaceTimeOptions options)
     : source_(source), options_(options) {}
+
+template <typename T>
+T* SpaceTimeSearch::ZeroedArray<T>::ensure(std::size_t n) {
+  if (n > size || !data) {
+    data.reset(static_cast<T*>(std::calloc(std::max<std::size_t>(n, 1), sizeof(T))));
+    if (!data) throw std::bad_alloc();
+    size = std::max<std::size_t>(n, 1);
+  }
+  return data.get();
+}
 
 double SpaceTimeSearch::norm(const Eigen::Vector3d& v) const {
   return dim_ == 3 ? v.norm() : std::hypot(v.x(), v.y());
@@ -213,8 +225,11 @@ void SpaceTimeSearch::build(const SpaceTimeProblem& p) {
     }
     node_count += level_nodes;
   }
-  nodes_.assign(reuse_ ? node_count : 0, NodeBounds{});
-  layers_.assign(layer_count_ * layer_words_, 0);
+  if (reuse_) nodes_.ensure(node_count);
+  ++solve_id_;
+  // Every layer but the first is written whole before it is read (dilate()).
+  layers_ = layer_store_.ensure(layer_count_ * layer_words_);
+  std::fill(layers_, layers_ + layer_words_, Word{0});
   static_free_.assign(layer_words_, 0);
   goal_.assign(layer_words_, 0);
   tmp_.assign(layer_words_, 0);
@@ -295,9 +310,10 @@ void SpaceTimeSearch::classify(Word* set, double t, double threshold, bool stati
   bool query = true;
   if (reuse_ && !static_pass) {
     const int* dims = &level_dims_[3 * static_cast<std::size_t>(level)];
-    node = &nodes_[level_offset_[level] +
-                   (static_cast<std::size_t>(z0 / s) * dims[1] + y0 / s) * dims[0] + x0 / s];
-    if (node->epoch == epoch_) {
+    node = &nodes_.data
+                .get()[level_offset_[level] +
+                       (static_cast<std::size_t>(z0 / s) * dims[1] + y0 / s) * dims[0] + x0 / s];
+    if (node->solve == solve_id_ && node->epoch == epoch_) {
       const double drift = problem_->max_obstacle_speed * std::fabs(t - node->t) + kFloatSlack;
       if (node->lo - drift >= threshold) return;  // all free
       if (node->hi + drift < threshold) {         // all in collision
@@ -320,6 +336,7 @@ void SpaceTimeSearch::classify(Word* set, double t, double threshold, bool stati
       node->hi = d < cutoff ? static_cast<float>(d + rho) : std::numeric_limits<float>::infinity();
       node->t = t;
       node->epoch = epoch_;
+      node->solve = solve_id_;
     }
     if (std::min(d, cutoff) >= threshold + rho) return;  // all free
     if (d + rho < threshold) {                           // all in collision
@@ -445,16 +462,16 @@ void SpaceTimeSearch::extractPath(const SpaceTimeProblem& p, SpaceTimeResult& re
   // In the goal ball at the arrival, back through predecessors (every cell of B_k+1 has one in
   // B_k), forward through successors (every cell of B_k has one in B_k+1).
   if (ka > 0) {
-    const Word* at = layers_.data() + ka * layer_words_;
+    const Word* at = layers_ + ka * layer_words_;
     for (std::size_t i = 0; i < layer_words_; ++i) tmp_[i] = at[i] & goal_[i];
     const double anywhere = h_ * (n_[0] + n_[1] + n_[2]);
     if (!nearestIn(tmp_.data(), p.goal, anywhere, p.goal, path[ka])) return;
     for (std::size_t k = ka - 1; k >= 1; --k) {
-      nearestIn(layers_.data() + k * layer_words_, path[k + 1], reach(k), path[k + 1], path[k]);
+      nearestIn(layers_ + k * layer_words_, path[k + 1], reach(k), path[k + 1], path[k]);
     }
   }
   for (std::size_t k = ka; k < last; ++k) {
-    nearestIn(layers_.data() + (k + 1) * layer_words_, path[k], reach(k), p.goal, path[k + 1]);
+    nearestIn(layers_ + (k + 1) * layer_words_, path[k], reach(k), p.goal, path[k + 1]);
   }
 }
 
@@ -503,7 +520,7 @@ SpaceTimeResult SpaceTimeSearch::solve(const SpaceTimeProblem& p) {
   }
   // Forward: R_0 = {start}, R_k+1 = dilate(R_k) ∩ Free_k+1.
   for (std::size_t k = 0; k <= last; ++k) {
-    Word* cur = layers_.data() + k * layer_words_;
+    Word* cur = layers_ + k * layer_words_;
     if (k == 0) {
       const std::size_t row = static_cast<std::size_t>(start_cell_[2]) * n_[1] + start_cell_[1];
       cur[row * words_per_row_ + start_cell_[0] / kBits] |= Word{1} << (start_cell_[0] % kBits);
@@ -515,14 +532,14 @@ SpaceTimeResult SpaceTimeSearch::solve(const SpaceTimeProblem& p) {
     if (!anyBit(cur, layer_words_)) return finish();  // nowhere to be at t_k
   }
   // Backward: B_last = R_last ∩ Goal, B_k = R_k ∩ dilate(B_k+1), in place.
-  Word* end = layers_.data() + last * layer_words_;
+  Word* end = layers_ + last * layer_words_;
   for (std::size_t i = 0; i < layer_words_; ++i) end[i] &= goal_[i];
   if (!anyBit(end, layer_words_)) return finish();
   result.feasible = true;
   const std::size_t stride = static_cast<std::size_t>(p.arrival_stride);
   std::size_t earliest = last;  // times.size() - 1 is a multiple of the stride
   for (std::size_t k = last; k-- > 0;) {
-    Word* cur = layers_.data() + k * layer_words_;
+    Word* cur = layers_ + k * layer_words_;
     dilate(cur + layer_words_, reach(k) / h_, tmp_.data());
     for (std::size_t i = 0; i < layer_words_; ++i) cur[i] &= tmp_[i];
     if ((k * m) % stride == 0 && intersects(cur, goal_.data())) earliest = k;

@@ -32,7 +32,9 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include "posh/distance/DistanceSource.h"
@@ -163,11 +165,24 @@ class SpaceTimeSearch {
   // obstacles' signed distance over its cells at time t, valid while the set of present
   // obstacles is that of `epoch`.
   struct NodeBounds {
-    float lo = 0, hi = 0;     // widened by kFloatSlack when used [m]
-    double t = 0;             // [s]
-    std::int32_t epoch = -1;  // -1: nothing known
+    float lo, hi;         // widened by kFloatSlack when used [m]
+    double t;             // [s]
+    std::int32_t epoch;   // of the present set at t
+    std::uint32_t solve;  // solve() that wrote it; others are unknown (0: never written)
   };
-  std::vector<NodeBounds> nodes_;
+  // Zero-filled on allocation (calloc: pages the search never touches cost nothing), reused by
+  // later solves of the same size or smaller.
+  template <typename T>
+  struct ZeroedArray {
+    struct Free {
+      void operator()(T* p) const { std::free(p); }
+    };
+    std::unique_ptr<T, Free> data;
+    std::size_t size = 0;
+    T* ensure(std::size_t n);  // at least n elements; contents kept only if not grown
+  };
+  ZeroedArray<NodeBounds> nodes_;
+  std::uint32_t solve_id_ = 0;
   std::vector<std::size_t> level_offset_;  // first node of each level
   std::vector<int> level_dims_;            // 3 per level: nodes along x, y, z
   int top_block_ = 64;
@@ -176,7 +191,8 @@ class SpaceTimeSearch {
   std::vector<double> appear_, vanish_;  // sorted
   std::int32_t epochOf(double t) const;
   // Scratch.
-  std::vector<Word> layers_;       // R_k, overwritten by B_k backwards
+  ZeroedArray<Word> layer_store_;  // R_k, overwritten by B_k backwards
+  Word* layers_ = nullptr;
   std::vector<Word> static_free_;  // cells free of the static obstacles
   std::vector<Word> goal_;         // cells in the goal ball
   std::vector<Word> hdil_;         // horizontal dilations H_0 .. H_M of one layer
