@@ -681,4 +681,25 @@ TEST(BenchCli, InvalidInputExitsTwo) {
   fs::remove(cfg);
 }
 
+TEST(BenchCli, StartInCollisionIsSkippedOrStrictStops) {
+  const fs::path blocked =
+      fs::temp_directory_path() / ("posh_blocked_" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(blocked) << "name: blocked\n"
+                            "workspace: {dimension: 2, lower: [0, 0], upper: [10, 10]}\n"
+                            "robot: {radius: 0.5, max_speed: 2.0}\n"
+                            "start: [5, 5]\ngoal: [9, 9]\nhorizon: {duration: 2, dt: 0.5}\n"
+                            "obstacles:\n"
+                            "  - {name: rock, shape: circle, radius: 1, center: [5, 5.5]}\n";
+  const std::string scenes = "--scenes " + blocked.string() + " scenes/multi_obstacle.yaml ";
+  std::string out;
+  EXPECT_EQ(runCli(scenes + "--planners GPMP2 --runs 1 --budget 0.05 --quiet", &out), 0) << out;
+  EXPECT_NE(out.find("Skipped 1 scene (start in collision at t = 0)"), std::string::npos) << out;
+  EXPECT_NE(out.find("- blocked: the start is in collision"), std::string::npos) << out;
+  EXPECT_NE(out.find("## multi_obstacle"), std::string::npos) << out;
+  EXPECT_EQ(runCli(scenes + "--planners GPMP2 --runs 1 --budget 0.05 --quiet --strict", &out), 2);
+  EXPECT_NE(out.find("scene blocked: the start is in collision at t = 0"), std::string::npos)
+      << out;
+  fs::remove(blocked);
+}
+
 }  // namespace
