@@ -65,11 +65,13 @@ def generate(family, seed):
 
 
 def import_tracks(path, fps, radius, start, goal, window=None, transform=None, map=None,
-                  name="tracks", robot_radius=0.3, robot_speed=1.5, dt=0.5, output=None):
-    """The scene `posh scene import-tracks` makes from a track file (frame id x y per line):
-    one circle of `radius` per person, times frame / fps [s]. window=(t0, t1) keeps part of
-    the recording; transform=(scale, rotation, tx, ty); map= a map_server YAML (referred to
-    relative to `output`, the file the scene will be written to, or the current folder)."""
+                  name="tracks", robot_radius=0.3, robot_speed=1.5, dt=0.5, output=None,
+                  columns=None):
+    """The scene `posh scene import-tracks` makes from a track file (frame id x y per line,
+    further columns ignored): one circle of `radius` per person, times frame / fps [s].
+    window=(t0, t1) keeps part of the recording; transform=(scale, rotation, tx, ty); map= a
+    map_server YAML (referred to relative to `output`, the file the scene will be written to,
+    or the current folder); columns= another layout, as --columns ('frame id x z y vx vz vy')."""
     o = _posh.TrackSceneOptions()
     o.file = _os.fspath(path)
     o.name = str(name)
@@ -91,6 +93,11 @@ def import_tracks(path, fps, radius, start, goal, window=None, transform=None, m
         o.map = _os.fspath(map)
     if output is not None:
         o.output = _os.fspath(output)
+    if columns is not None:
+        try:
+            o.columns = _posh.parse_track_columns(str(columns))
+        except ValueError as e:
+            raise ParameterError("columns: " + str(e)) from None
     scene, _summary = _posh.import_tracks(o)
     return scene
 

@@ -190,6 +190,7 @@ PYBIND11_MODULE(_posh, m) {
       },
       py::arg("scene"), py::arg("t"), py::arg("run") = 0);
 
+  m.def("parse_track_columns", &scene::parseTrackColumns);
   m.def("import_tracks", [](const scene::TrackSceneOptions& options) {
     scene::TrackReport report;
     scene::Scene s = scene::importTrackScene(options, report);
@@ -210,7 +211,8 @@ PYBIND11_MODULE(_posh, m) {
       .def_readwrite("map", &scene::TrackSceneOptions::map)
       .def_readwrite("output", &scene::TrackSceneOptions::output)
       .def_readwrite("start", &scene::TrackSceneOptions::start)
-      .def_readwrite("goal", &scene::TrackSceneOptions::goal);
+      .def_readwrite("goal", &scene::TrackSceneOptions::goal)
+      .def_readwrite("columns", &scene::TrackSceneOptions::columns);
 
   m.def("plan_json", [](std::shared_ptr<scene::Scene> s, const std::string& planner,
                         const Params& params, double time_limit) {

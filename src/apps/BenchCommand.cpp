@@ -2,7 +2,7 @@
 //            [--first-run K] [--threads N]
 //            [--budget S]
 //            [--set key=value ...] [--config FILE] [--json FILE] [--markdown FILE]
-//            [--ompl-log FILE] [--plots DIR] [--shard K/N]
+//            [--ompl-log FILE] [--plots DIR] [--strict] [--no-limit] [--shard K/N]
 // posh bench merge A.json B.json ... --json OUT [--markdown OUT] [--plots DIR]
 #include <algorithm>
 #include <chrono>
@@ -39,7 +39,7 @@ const char* kBenchUsage =
     "                  [--threads N] [--budget SECONDS] [--set key=value ...]\n"
     "                  [--config FILE | --no-config] [--json FILE] [--markdown FILE]\n"
     "                  [--ompl-log FILE] [--plots DIR] [--windows SECONDS [--window-step S]]\n"
-    "                  [--shard K/N] [--quiet] [--verbose]\n"
+    "                  [--strict] [--no-limit] [--shard K/N] [--quiet] [--verbose]\n"
     "       posh bench merge SHARD.json... --json FILE [--markdown FILE] [--plots DIR]\n"
     "  Monte-Carlo benchmark (docs/design.md §9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
@@ -71,6 +71,10 @@ const char* kBenchUsage =
     "               scene NAME_wKKK per window start (k * --window-step, default SECONDS):\n"
     "               a recording gives as many worlds as it has windows (use --runs 1 for\n"
     "               one episode per window); the tables group them as the NAME family\n"
+    "  --strict     stop with an error at a scene whose start is in collision at t = 0\n"
+    "               (default: skip it, counted and named in the tables and the JSON)\n"
+    "  --no-limit   do not compute the limit (the feasible row: whether a collision-free\n"
+    "               trajectory exists in each episode's world, and its earliest arrival)\n"
     "  --shard      run shard K of N (K from 0): the episodes whose index is K modulo N\n"
     "               (scene-major, then planner, then run); needs --json, which then holds\n"
     "               the shard's episodes for `posh bench merge` (Slurm arrays, GNU parallel)\n"
@@ -211,12 +215,15 @@ int benchCommand(const Args& args) {
   std::uint64_t seed_first = 0, seed_last = 19;
   std::string config_file, json, markdown, ompl_log, plots;
   bool no_config = false, quiet = false, verbose = false, sharded = false;
+  bool strict = false, no_limit = false;
   double window_length = 0.0, window_step = 0.0;
   try {
     ArgParser()
         .flag("--quiet", quiet)
         .flag("--verbose", verbose)
         .flag("--no-config", no_config)
+        .flag("--strict", strict)
+        .flag("--no-limit", no_limit)
         .list("--scenes", "FILE", [&](const std::string& f) { scene_files.push_back(f); })
         .option("--planners",
                 [&](const std::string& v) {
@@ -312,6 +319,8 @@ int benchCommand(const Args& args) {
     std::cerr << "posh bench: " << e.what() << "\n" << kBenchUsage;
     return 2;
   }
+  options.strict = strict;
+  options.limit = !no_limit;
   if (options.threads == 0) options.threads = std::max(1u, std::thread::hardware_concurrency());
   // Before the planners are probed: OMPL reports every parameter it sets at debug level, and
   // sampling planners an error at every step whose measured start is in collision (the

@@ -18,7 +18,7 @@ namespace {
 
 using online::EpisodeMetrics;
 
-constexpr int kFormatVersion = 1;
+constexpr int kFormatVersion = 2;  // 2: limits and skipped scenes
 constexpr const char* kFormatKey = "posh_bench_shard";
 constexpr std::size_t kMaxShards = 1000000;
 
@@ -263,6 +263,31 @@ std::string toShardJson(const BenchResult& result) {
     j.endObject();
   }
   j.lineBreak(1).endArray();
+  // The limits this shard computed (index scene * runs + run), and the scenes every shard
+  // skipped alike (the skip is decided before any work is split).
+  j.lineBreak(1).key("limit_count").value(result.limits.size());
+  j.lineBreak(1).key("limits").beginArray();
+  for (std::size_t i = 0; i < result.limits.size(); ++i) {
+    const LimitOutcome& l = result.limits[i];
+    if (!l.computed) continue;  // not in this shard
+    j.lineBreak(2).beginObject();
+    j.key("index").value(i);
+    j.key("feasible").value(l.feasible);
+    j.key("proven_infeasible").value(l.proven_infeasible);
+    j.key("searches").value(l.searches);
+    number(j.key("time_to_goal"), l.time_to_goal);
+    number(j.key("wall_ms"), l.wall_ms);
+    number(j.key("resolution"), l.resolution);
+    j.key("layer_stride").value(l.layer_stride);
+    j.key("distance_queries").value(l.distance_queries);
+    j.endObject();
+  }
+  j.lineBreak(1).endArray();
+  j.lineBreak(1).key("skipped").beginArray();
+  for (const auto& k : result.skipped) {
+    j.beginObject().key("scene").value(k.scene).key("reason").value(k.reason).endObject();
+  }
+  j.endArray();
   j.endObject();
   return j.str() + "\n";
 }
@@ -271,7 +296,8 @@ BenchResult mergeShards(const std::vector<ShardText>& shards) {
   if (shards.empty()) throw BenchError("no shard files to merge");
   BenchResult result;
   std::optional<Campaign> campaign;
-  std::vector<std::string> owner;  // per episode index: the file it came from, "" if none yet
+  std::vector<std::string> owner;        // per episode index: the file it came from, "" if none yet
+  std::vector<std::string> limit_owner;  // the same per limit index
   for (const auto& shard : shards) {
     const Reader r(shard.name);
     YAML::Node root;
@@ -321,6 +347,18 @@ BenchResult mergeShards(const std::vector<ShardText>& shards) {
       result.planners = c.planners;
       result.episodes.resize(total);
       owner.assign(total, "");
+      const std::uint64_t limits = r.count(r.field(root, "limit_count", "the file"), "limit_count");
+      if (limits != 0 && limits != c.scenes.size() * static_cast<std::size_t>(c.runs)) {
+        r.fail(root["limit_count"], "limit_count must be 0 or scenes x runs");
+      }
+      result.limits.resize(limits);
+      limit_owner.assign(limits, "");
+      const YAML::Node skipped = r.field(root, "skipped", "the file");
+      if (!skipped.IsSequence()) r.fail(skipped, "skipped must be a list");
+      for (const auto& k : skipped) {
+        result.skipped.push_back({r.text(r.field(k, "scene", "a skipped scene"), "scene"),
+                                  r.text(r.field(k, "reason", "a skipped scene"), "reason")});
+      }
       result.started = r.text(r.field(root, "started", "the file"), "started");
     } else {
       const std::string d = difference(*campaign, c);
@@ -375,6 +413,35 @@ BenchResult mergeShards(const std::vector<ShardText>& shards) {
       owner[index] = shard.name;
       result.episodes[index] = std::move(out);
     }
+    if (r.count(r.field(root, "limit_count", "the file"), "limit_count") != result.limits.size()) {
+      r.fail(root["limit_count"], "limit_count differs from " + shards.front().name + "'s");
+    }
+    const YAML::Node limits = r.field(root, "limits", "the file");
+    if (!limits.IsSequence()) r.fail(limits, "limits must be a list");
+    for (const auto& l : limits) {
+      const std::uint64_t index = r.count(r.field(l, "index", "a limit"), "index");
+      if (index >= result.limits.size()) {
+        r.fail(l, "limit index " + std::to_string(index) +
+                      " >= " + std::to_string(result.limits.size()) + " limits of the campaign");
+      }
+      if (!limit_owner[index].empty()) {
+        r.fail(l, "limit " + std::to_string(index) + " is also in " + limit_owner[index]);
+      }
+      LimitOutcome out;
+      out.computed = true;
+      out.feasible = r.boolean(r.field(l, "feasible", "a limit"), "feasible");
+      out.proven_infeasible =
+          r.boolean(r.field(l, "proven_infeasible", "a limit"), "proven_infeasible");
+      out.searches = r.integer(r.field(l, "searches", "a limit"), "searches");
+      out.time_to_goal = r.real(r.field(l, "time_to_goal", "a limit"), "time_to_goal");
+      out.wall_ms = r.real(r.field(l, "wall_ms", "a limit"), "wall_ms");
+      out.resolution = r.real(r.field(l, "resolution", "a limit"), "resolution");
+      out.layer_stride = r.integer(r.field(l, "layer_stride", "a limit"), "layer_stride");
+      out.distance_queries = static_cast<std::int64_t>(
+          r.count(r.field(l, "distance_queries", "a limit"), "distance_queries"));
+      limit_owner[index] = shard.name;
+      result.limits[index] = out;
+    }
   }
   std::size_t missing = 0;
   std::string first_missing;
@@ -386,6 +453,15 @@ BenchResult mergeShards(const std::vector<ShardText>& shards) {
     throw BenchError("the shards hold " + std::to_string(owner.size() - missing) + " of " +
                      std::to_string(owner.size()) + " episodes: " + std::to_string(missing) +
                      " missing, the first is episode " + first_missing +
+                     " (is a shard file left out?)");
+  }
+  for (std::size_t i = 0; i < limit_owner.size(); ++i) {
+    if (!limit_owner[i].empty()) continue;
+    throw BenchError("the shards hold " +
+                     std::to_string(std::count_if(limit_owner.begin(), limit_owner.end(),
+                                                  [](const auto& o) { return !o.empty(); })) +
+                     " of " + std::to_string(limit_owner.size()) +
+                     " limits: the first missing is limit " + std::to_string(i) +
                      " (is a shard file left out?)");
   }
   return result;

@@ -38,6 +38,7 @@ Scene importTrackScene(const TrackSceneOptions& options, TrackReport& report) {
   requirePositive(file, "dt", options.dt);
   TrackReadOptions read;
   read.fps = options.fps;
+  read.columns = options.columns;
   if (options.transform) {
     const auto& t = *options.transform;
     if (!(t[0] > 0)) fail(file, "transform: SCALE must be > 0");

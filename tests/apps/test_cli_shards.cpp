@@ -41,9 +41,11 @@ std::string read(const fs::path& file) {
   return s.str();
 }
 
-// The bench JSON without its timing fields (time_first_ms, time_step_ms, time_step_p95_ms).
+// The bench JSON without its timing fields (time_first_ms, time_step_ms, time_step_p95_ms, and
+// the limit's and the episodes' wall times limit_ms and episode_ms).
 std::string withoutTiming(const std::string& json) {
-  return std::regex_replace(json, std::regex("\"time_(first|step|step_p95)_ms\": [^,}]*"), "");
+  return std::regex_replace(
+      json, std::regex("\"(time_(first|step|step_p95)|limit|episode)_ms\": [^,}]*"), "");
 }
 
 class CliShards : public ::testing::Test {

@@ -12,7 +12,8 @@ SOURCE_DIR = os.environ.get("POSH_SOURCE_DIR",
 CLI = os.environ.get("POSH_CLI", os.path.join(SOURCE_DIR, "build", "posh"))
 
 # Fields that measure time: they differ between any two runs, Python or CLI.
-TIMING_FIELDS = {"time_ms", "time_first_ms", "time_step_ms", "time_step_p95_ms", "compute_ms"}
+TIMING_FIELDS = {"time_ms", "time_first_ms", "time_step_ms", "time_step_p95_ms", "compute_ms",
+                 "limit_ms", "episode_ms", "wall_ms"}
 
 
 def scene_path(name):

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "posh/scene/Scene.h"
 #include "posh/scene/TrackImport.h"
@@ -32,6 +33,9 @@ struct TrackSceneOptions {
   std::string output;
   std::array<double, 2> start{0.0, 0.0};
   std::array<double, 2> goal{0.0, 0.0};
+  /// Column layout of the file (TrackReadOptions::columns, parseTrackColumns()); empty:
+  /// frame id x y, further columns ignored.
+  std::vector<std::string> columns;
 };
 
 /// Reads the tracks and builds a validated scene. Without a map, the workspace holds every
