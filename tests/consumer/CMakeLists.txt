@@ -14,3 +14,8 @@ message(STATUS "posh ${posh_VERSION} config: ${posh_DIR}")
 add_executable(posh_consumer main.cpp)
 target_compile_options(posh_consumer PRIVATE -Wall -Wextra)
 target_link_libraries(posh_consumer PRIVATE posh::posh)
+
+# An app that changes its goal between solves and brings its own moving obstacle.
+add_executable(posh_moving_app moving_app.cpp)
+target_compile_options(posh_moving_app PRIVATE -Wall -Wextra)
+target_link_libraries(posh_moving_app PRIVATE posh::posh)

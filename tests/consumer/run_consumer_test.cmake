@@ -1,7 +1,8 @@
 # CTest script (cmake -P) of the test install.consumer:
 #   1. cmake --install POSH_BINARY_DIR --prefix WORK_DIR/prefix   (a fresh prefix every run)
 #   2. checks that the installed package files do not point into the source or build tree
-#   3. configures tests/consumer with -DCMAKE_PREFIX_PATH=WORK_DIR/prefix, builds it, runs it
+#   3. configures tests/consumer with -DCMAKE_PREFIX_PATH=WORK_DIR/prefix, builds it, runs its
+#      two programs (a one-shot plan; an app with a changing goal and its own moving obstacle)
 # Inputs (-D): POSH_BINARY_DIR, POSH_SOURCE_DIR, WORK_DIR; optional CONFIG, GENERATOR,
 # CXX_COMPILER, SANITIZE_FLAGS (a list: the -fsanitize flags of a POSH_SANITIZE build, which the
 # consumer needs too, since a sanitized library only links into a sanitized program).
@@ -90,6 +91,17 @@ message(STATUS "consumer output: ${step_output}")
 string(FIND "${step_output}" "planner POSH status Exact solution" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "unexpected consumer output:\n${step_output}")
+endif()
+
+set(moving ${consumer_build}/posh_moving_app)
+if(EXISTS ${consumer_build}/${consumer_type}/posh_moving_app)
+  set(moving ${consumer_build}/${consumer_type}/posh_moving_app)
+endif()
+run_step("run the moving app" ${moving})
+message(STATUS "moving app output: ${step_output}")
+string(FIND "${step_output}" "moving app: all checks passed" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "unexpected moving app output:\n${step_output}")
 endif()
 
 # 4. the installed tool runs too (and, for a shared libposh, finds it through its RPATH)
