@@ -77,10 +77,10 @@ GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, const std::string&
   specs_.multithreaded = false;
   declareParameters();
   addPlannerProgressProperty("iterations INTEGER",
-                             [this] { return std::to_string(total_iterations_); });
+                             [this] { return std::to_string(total_iterations_.load()); });
   // The cost of the reported path in the problem's objective (as OMPL's planners report it),
   // not the graph's internal factor cost.
-  addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(last_cost_); });
+  addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(last_cost_.load()); });
 }
 
 GraphPlanner::~GraphPlanner() {
@@ -824,11 +824,12 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
     solution.setApproximate(difference);
   }
   og::PathGeometric& reported = exact ? *path : *prefix;
-  last_cost_ = reported.cost(obj).value();
+  const double cost = reported.cost(obj).value();
+  last_cost_ = cost;
   const auto& callback = pdef_->getIntermediateSolutionCallback();
   if (callback) {
     std::vector<const ob::State*> states(reported.getStates().begin(), reported.getStates().end());
-    callback(this, states, ob::Cost(last_cost_));
+    callback(this, states, ob::Cost(cost));
   }
   pdef_->addSolutionPath(solution);
   return exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
@@ -876,8 +877,8 @@ void GraphPlanner::getPlannerData(ob::PlannerData& data) const {
   for (ob::State* s : states) {
     if (s) si_->freeState(s);
   }
-  data.properties["iterations INTEGER"] = std::to_string(total_iterations_);
-  data.properties["cost REAL"] = std::to_string(last_cost_);
+  data.properties["iterations INTEGER"] = std::to_string(total_iterations_.load());
+  data.properties["cost REAL"] = std::to_string(last_cost_.load());
   data.properties["graph cost REAL"] =
       graph_->best().nodes.empty() ? "inf" : std::to_string(graph_->best().cost);
   data.properties["feasible BOOLEAN"] = last_feasible_ ? "1" : "0";

@@ -47,6 +47,7 @@
 ///    and before the first linearisation and symbolic analysis of the solver.
 
 #include <Eigen/Core>
+#include <atomic>
 #include <limits>
 #include <memory>
 #include <string>
@@ -250,8 +251,9 @@ class GraphPlanner : public ompl::base::Planner {
   // The start (owned by the ProblemDefinition) and goal states of the current solve.
   const ompl::base::State* start_state_ = nullptr;
   ompl::base::State* goal_state_ = nullptr;
-  double last_cost_ = std::numeric_limits<double>::infinity();  // reported path, objective
-  int total_iterations_ = 0;
+  // Read by OMPL's progress-property thread (ompl::tools::Benchmark) while solve() writes them.
+  std::atomic<double> last_cost_{std::numeric_limits<double>::infinity()};  // reported path
+  std::atomic<int> total_iterations_{0};
 };
 
 }  // namespace posh::planners
