@@ -58,9 +58,14 @@ def families():
     return list(_posh.families())
 
 
-def generate(family, seed):
-    """The scene `posh scene FAMILY --seed SEED` writes (forest, passage, crossing)."""
+def generate(family, seed, length=None):
+    """The scene `posh scene FAMILY --seed SEED` writes (forest, passage, crossing, route);
+    for route, length= is `--length` (metres start to goal, default 50)."""
     _check_int("seed", seed, 0)
+    if length is not None:
+        if str(family) != "route":
+            raise ParameterError("length= is for the route family only, not " + str(family))
+        return _posh.generate_route(int(seed), float(length))
     return _posh.generate(str(family), int(seed))
 
 

@@ -27,6 +27,7 @@
 #include "posh/online/Episode.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/DynamicScene.h"
+#include "posh/scene/RouteGenerator.h"
 #include "posh/scene/SceneFamilies.h"
 #include "posh/scene/SceneLoader.h"
 #include "posh/scene/TrackScene.h"
@@ -161,6 +162,9 @@ PYBIND11_MODULE(_posh, m) {
     scene::Scene s = scene::generateFamilyScene(family, seed);
     scene::validateScene(s);
     return std::const_pointer_cast<scene::Scene>(share(std::move(s)));
+  });
+  m.def("generate_route", [](std::uint64_t seed, double length) {
+    return std::const_pointer_cast<scene::Scene>(share(scene::generateRoute(seed, length)));
   });
   m.def("families", &scene::sceneFamilies);
   m.def("planner_names", &planners::plannerNames);

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "posh/scene/ForestGenerator.h"
+#include "posh/scene/RouteGenerator.h"
 #include "posh/util/Random.h"
 
 namespace posh::scene {
@@ -165,7 +166,7 @@ Scene generateCrossing(std::uint64_t seed) {
 }
 
 std::vector<std::string> sceneFamilies() {
-  return {"forest", "passage", "crossing"};
+  return {"forest", "passage", "crossing", "route"};
 }
 
 Scene generateFamilyScene(const std::string& family, std::uint64_t seed) {
@@ -176,8 +177,10 @@ Scene generateFamilyScene(const std::string& family, std::uint64_t seed) {
   }
   if (family == "passage") return generatePassage(seed);
   if (family == "crossing") return generateCrossing(seed);
-  throw std::invalid_argument("unknown scene family '" + family +
-                              "'; valid: forest, passage, crossing");
+  if (family == "route") return generateRoute(seed, kFamilyRouteLength);
+  std::string valid;
+  for (const auto& f : sceneFamilies()) valid += (valid.empty() ? "" : ", ") + f;
+  throw std::invalid_argument("unknown scene family '" + family + "'; valid: " + valid);
 }
 
 }  // namespace posh::scene

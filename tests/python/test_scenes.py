@@ -33,7 +33,7 @@ def test_generate_equals_the_cli_and_round_trips(family):
     _, out, _ = cli("scene", family, "--seed", 7)
     assert scene.to_yaml() == posh.scene_from_yaml(out).to_yaml()
     assert posh.scene_from_yaml(scene.to_yaml()).to_yaml() == scene.to_yaml()
-    assert posh.families() == ["forest", "passage", "crossing"]
+    assert posh.families() == ["forest", "passage", "crossing", "route"]
 
 
 def test_pickle_keeps_the_scene(multi_obstacle):
@@ -80,3 +80,15 @@ def test_a_scene_on_a_map_survives_pickles():
     scene = posh.load_scene(scene_path("building.yaml"))  # refers to maps/building.yaml
     twice = pickle.loads(pickle.dumps(pickle.loads(pickle.dumps(scene))))
     assert twice.to_yaml() == scene.to_yaml() and twice.source_file == scene.source_file
+
+
+def test_route_family_equals_the_cli():
+    for length in (None, 120):
+        args = ["scene", "route", "--seed", "4"] + ([] if length is None else ["--length", str(length)])
+        _, text, _ = cli(*args)
+        scene = posh.generate("route", 4, length=length)
+        assert scene.to_yaml() == posh.scene_from_yaml(text).to_yaml()
+    with pytest.raises(posh.ParameterError):
+        posh.generate("forest", 1, length=50)
+    with pytest.raises(posh.ParameterError):
+        posh.generate("route", 1, length=2)

@@ -30,9 +30,10 @@ Scene generatePassage(std::uint64_t seed);
 /// and in y within 6 m of their start (and >= 5 m from start and goal).
 Scene generateCrossing(std::uint64_t seed);
 
-/// "forest", "passage", "crossing".
+/// "forest", "passage", "crossing", "route".
 std::vector<std::string> sceneFamilies();
-/// The family's scene for `seed` (forest: generateForest with default options).
+/// The family's scene for `seed` (forest: generateForest with default options; route:
+/// generateRoute of kFamilyRouteLength, posh/scene/RouteGenerator.h).
 /// @throws std::invalid_argument for an unknown family, naming the valid ones.
 Scene generateFamilyScene(const std::string& family, std::uint64_t seed);
 
