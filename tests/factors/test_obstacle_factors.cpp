@@ -7,7 +7,9 @@
 //    in world coordinates (not the library's local-frame routines), one row per obstacle within
 //    the cut-off, in obstacle order;
 //  - zero rows when every obstacle is beyond the cut-off;
-//  - time-aware queries: the factor's time offset (plus tau) shifts the queried time.
+//  - time-aware queries: the factor's time offset (plus tau) shifts the queried time;
+//  - prediction growth: the margin widens with the factor's time offset, capped, with
+//    finite-difference Jacobians still matching.
 
 #include <gtest/gtest.h>
 
@@ -587,6 +589,66 @@ TYPED_TEST(ObstacleFactorTest, TimeAwareQueriesSeeMovingObstaclesWhereTheyWillBe
   std::vector<Eigen::MatrixXd> numeric;
   ASSERT_TRUE(numericJacobians(f, {x}, 1, numeric));
   expectMatrixNear(numeric[0], ev.J[0], "time-aware d e / d x");
+}
+
+TYPED_TEST(ObstacleFactorTest, PredictionGrowthWidensTheMarginWithLookAheadUpToItsCap) {
+  constexpr int D = TypeParam::D;
+  // A static disc / ball of radius 1 at the origin; the robot point 2.5 m away on +x, so
+  // d = 1.5: beyond the plain cut-off r + eps = 0.9, within it once the margin has grown.
+  scene::Scene s = baseScene(D);
+  scene::Obstacle o;
+  o.name = "still";
+  o.shape.kind = D == 2 ? scene::ShapeKind::Circle : scene::ShapeKind::Sphere;
+  o.shape.radius = 1.0;
+  s.obstacles.push_back(o);
+  const scene::DynamicScene dyn(std::make_shared<const scene::Scene>(s));
+  const scene::SceneDistance distance(dyn);
+  auto query = makeQuery(distance);
+  query->time_aware = true;
+  query->growth = 0.25;     // [m/s]
+  query->growth_cap = 1.0;  // [m]
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * D);
+  x[0] = 2.5;
+  x[1] = 0.1;  // off the axis, so every gradient component is exercised
+  const double d = refBall(Vec3(2.5, 0.1, 0), Vec3::Zero(), 1.0).d;
+  const double plain = query->cutoff();
+  ASSERT_GT(d, plain);
+  // At the root (offset 0) and soon after it the margin is the plain one: no rows.
+  EXPECT_EQ(evaluate(ObstacleFactor<D>(1, query, 0.0, 1), {x}, false).e.size(), 0);
+  EXPECT_EQ(evaluate(ObstacleFactor<D>(1, query, 1.0, 1), {x}, false).e.size(), 0);
+  // Offset s: cut-off plain + 0.25 s until the cap of 1 m (s = 4 s).
+  for (const double offset : {3.0, 3.5, 6.0, 12.0}) {
+    const double cutoff = plain + std::min(0.25 * offset, 1.0);
+    const ObstacleFactor<D> node(1, query, offset, 1);
+    const Evaluation ev = evaluate(node, {x}, true);
+    ASSERT_EQ(ev.e.size(), 1) << "offset " << offset;
+    EXPECT_NEAR(ev.e[0], (cutoff - d) / query->sigma, 1e-9) << "offset " << offset;
+    std::vector<Eigen::MatrixXd> numeric;
+    ASSERT_TRUE(numericJacobians(node, {x}, 1, numeric));
+    expectMatrixNear(numeric[0], ev.J[0], "grown hinge d e / d x");
+  }
+  // The interpolated hinge grows with offset + tau: at offset 2.5 and tau 0.5 it is at 3 s.
+  const InterpolatedObstacleFactor<D> edge(1, 2, query, 0.5, 1.0, 2.5, 1);
+  const Evaluation ee = evaluate(edge, {x, x}, true);
+  ASSERT_EQ(ee.e.size(), 1);
+  EXPECT_NEAR(ee.e[0], (plain + 0.75 - d) / query->sigma, 1e-9);
+  Eigen::VectorXd xv = x;
+  xv[D] = 0.2;  // a moving pair, so the interpolation gains matter
+  Eigen::VectorXd xw = x;
+  xw[0] += 0.2;
+  xw[D] = 0.1;
+  const Evaluation em = evaluate(edge, {xv, xw}, true);
+  ASSERT_EQ(em.e.size(), 1);
+  std::vector<Eigen::MatrixXd> numeric;
+  ASSERT_TRUE(numericJacobians(edge, {xv, xw}, 1, numeric));
+  expectMatrixNear(numeric[0], em.J[0], "grown interpolated hinge d e / d x_i");
+  expectMatrixNear(numeric[1], em.J[1], "grown interpolated hinge d e / d x_j");
+  // The cost the best-path search reads agrees with the rows.
+  const double* xs[1] = {x.data()};
+  const ObstacleFactor<D> far(1, query, 12.0, 1);
+  const double e = (plain + 1.0 - d) / query->sigma;
+  EXPECT_NEAR(far.evaluateCost(xs).cost, 0.5 * e * e, 1e-9);
+  EXPECT_DOUBLE_EQ(query->maxCutoff(), plain + 1.0);
 }
 
 }  // namespace

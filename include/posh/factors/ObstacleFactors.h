@@ -1,8 +1,12 @@
 #pragma once
 /// @file
 /// Obstacle hinge factors of GPMP2 (docs/design.md §3): for a robot sphere of radius r and safety
-/// distance eps, one row per obstacle within the cut-off r + eps,
-///   e = (r + eps - d(p)) / sigma_obs,   de/dp = -grad d(p)^T / sigma_obs,
+/// distance eps, one row per obstacle within the cut-off r + eps + g(s),
+///   e = (r + eps + g(s) - d(p)) / sigma_obs,   de/dp = -grad d(p)^T / sigma_obs,
+/// where g(s) = min(growth * s, growth_cap) widens the margin with the hinge point's time s after
+/// the graph's root: a predicted obstacle is less certain the further ahead it is (0 by default,
+/// the paper's constant margin). g depends on the factor's fixed time, not on the state, so the
+/// Jacobian is unchanged.
 /// at a support state (ObstacleFactor) or at a GP-interpolated point between two support states
 /// (InterpolatedObstacleFactor, chain rule through the constant Lambda/Psi position rows).
 ///
@@ -34,8 +38,20 @@ struct ObstacleQuery {
   /// false (paper): every factor sees the obstacles at `time`. true: a factor at time offset s
   /// after the root queries `time + s` (with a predicting DistanceSource: the predicted poses).
   bool time_aware = false;
+  /// Growth of the margin with look-ahead [m/s]: a hinge point s seconds after the root wants
+  /// eps + min(growth * s, growth_cap) of clearance. 0: a constant margin (the paper).
+  double growth = 0.0;
+  double growth_cap = 0.0;  ///< largest extra margin [m]
 
+  /// The cut-off r + eps at the root.
   double cutoff() const { return robot_radius + safety_distance; }
+  /// The cut-off of a hinge point `offset` seconds after the root [m].
+  double cutoffAt(double offset) const {
+    return growth > 0.0 ? cutoff() + std::min(growth * std::max(offset, 0.0), growth_cap)
+                        : cutoff();
+  }
+  /// The largest cut-off of any hinge point [m].
+  double maxCutoff() const { return growth > 0.0 ? cutoff() + growth_cap : cutoff(); }
   double queryTime(double offset) const { return time_aware ? time + offset : time; }
 };
 
@@ -59,19 +75,21 @@ inline int clampHits(std::vector<distance::ObstacleDistance>& hits, int max_rows
 }  // namespace detail
 
 namespace detail {
-/// Writes the hinge rows for position p. Jacobian rows w.r.t. a state are -grad^T / sigma on
-/// the position block; `lambda` (if given) maps that through the interpolation gain.
+/// Writes the hinge rows for position p, `offset` seconds after the graph's root. Jacobian rows
+/// w.r.t. a state are -grad^T / sigma on the position block; `lambda` (if given) maps that
+/// through the interpolation gain.
 template <int D>
-int writeHinge(const ObstacleQuery& q, const Eigen::Vector3d& p, double t, int max_rows,
+int writeHinge(const ObstacleQuery& q, const Eigen::Vector3d& p, double offset, int max_rows,
                int block_dim, double* error, double* j_i, double* j_j,
                const gp::StateMatrix<D>* gain_i, const gp::StateMatrix<D>* gain_j) {
   auto& hits = distanceScratch();
-  q.source->distances(p, q.cutoff(), t, hits);
+  const double cutoff = q.cutoffAt(offset);
+  q.source->distances(p, cutoff, q.queryTime(offset), hits);
   const int rows = clampHits(hits, max_rows);
   const double inv_sigma = 1.0 / q.sigma;
   for (int r = 0; r < rows; ++r) {
     const auto& h = hits[r];
-    error[r] = (q.cutoff() - h.distance) * inv_sigma;
+    error[r] = (cutoff - h.distance) * inv_sigma;
     const Eigen::Matrix<double, 1, D> de_dp = -inv_sigma * h.gradient.head<D>().transpose();
     if (j_i) {
       Eigen::Map<Eigen::Matrix<double, 1, 2 * D>> row(j_i + r * block_dim);
@@ -127,15 +145,16 @@ class ObstacleFactorBase : public solver::Factor {
     HingeCost out;
     out.point = point(x);
     auto& hits = detail::distanceScratch();
-    query_->source->distances(out.point, query_->cutoff(), query_->queryTime(pointTimeOffset()),
-                              hits);
+    const double offset = pointTimeOffset();
+    const double cutoff = query_->cutoffAt(offset);
+    query_->source->distances(out.point, cutoff, query_->queryTime(offset), hits);
     const int rows = detail::clampHits(hits, maxRows());
     const double inv_sigma = 1.0 / query_->sigma;
     double sum = 0.0;
     out.min_distance = std::numeric_limits<double>::infinity();
     for (int r = 0; r < rows; ++r) {
       // The same expression as writeHinge, so the cost equals the optimiser's to the bit.
-      const double e = (query_->cutoff() - hits[r].distance) * inv_sigma;
+      const double e = (cutoff - hits[r].distance) * inv_sigma;
       sum += e * e;
       out.min_distance = std::min(out.min_distance, hits[r].distance);
     }
@@ -160,9 +179,8 @@ class ObstacleFactor final : public ObstacleFactorBase {
 
   int evaluate(const double* const* x, int block_dim, double* error,
                double* const* jacobians) const override {
-    return detail::writeHinge<D>(*query_, point(x), query_->queryTime(time_offset_), maxRows(),
-                                 block_dim, error, jacobians ? jacobians[0] : nullptr, nullptr,
-                                 nullptr, nullptr);
+    return detail::writeHinge<D>(*query_, point(x), time_offset_, maxRows(), block_dim, error,
+                                 jacobians ? jacobians[0] : nullptr, nullptr, nullptr, nullptr);
   }
 
   Eigen::Vector3d point(const double* const* x) const override {
@@ -224,8 +242,8 @@ class InterpolatedObstacleFactor final : public ObstacleFactorBase {
 template <int D>
 int InterpolatedObstacleFactor<D>::evaluate(const double* const* x, int block_dim, double* error,
                                             double* const* jacobians) const {
-  return detail::writeHinge<D>(*query_, interpolatedPoint(x), query_->queryTime(pointTimeOffset()),
-                               maxRows(), block_dim, error, jacobians ? jacobians[0] : nullptr,
+  return detail::writeHinge<D>(*query_, interpolatedPoint(x), pointTimeOffset(), maxRows(),
+                               block_dim, error, jacobians ? jacobians[0] : nullptr,
                                jacobians ? jacobians[1] : nullptr, &interpolator_->lambda(),
                                &interpolator_->psi());
 }
