@@ -43,6 +43,7 @@
 #include "CellGrid.h"
 #include "DistanceGeometry.h"
 #include "posh/scene/OccupancyMap.h"
+#include "posh/scene/Track.h"
 
 namespace posh::scene {
 
@@ -101,7 +102,73 @@ bool gatherCandidate(fcl::CollisionObjectd* tree_object, fcl::CollisionObjectd* 
   return false;  // never "done": we want all of them
 }
 
+// Least-squares slope of positions p_k against times t_k (at least two distinct times).
+Vec3 fittedSlope(const std::vector<double>& t, const std::vector<Vec3>& p) {
+  const double n = static_cast<double>(t.size());
+  double t_mean = 0.0;
+  Vec3 p_mean = Vec3::Zero();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    t_mean += t[k];
+    p_mean += p[k];
+  }
+  t_mean /= n;
+  p_mean /= n;
+  double stt = 0.0;
+  Vec3 stp = Vec3::Zero();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    stt += (t[k] - t_mean) * (t[k] - t_mean);
+    stp += (t[k] - t_mean) * (p[k] - p_mean);
+  }
+  return stt > 0.0 ? Vec3(stp / stt) : Vec3(Vec3::Zero());
+}
+
 }  // namespace
+
+ObservedMotion observedMotion(const DynamicScene& scene, std::size_t i, double window) {
+  const MotionSpec& motion = scene.scene().obstacles.at(i).motion;
+  const double now = scene.time();
+  ObservedMotion m;
+  // Observations in [now - window, now], oldest first.
+  thread_local std::vector<double> times;
+  thread_local std::vector<Vec3> points;
+  times.clear();
+  points.clear();
+  if (motion.kind == MotionKind::Track) {
+    if (motion.times.empty()) return m;
+    if (!(now >= motion.times.front())) {  // not seen yet: its first sample, standing still
+      m.anchor = motion.points.front();
+      m.anchor_time = now;
+      return m;
+    }
+    std::size_t last = 0;
+    while (last + 1 < motion.times.size() && motion.times[last + 1] <= now) ++last;
+    m.anchor = motion.points[last];
+    m.anchor_time = motion.times[last];
+    m.velocity = trackObservedVelocity(motion, now);
+    if (!(window > 0.0)) return m;
+    for (std::size_t k = 0; k <= last; ++k) {
+      if (motion.times[k] >= now - window) {
+        times.push_back(motion.times[k]);
+        points.push_back(motion.points[k]);
+      }
+    }
+  } else {
+    m.anchor = scene.position(i, now);
+    m.anchor_time = now;
+    m.velocity = scene.velocity(i, now);
+    const double period = scene.scene().horizon.dt;
+    if (!(window > 0.0) || !(period > 0.0)) return m;
+    const int back = static_cast<int>(std::floor(window / period + 1e-9));
+    for (int k = back; k >= 0; --k) {
+      const double t = now - k * period;
+      if (t < 0.0 || !scene.present(i, t)) continue;
+      times.push_back(t);
+      points.push_back(scene.position(i, t));
+    }
+  }
+  if (times.size() >= 2) m.velocity = fittedSlope(times, points);
+  return m;
+}
 
 struct SceneDistance::Impl {
   // One obstacle: its geometry for the exact routines, its FCL object, and its pose at the
@@ -174,7 +241,36 @@ struct SceneDistance::Impl {
     std::vector<char> linear;  // predicted: extrapolated from the current kinematics
   } frames;
 
+  // Predicted poses with a history window: each moving obstacle's observed motion, fitted once
+  // per scene time (observedMotion()).
+  std::vector<ObservedMotion> observed;
+  double observed_scene_time = std::numeric_limits<double>::quiet_NaN();
+
   ~Impl() { manager.reset(); }
+
+  bool fitted() const {
+    return options.poses == SceneDistanceOptions::Poses::Predicted && options.history_window > 0.0;
+  }
+
+  // Where a predictor at the scene's current time expects obstacle i's reference point at t.
+  Eigen::Vector3d predictedCentre(const DynamicScene& scene, std::size_t i, double t) {
+    if (!fitted()) return scene.predictedPosition(i, t);
+    if (scene.time() != observed_scene_time) {
+      observed.resize(bodies.size());
+      for (std::size_t k = 0; k < bodies.size(); ++k) {
+        if (bodies[k].moving) observed[k] = observedMotion(scene, k, options.history_window);
+      }
+      observed_scene_time = scene.time();
+    }
+    return observed[i].at(t);
+  }
+
+  ObstaclePose predictedPose(const DynamicScene& scene, std::size_t i, double t) {
+    ObstaclePose pose;
+    pose.translation = predictedCentre(scene, i, t);
+    pose.rotation = scene.scene().obstacles[i].rotation;
+    return pose;
+  }
 
   void updateWorldAABB(Body& b) const {
     const Eigen::Vector3d& c = b.center;
@@ -419,8 +515,9 @@ struct SceneDistance::Impl {
             continue;
           }
           absent[i] = (predicted ? scene.predictedPresent(i, t) : scene.present(i, t)) ? 0 : 1;
-          if (predicted && !frames.linear[i]) {  // a recorded track predicts from its samples
-            Eigen::Vector3d c = scene.predictedPosition(i, t);
+          if (predicted && (!frames.linear[i] || fitted())) {
+            // A recorded track predicts from its samples, a fitted motion from its history.
+            Eigen::Vector3d c = predictedCentre(scene, i, t);
             if (dim == 2) c.z() = 0.0;
             centers[i] = c;
             continue;
@@ -531,7 +628,7 @@ struct SceneDistance::Impl {
     if (moving_objects.empty()) return;
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       if (!bodies[i].moving) continue;
-      place(bodies[i], predicted ? scene.predictedPose(i, t) : scene.pose(i, t));
+      place(bodies[i], predicted ? predictedPose(scene, i, t) : scene.pose(i, t));
       bodies[i].absent = !(predicted ? scene.predictedPresent(i, t) : scene.present(i, t));
     }
     // The objects' AABBs are current; the tree is refitted lazily (useTree()), the grid rebuilt
@@ -603,6 +700,9 @@ SceneDistance::SceneDistance(const DynamicScene& scene, SceneDistanceOptions opt
   m.dim = s.dimension();
   if (m.dim != 2 && m.dim != 3)
     throw std::invalid_argument("SceneDistance: dimension must be 2 or 3");
+  if (!(options.history_window >= 0.0) || !std::isfinite(options.history_window)) {
+    throw std::invalid_argument("SceneDistance: history_window must be finite and >= 0");
+  }
   m.options = options;
   const std::size_t n = s.obstacles.size();
   m.bodies.resize(n);

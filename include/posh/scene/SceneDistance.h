@@ -48,6 +48,10 @@ struct SceneDistanceOptions {
   /// Obstacle poses: the true motion at the queried time (default, what a simulator knows), or
   /// the constant-velocity prediction from the scene's current time (what a planner may know).
   enum class Poses { True, Predicted } poses = Poses::True;
+  /// Predicted poses: the velocity of each moving obstacle is the least-squares fit over the
+  /// positions observed in the last history_window seconds (observedMotion()), not the velocity
+  /// observed now [s]. 0: the velocity observed now (DynamicScene::predictedPosition).
+  double history_window = 0.0;
   /// Point-to-obstacle routine. Exact (default): closed-form geometry of our own for every shape,
   /// separated or penetrating (measured fastest, see perf/distance.cpp). FclClosedForm: FCL's
   /// fcl::distance with a tiny probe sphere for the separated sphere-{sphere, box, cylinder,
@@ -69,6 +73,26 @@ struct SceneDistanceOptions {
   /// obstacles per cell (an obstacle at 1 m/s sweeps 0.5 m in the default span).
   double frame_group_span = 0.5;
 };
+
+/// What a predictor that has watched obstacle i up to scene.time() knows of its motion: its last
+/// observed position `anchor` at `anchor_time` [s] and a constant velocity [m/s].
+struct ObservedMotion {
+  Vec3 anchor = Vec3::Zero();
+  double anchor_time = 0.0;
+  Vec3 velocity = Vec3::Zero();
+  /// The constant-velocity prediction for time t [s].
+  Vec3 at(double t) const { return anchor + velocity * (t - anchor_time); }
+};
+
+/// Obstacle i's observed motion at scene.time(), from the past and present only. The velocity
+/// is the least-squares slope of position against time over the observations in
+/// [time() - window, time()]: a recorded track's samples, or for computed motions the true
+/// positions every control period (horizon.dt) back from now, as a robot observing at its own
+/// step rate would have seen them. The anchor is the latest observation (now; for a track its
+/// last sample at or before now). With window <= 0 or fewer than two observations in it, the
+/// result is DynamicScene::predictedPosition's (the velocity observed now). Throws
+/// std::out_of_range for i >= obstacleCount().
+ObservedMotion observedMotion(const DynamicScene& scene, std::size_t i, double window);
 
 class SceneDistance final : public DistanceSource {
  public:
