@@ -127,6 +127,29 @@ std::vector<ParameterSpec> makeTable() {
       "what the obstacle factors know of the obstacles' future: none (the paper: poses now), "
       "constant_velocity (extrapolated from now), oracle (the true future; a benchmark "
       "ceiling only)"));
+  t.push_back(P::real("prediction_window", POSH_PARAM_FIELD(prediction_window), 0.0, 60.0,
+                      "constant_velocity: the velocity is a least-squares fit over the "
+                      "positions observed in the last this many seconds [s]; 0 = the velocity "
+                      "observed now")
+                  .step(0.5));
+  t.push_back(P::real("prediction_growth", POSH_PARAM_FIELD(graph.prediction_growth), 0.0, 100.0,
+                      "growth of the safety distance with look-ahead [m/s]: a point s seconds "
+                      "ahead wants safety_distance + min(prediction_growth s, "
+                      "prediction_growth_cap)")
+                  .step(0.05));
+  t.push_back(P::real("prediction_growth_cap", POSH_PARAM_FIELD(graph.prediction_growth_cap), 0.0,
+                      100.0, "largest extra safety distance of prediction_growth [m]")
+                  .step(0.1));
+  t.push_back(P::real("switch_margin", POSH_PARAM_FIELD(graph.switch_margin), 0.0, 0.99,
+                      "hysteresis: after a step, the best path changes homotopy class only "
+                      "for a path cheaper by this fraction of the committed path's cost (or "
+                      "feasible where it is not); 0 = always the cheapest")
+                  .step(0.05));
+  t.push_back(P::enumeration("fallback", {"none", "brake", "evade"}, POSH_PARAM_FIELD(fallback),
+                             "online episodes: when the plan is infeasible and its next step "
+                             "comes closer to the predicted obstacles than a fallback motion, "
+                             "brake and hold, or evade along the predicted clearance gradient; "
+                             "none = follow the plan"));
   t.push_back(P::real("sdf_resolution", POSH_PARAM_FIELD(sdf_resolution), 1e-3, 100.0,
                       "cell of the distance field sampled from an isValid-only checker [m]; "
                       "0 = 1/256 of the largest bound extent (1/64 in 3D)")

@@ -11,6 +11,7 @@
 #include "posh/factors/WorkspaceBoundsFactor.h"
 #include "posh/gp/GpMath.h"
 #include "posh/graph/PlannerParameters.h"
+#include "posh/homotopy/HSignature.h"
 #include "posh/util/Limits.h"
 
 namespace posh::graph {
@@ -84,6 +85,8 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
   query_->safety_distance = s.safety_distance;
   query_->sigma = s.obstacle_sigma;
   query_->time_aware = s.time_aware;
+  query_->growth = s.prediction_growth;
+  query_->growth_cap = s.prediction_growth_cap;
   forDimension(dimension, [&](auto d) {
     constexpr int D = decltype(d)::value;
     auto& interpolators = interpolatorsOf<D>();
@@ -203,6 +206,8 @@ bool TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
   retired_.clear();
   error_scratch_.assign(std::max(2 * dim_, settings_.max_obstacles), 0.0);
   best_ = {};
+  incumbent_ = {};
+  switch_held_ = false;
   return true;
 }
 
@@ -303,7 +308,7 @@ void TrajectoryGraph::prepareQueryTimes() {
     for (const auto& g : interpolators3_)
       query_times_.push_back(query_->queryTime(offset + g->tau()));
   }
-  query_->source->prepareTimes(query_times_, query_->cutoff());
+  query_->source->prepareTimes(query_times_, query_->maxCutoff());
 }
 
 double TrajectoryGraph::factorCost(solver::FactorId id) const {
@@ -396,8 +401,53 @@ const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& sh
     edge_cost_[e] = std::isfinite(cost) ? cost : 1e300;
     edge_feasible_[e] = ok ? 1 : 0;
   }
-  best_ = bestPath(*topology_, edge_cost_, edge_feasible_);
+  best_ = holdClass(bestPath(*topology_, edge_cost_, edge_feasible_));
   return &best_;
+}
+
+void TrajectoryGraph::pathPlanar(const GraphPath& path, std::vector<Eigen::Vector2d>& out) const {
+  out.clear();
+  for (int n : path.nodes) out.push_back(problem_->value(n).head<2>());
+}
+
+GraphPath TrajectoryGraph::holdClass(GraphPath candidate) {
+  switch_held_ = false;
+  if (!(settings_.switch_margin > 0.0) || dim_ != 2 || incumbent_.nodes.size() < 2 ||
+      candidate.nodes.empty() || candidate.nodes == incumbent_.nodes) {
+    return candidate;
+  }
+  // The incumbent at the current values: still alive from the root (class keeping may have
+  // removed its chain), with this update's edge costs and feasibility.
+  if (incumbent_.nodes.front() != topology_->root() ||
+      incumbent_.nodes.back() != topology_->goal()) {
+    return candidate;
+  }
+  GraphPath kept = incumbent_;
+  kept.cost = 0.0;
+  kept.feasible = true;
+  for (int e : kept.edges) {
+    if (!topology_->edge(e).alive) return candidate;
+    kept.cost += edge_cost_[e];
+    kept.feasible = kept.feasible && edge_feasible_[e] != 0;
+  }
+  for (int n : kept.nodes) {
+    if (!topology_->node(n).alive) return candidate;
+  }
+  // Feasibility first, as bestPath() ranks: a feasible candidate beats an infeasible incumbent.
+  if (candidate.feasible && !kept.feasible) return candidate;
+  if (!(candidate.cost < (1.0 - settings_.switch_margin) * kept.cost) &&
+      source().obstacleDiscs(time(), discs_)) {
+    centres_.clear();
+    for (const auto& d : discs_) centres_.push_back(d.centre.head<2>());
+    pathPlanar(candidate, planar_);
+    const homotopy::Word candidate_word = homotopy::signature(planar_, centres_);
+    pathPlanar(kept, planar_);
+    if (homotopy::signature(planar_, centres_) != candidate_word) {
+      switch_held_ = true;
+      return kept;
+    }
+  }
+  return candidate;
 }
 
 void TrajectoryGraph::applyRemoval(const ChainGraph::Removed& removed) {
@@ -476,6 +526,12 @@ void TrajectoryGraph::commit(const VectorXd& measured_state, double time) {
       std::make_shared<factors::PriorFactor>(next, measured_state, settings_.fix_sigma));
   query_->time = time;
   refreshTimeOffsets();
+  // What is left of the committed path is the incumbent of the class hysteresis.
+  incumbent_ = {};
+  if (settings_.switch_margin > 0.0) {
+    incumbent_.nodes.assign(best_.nodes.begin() + 1, best_.nodes.end());
+    incumbent_.edges.assign(best_.edges.begin() + 1, best_.edges.end());
+  }
   best_ = {};
 }
 

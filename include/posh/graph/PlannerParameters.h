@@ -44,6 +44,12 @@ struct PlannerSettings {
   /// trails it on every generated family (POSH 30 / 75 / 0 % against 50 / 90 / 95 % on
   /// forest / passage / crossing seeds 0-19, docs/benchmarks.md "Speed limit").
   int prediction = 1;
+  /// constant_velocity: the window of observed positions the velocity is fitted over [s]
+  /// (scene::SceneDistanceOptions::history_window); 0 = the velocity observed now.
+  double prediction_window = 0.0;
+  /// The online step rule's fallback for an infeasible plan, an index into none | brake | evade
+  /// (online::steps::Fallback); read by online episodes, not by the planner.
+  int fallback = 0;
 };
 
 enum class ParameterType { Integer, Real, Boolean, Enum, Text };

@@ -49,6 +49,16 @@ struct TrajectoryGraphSettings {
   /// root's (the paper). The planners set it for prediction = constant_velocity or oracle; what
   /// the source returns at a future time (prediction or truth) is the source's business.
   bool time_aware = false;
+  /// Prediction uncertainty (factors::ObstacleQuery::growth): a hinge point s seconds after the
+  /// root wants safety_distance + min(prediction_growth * s, prediction_growth_cap) of
+  /// clearance [m/s, m]. 0: the constant margin of the paper.
+  double prediction_growth = 0.0;
+  double prediction_growth_cap = 1.0;
+  /// Hysteresis on the best path's homotopy class (updateBestPath): after a commit, a best path
+  /// in another class than the last one's remainder replaces it only when its cost is below
+  /// (1 - switch_margin) times the remainder's, or the remainder became infeasible while it is
+  /// feasible. 0: always the cheapest path (the paper).
+  double switch_margin = 0.0;
   /// Fastest the robot can move [m/s]; 0 = unlimited. Every support state gets a speed hinge
   /// (SpeedLimitFactor from 0.9 max_speed on, sigma = obstacle_sigma / dt), and an edge whose mean
   /// speed (support-state displacement / dt) exceeds it is infeasible: a robot cannot follow it,
@@ -110,6 +120,9 @@ class TrajectoryGraph {
   /// from the current values, others from before.
   const GraphPath* updateBestPath(const std::function<bool()>& should_stop);
   const GraphPath& best() const { return best_; }
+  /// The last updateBestPath() kept the committed path's class over a cheaper path in another
+  /// class (hysteresis).
+  bool lastSwitchHeld() const { return switch_held_; }
 
   /// Online step: the next node of best() becomes the root at `measured_state` ([p; v]); the
   /// unreachable part is pruned; obstacle factors now read the scene at `time` [s].
@@ -188,6 +201,11 @@ class TrajectoryGraph {
                      const std::vector<std::vector<Eigen::VectorXd>>* seeds,
                      std::vector<Eigen::VectorXd>& values) const;
   void applyRemoval(const ChainGraph::Removed& removed);
+  /// Hysteresis: the remainder of the committed path (incumbent_) if it is still alive, in
+  /// another class than `candidate` and not beaten by switch_margin; else `candidate`.
+  GraphPath holdClass(GraphPath candidate);
+  /// The path's support positions (x, y) followed by the goal, for its h-signature.
+  void pathPlanar(const GraphPath& path, std::vector<Eigen::Vector2d>& out) const;
 
   TrajectoryGraphSettings settings_;
   int dim_;
@@ -218,6 +236,12 @@ class TrajectoryGraph {
   std::vector<double> edge_cost_;
   std::vector<char> edge_feasible_;
   GraphPath best_;
+  // The committed best path from the new root on (commit()), for the class hysteresis; empty
+  // when there is none or hysteresis is off.
+  GraphPath incumbent_;
+  bool switch_held_ = false;
+  std::vector<distance::ObstacleDisc> discs_;      // scratch of holdClass()
+  std::vector<Eigen::Vector2d> centres_, planar_;  // scratch of holdClass()
   // Scratch for cost evaluation (sized once per build).
   mutable std::vector<double> error_scratch_;
   // updateBestPath(): each node's obstacle-hinge cost and collision check, reused by every edge
