@@ -42,6 +42,7 @@ void writeJson(const std::string& file, const online::EpisodeResult& r) {
   j.key("time_to_goal").value(m.time_to_goal);
   j.key("min_clearance").value(m.min_clearance);
   j.key("infeasible_steps").value(m.infeasible_steps);
+  j.key("fallback_steps").value(m.fallback_steps);
   j.key("steps").value(m.steps);
   j.key("final_goal_distance").value(m.final_goal_distance);
   j.key("trajectory").beginArray();

@@ -252,7 +252,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
   a.planner = result.planners.at(planner).label;
   a.scene = scene_label;
   double intensity_collided = 0.0, intensity_all = 0.0, distance = 0.0, switches = 0.0;
-  double first = 0.0, to_goal = 0.0, clearance = 0.0, infeasible = 0.0, steps = 0.0;
+  double first = 0.0, to_goal = 0.0, clearance = 0.0, infeasible = 0.0, fallback = 0.0, steps = 0.0;
   std::vector<double> step_times;
   for (const std::size_t s : scenes) {
     for (int r = 0; r < result.runs; ++r) {
@@ -272,6 +272,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
       first += m.time_first_ms;
       clearance += m.min_clearance;
       infeasible += m.infeasible_steps;
+      fallback += m.fallback_steps;
       steps += m.steps;
       step_times.insert(step_times.end(), m.step_times_ms.begin(), m.step_times_ms.end());
     }
@@ -288,6 +289,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
       a.successes > 0 ? to_goal / a.successes : std::numeric_limits<double>::quiet_NaN();
   a.min_clearance = mean(clearance, a.runs);
   a.infeasible_steps = mean(infeasible, a.runs);
+  a.fallback_steps = mean(fallback, a.runs);
   a.steps = mean(steps, a.runs);
   return a;
 }

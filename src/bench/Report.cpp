@@ -55,6 +55,7 @@ void jsonEntry(util::JsonWriter& j, const Aggregate& a) {
            {"time_to_goal", &Aggregate::time_to_goal},
            {"min_clearance", &Aggregate::min_clearance},
            {"infeasible_steps", &Aggregate::infeasible_steps},
+           {"fallback_steps", &Aggregate::fallback_steps},
            {"steps", &Aggregate::steps}});
   j.endObject();
   j.endObject();

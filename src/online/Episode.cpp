@@ -187,6 +187,86 @@ Motion polylineMotion(std::vector<Vector3d> plan, const Vector3d& position,
   return m;
 }
 
+Fallback plannerFallback(const ob::Planner& planner) {
+  std::string value;
+  if (!planner.params().hasParam("fallback") || !planner.params().getParam("fallback", value)) {
+    return Fallback::None;
+  }
+  if (value == "brake") return Fallback::Brake;
+  if (value == "evade") return Fallback::Evade;
+  return Fallback::None;
+}
+
+double plannerPredictionWindow(const ob::Planner& planner) {
+  std::string value;
+  if (!planner.params().hasParam("prediction_window") ||
+      !planner.params().getParam("prediction_window", value)) {
+    return 0.0;
+  }
+  // The planner checked the value when it was set; a value that does not parse is 0.
+  try {
+    return std::max(0.0, std::stod(value));
+  } catch (const std::exception&) {
+    return 0.0;
+  }
+}
+
+Motion brakeMotion(const Vector3d& position) {
+  Motion m;
+  m.kind = Motion::Kind::Hermite;
+  m.target = position;
+  m.target_velocity.setZero();
+  return m;
+}
+
+Motion evadeMotion(const scene::SceneDistance& predicted, const scene::Scene& sc,
+                   const Vector3d& position, const Vector3d& measured, double time, double dt,
+                   double max_speed) {
+  // Sub-steps of the ascent: the gradient of the nearest obstacle turns as the robot moves
+  // away from it and towards others.
+  constexpr int kSubsteps = 4;
+  const int d = sc.dimension();
+  const double r = sc.robot.radius;
+  Vector3d x = measured;
+  for (int k = 1; k <= kSubsteps; ++k) {
+    scene::ObstacleDistance nearest;
+    const double dist = predicted.minDistance(x, time + dt * k / kSubsteps, &nearest);
+    if (!std::isfinite(dist)) break;
+    Vector3d g = nearest.gradient;
+    if (d == 2) g.z() = 0.0;
+    const double n = g.norm();
+    if (!(n > 0.0)) break;
+    x += (max_speed * dt / kSubsteps / n) * g;
+    for (int a = 0; a < d; ++a) {
+      const double lo = sc.workspace.lower[a] + r, hi = sc.workspace.upper[a] - r;
+      x[a] = lo <= hi ? std::clamp(x[a], lo, hi) : 0.5 * (lo + hi);
+    }
+  }
+  Motion m = brakeMotion(position + (x - measured));
+  return m;
+}
+
+double predictedClearance(const Motion& motion, const scene::SceneDistance& predicted,
+                          const scene::Scene& sc, const Vector3d& measured,
+                          const Vector3d& velocity, double time, double dt, double max_speed,
+                          int samples) {
+  const double r = sc.robot.radius;
+  double clearance = std::numeric_limits<double>::infinity();
+  for (int i = 0; i <= samples; ++i) {
+    const double s = static_cast<double>(i) / samples;
+    const Vector3d p =
+        motionSample(motion, measured, velocity, measured, motion.target, s, dt, max_speed);
+    clearance = std::min(clearance, predicted.minDistance(p, time + s * dt) - r);
+  }
+  const Vector3d next = motion.target + motion.target_velocity * dt;
+  clearance = std::min(clearance, predicted.minDistance(next, time + 2.0 * dt) - r);
+  return clearance;
+}
+
+bool fallbackWins(bool plan_feasible, double plan_clearance, double fallback_clearance) {
+  return !plan_feasible && fallback_clearance > plan_clearance;
+}
+
 Vector3d motionSample(const Motion& motion, const Vector3d& position, const Vector3d& velocity,
                       const Vector3d& measured, const Vector3d& executed_end, double s, double dt,
                       double max_speed) {
@@ -280,6 +360,13 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   // same noise sequence as long as it takes the same number of steps.
   util::Rng rng(util::mixSeed(sc->seed, options.run, 0x6E015E));
   const scene::SceneDistance truth(*dyn);  // true poses at any time
+  // What the step rule's fallback may know: the obstacles predicted from what was observed up
+  // to now, as the planner's own constant-velocity prediction sees them.
+  const steps::Fallback fallback = steps::plannerFallback(*planner);
+  scene::SceneDistanceOptions predicted_options;
+  predicted_options.poses = scene::SceneDistanceOptions::Poses::Predicted;
+  predicted_options.history_window = steps::plannerPredictionWindow(*planner);
+  const scene::SceneDistance predicted(*dyn, predicted_options);
 
   EpisodeResult result;
   result.scene = sc->name;
@@ -344,6 +431,24 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
         }
       }
       motion = steps::polylineMotion(std::move(plan), position, measured, max_speed, dt);
+    }
+    // Not the infeasible plan blindly: its step against the fallback's, under prediction.
+    if (!planned.feasible && fallback != steps::Fallback::None) {
+      steps::Motion alternative =
+          fallback == steps::Fallback::Brake
+              ? steps::brakeMotion(position)
+              : steps::evadeMotion(predicted, *sc, position, measured, t, dt, max_speed);
+      const int n = options.samples_per_step;
+      const double plan_clearance = steps::predictedClearance(motion, predicted, *sc, measured,
+                                                              velocity, t, dt, max_speed, n);
+      const double alternative_clearance = steps::predictedClearance(
+          alternative, predicted, *sc, measured, velocity, t, dt, max_speed, n);
+      if (steps::fallbackWins(planned.feasible, plan_clearance, alternative_clearance)) {
+        alternative.plan = std::move(motion.plan);  // recorded as what the planner proposed
+        motion = std::move(alternative);
+        record.fallback = true;
+        ++m.fallback_steps;
+      }
     }
     const Vector3d executed_end = motion.target + noise(rng, sc->noise.execution, d);
 

@@ -36,6 +36,7 @@ constexpr const char* kPreviousColour = "#111111";
 constexpr const char* kTravelColour = "#2ca02c";
 constexpr const char* kCollisionColour = "#e00000";
 constexpr const char* kSwitchColour = "#b0179e";
+constexpr const char* kFallbackColour = "#e07b00";  // the step rule's fallback (brake / evade)
 constexpr const char* kMovingStyle = "fill=\"#e8b06a\" stroke=\"#8a5a1c\" stroke-width=\"1\"";
 constexpr const char* kStaticStyle = "fill=\"#8c8c8c\" stroke=\"#444\" stroke-width=\"1\"";
 constexpr const char* kRobotStyle = "fill=\"#d0d0d0\" stroke=\"#222\" stroke-width=\"1.5\"";
@@ -482,6 +483,14 @@ class EpisodePainter {
              "\" stroke-width=\"2.4\" stroke-linejoin=\"round\"" +
              (st.plan_feasible ? "" : " stroke-dasharray=\"6,4\"") + "/>\n";
     }
+    if (st.fallback) {
+      // A square around the robot: this step executed the fallback, not the (dashed) plan.
+      const Vector2d m = px(st.measured);
+      const double h = r_px(sc_.robot.radius) + 4;
+      out += "<rect x=\"" + num(m.x() - h) + "\" y=\"" + num(m.y() - h) + "\" width=\"" +
+             num(2 * h) + "\" height=\"" + num(2 * h) + "\" fill=\"none\" stroke=\"" +
+             kFallbackColour + "\" stroke-width=\"2.5\"/>\n";
+    }
     if (st.homotopy_switch) {
       const Vector2d m = px(st.measured);
       out += "<circle cx=\"" + num(m.x()) + "\" cy=\"" + num(m.y()) + "\" r=\"" +
@@ -594,6 +603,7 @@ class EpisodePainter {
       extra = "switches: " + std::to_string(switches);
       if (ep_.steps[k].classes >= 0) extra += ", classes: " + std::to_string(ep_.steps[k].classes);
       if (!ep_.steps[k].plan_feasible) extra += ", plan infeasible";
+      if (ep_.steps[k].fallback) extra += ", fallback";
     }
     return classMarker(k) + "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(1)) +
            "\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">" + s +
@@ -616,6 +626,7 @@ class EpisodePainter {
         " s: " + (m.success ? "success" : (m.reached_goal ? "goal reached" : "goal not reached"));
     if (m.collided) s += ", collided (" + fixed(m.collision_intensity, 1) + " % of samples)";
     s += ", homotopy switches: " + std::to_string(m.homotopy_switches);
+    if (m.fallback_steps > 0) s += ", fallback steps: " + std::to_string(m.fallback_steps);
     return "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(1)) +
            "\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">" + escapeXml(s) +
            "</text>\n";
@@ -646,9 +657,12 @@ class EpisodePainter {
         {"homotopy switch", std::string("<circle cx=\"11\" cy=\"0\" r=\"6\" fill=\"none\" "
                                         "stroke=\"") +
                                 kSwitchColour + "\" stroke-width=\"2\" stroke-dasharray=\"3,2\"/>"},
+        {"fallback step", std::string("<rect x=\"5\" y=\"-6\" width=\"12\" height=\"12\" "
+                                      "fill=\"none\" stroke=\"") +
+                              kFallbackColour + "\" stroke-width=\"2\"/>"},
     };
     const double left = ws_top_left_.x(), width = ws_bottom_right_.x() - left;
-    const int per_row = 5;
+    const int per_row = 6;
     const double column = width / per_row;
     std::string out = "<g font-family=\"sans-serif\" font-size=\"12\" fill=\"#222\">\n";
     for (std::size_t i = 0; i < items.size(); ++i) {

@@ -172,6 +172,23 @@ TEST(EpisodeAnimation, MarksHomotopySwitchesAndCollisions) {
   EXPECT_EQ(checkBalanced(svg, &elements), "");
 }
 
+TEST(EpisodeAnimation, MarksFallbackSteps) {
+  online::EpisodeResult r = shortEpisode().result;
+  ASSERT_GE(r.steps.size(), 3u);
+  for (auto& s : r.steps) s.fallback = false;
+  r.steps[1].fallback = true;
+  r.steps[2].fallback = true;
+  r.metrics.fallback_steps = 2;
+  const scene::DynamicScene dyn(shortEpisode().scene, r.run);
+  const std::string svg = episodeAnimation(r, dyn);
+  // One square per fallback step (the legend's is thinner), and the end label's count.
+  EXPECT_EQ(count(svg, "stroke=\"#e07b00\" stroke-width=\"2.5\""), 2u);
+  EXPECT_EQ(count(svg, ">fallback step</text>"), 1u);  // the legend
+  EXPECT_EQ(count(svg, "fallback steps: 2"), 1u);
+  std::map<std::string, int> elements;
+  EXPECT_EQ(checkBalanced(svg, &elements), "");
+}
+
 TEST(EpisodeAnimation, WritesOneFramePerStep) {
   const Episode& e = shortEpisode();
   const scene::DynamicScene dyn(e.scene, e.result.run);

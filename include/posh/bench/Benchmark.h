@@ -107,6 +107,7 @@ struct Aggregate {
   double time_to_goal = 0.0;             ///< mean over the successes [s]; NaN if none
   double min_clearance = 0.0;            ///< mean [m]
   double infeasible_steps = 0.0;         ///< mean
+  double fallback_steps = 0.0;           ///< mean steps the step rule's fallback executed
   double steps = 0.0;                    ///< mean
 };
 

@@ -42,7 +42,9 @@ struct StepRecord {
   double time = 0.0;                                   ///< scene time at the start of the step [s]
   Eigen::Vector3d measured = Eigen::Vector3d::Zero();  ///< position the planner was given
   std::vector<Eigen::Vector3d> plan;                   ///< planned path from the measured state [m]
-  bool plan_feasible = false;    ///< the planner reported a collision-free plan
+  bool plan_feasible = false;  ///< the planner reported a collision-free plan
+  /// The step rule executed its fallback (brake or evade) instead of the infeasible plan.
+  bool fallback = false;
   double compute_ms = 0.0;       ///< wall time of the planner call
   std::string signature;         ///< h-signature of executed prefix + plan (2D; "" in 3D)
   bool homotopy_switch = false;  ///< signature differs from the previous step's
@@ -69,6 +71,7 @@ struct EpisodeMetrics {
   double time_to_goal = -1.0;         ///< first time within goal tolerance [s]; -1 if never
   double min_clearance = 0.0;  ///< smallest signed distance minus radius over the samples [m]
   int infeasible_steps = 0;    ///< steps whose plan was not collision-free (or missing)
+  int fallback_steps = 0;      ///< steps that executed the fallback instead of the plan
   int steps = 0;
   double final_goal_distance = 0.0;  ///< [m]
 };

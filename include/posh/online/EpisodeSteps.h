@@ -64,6 +64,36 @@ Motion graphMotion(const planners::GraphPlanner& planner, int dimension, double 
 Motion polylineMotion(std::vector<Eigen::Vector3d> plan, const Eigen::Vector3d& position,
                       const Eigen::Vector3d& measured, double max_speed, double dt);
 
+/// What the step rule does with an infeasible plan (planner parameter `fallback`): follow it
+/// (None), brake and hold, or evade along the predicted clearance gradient. Either fallback is
+/// executed only when it keeps more predicted clearance than the plan's step (fallbackWins()).
+enum class Fallback { None, Brake, Evade };
+/// The planner's `fallback` parameter; None for planners that do not declare it.
+Fallback plannerFallback(const ompl::base::Planner& planner);
+/// The planner's `prediction_window` parameter [s]; 0 for planners that do not declare it.
+double plannerPredictionWindow(const ompl::base::Planner& planner);
+
+/// Brake and hold: a Hermite from the true state to `position` at rest (it overshoots by at
+/// most 4/27 of velocity * dt, then stops).
+Motion brakeMotion(const Eigen::Vector3d& position);
+/// Evade: gradient ascent on the clearance to the predicted obstacles at `time` + dt from the
+/// measured position, in sub-steps that together move max_speed * dt, the robot kept inside the
+/// workspace by its radius; the target is that point relative to the true `position`, at rest.
+Motion evadeMotion(const scene::SceneDistance& predicted, const scene::Scene& scene,
+                   const Eigen::Vector3d& position, const Eigen::Vector3d& measured, double time,
+                   double dt, double max_speed);
+/// Smallest clearance (signed distance minus the robot radius) [m] to the predicted obstacles
+/// of `motion` executed from the measured state over [time, time + dt] (`samples` samples,
+/// noise-free), and of where it leads at time + 2 dt: held at the target when it ends at rest,
+/// else moving on at the target velocity.
+double predictedClearance(const Motion& motion, const scene::SceneDistance& predicted,
+                          const scene::Scene& scene, const Eigen::Vector3d& measured,
+                          const Eigen::Vector3d& velocity, double time, double dt, double max_speed,
+                          int samples);
+/// Whether the fallback replaces the plan's step: the plan is infeasible and the fallback keeps
+/// strictly more predicted clearance (predictedClearance()) than the plan's step.
+bool fallbackWins(bool plan_feasible, double plan_clearance, double fallback_clearance);
+
 /// The executed position at fraction s in [0, 1] of the step: the commanded motion from the
 /// true state (position, velocity) ending at `executed_end` (the target plus execution noise).
 Eigen::Vector3d motionSample(const Motion& motion, const Eigen::Vector3d& position,

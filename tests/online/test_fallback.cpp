@@ -1,0 +1,139 @@
+// The step rule's fallback for an infeasible plan (planner parameter `fallback`,
+// posh/online/EpisodeSteps.h): evading climbs the predicted clearance, braking holds, and in an
+// episode where no plan can be feasible (a wall across the whole workspace sweeps towards the
+// robot, the goal behind it) the fallback is engaged, counted, recorded per step, and keeps the
+// robot out of the wall, where following the plan runs into it.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "posh/ompl_bridge/OmplScene.h"
+#include "posh/online/Episode.h"
+#include "posh/online/EpisodeSteps.h"
+#include "posh/planners/PlannerRegistry.h"
+#include "posh/scene/DynamicScene.h"
+#include "posh/scene/SceneDistance.h"
+
+namespace {
+
+namespace steps = posh::online::steps;
+using Eigen::Vector3d;
+using posh::scene::Vec3;
+
+constexpr double kWallSpeed = 0.5;  // [m/s], towards the robot
+
+// 20 m x 20 m; the robot at (10, 3) wants (10, 17); a 20 m x 0.5 m wall at y = 12 moves down
+// at kWallSpeed: every path to the goal crosses it.
+std::shared_ptr<const posh::scene::Scene> wallScene() {
+  posh::scene::Scene s;
+  s.name = "sweeping_wall";
+  s.workspace.dimension = 2;
+  s.workspace.lower = Vec3(0, 0, 0);
+  s.workspace.upper = Vec3(20, 20, 0);
+  s.robot.radius = 0.3;
+  s.robot.max_speed = 1.0;
+  s.start = Vec3(10, 3, 0);
+  s.goal = Vec3(10, 17, 0);
+  s.horizon.duration = 10.0;
+  s.horizon.dt = 0.5;
+  posh::scene::Obstacle wall;
+  wall.name = "wall";
+  wall.shape.kind = posh::scene::ShapeKind::Box2D;
+  wall.shape.size = Vec3(20.0, 0.5, 0.0);
+  wall.center = Vec3(10, 12, 0);
+  wall.motion.kind = posh::scene::MotionKind::Bounce;
+  wall.motion.velocity = Vec3(0, -kWallSpeed, 0);
+  wall.motion.lower = Vec3(10, 0.5, 0);
+  wall.motion.upper = Vec3(10, 19.5, 0);
+  s.obstacles.push_back(wall);
+  return std::make_shared<const posh::scene::Scene>(s);
+}
+
+posh::scene::SceneDistance predictedDistance(const posh::scene::DynamicScene& dyn) {
+  posh::scene::SceneDistanceOptions o;
+  o.poses = posh::scene::SceneDistanceOptions::Poses::Predicted;
+  return posh::scene::SceneDistance(dyn, o);
+}
+
+TEST(Fallback, EvadingClimbsThePredictedClearanceAndBrakingHolds) {
+  const auto scene = wallScene();
+  posh::scene::DynamicScene dyn(scene);
+  const auto predicted = predictedDistance(dyn);
+  const double dt = scene->horizon.dt, v = scene->robot.max_speed;
+  const Vector3d at(10, 9, 0);  // 3 m below the wall's centre line
+  const steps::Motion evade = steps::evadeMotion(predicted, *scene, at, at, 0.0, dt, v);
+  // Straight down, away from the wall, one step at full speed, ending at rest.
+  EXPECT_NEAR(evade.target.x(), 10.0, 1e-9);
+  EXPECT_NEAR(evade.target.y(), 9.0 - v * dt, 1e-9);
+  EXPECT_TRUE(evade.target_velocity.isZero());
+  // Its predicted clearance beats holding, which beats walking into the wall at full speed.
+  const steps::Motion hold = steps::brakeMotion(at);
+  steps::Motion towards = hold;
+  towards.target = at + Vector3d(0, v * dt, 0);
+  towards.target_velocity = Vector3d(0, v, 0);
+  const Vector3d still = Vector3d::Zero();
+  const auto clearance = [&](const steps::Motion& m) {
+    return steps::predictedClearance(m, predicted, *scene, at, still, 0.0, dt, v, 10);
+  };
+  // Holding: at 2 dt the wall (half thickness 0.25) is 3 - 2 dt 0.5 = 2.5 m from the centre.
+  EXPECT_NEAR(clearance(hold), 3.0 - 2 * dt * kWallSpeed - 0.25 - 0.3, 1e-9);
+  EXPECT_GT(clearance(evade), clearance(hold) + 0.5 * v * dt);
+  EXPECT_LT(clearance(towards), clearance(hold) - v * dt);
+  EXPECT_TRUE(steps::fallbackWins(false, clearance(towards), clearance(hold)));
+  EXPECT_FALSE(steps::fallbackWins(true, clearance(towards), clearance(hold)));
+  EXPECT_FALSE(steps::fallbackWins(false, clearance(evade), clearance(hold)));
+  // Next to the workspace edge the ascent stops at the robot radius from it.
+  const Vector3d low(10, 0.5, 0);
+  const steps::Motion pinned = steps::evadeMotion(predicted, *scene, low, low, 0.0, dt, v);
+  EXPECT_NEAR(pinned.target.y(), scene->robot.radius, 1e-9);
+}
+
+TEST(Fallback, PlannersReportTheirFallbackParameter) {
+  const auto scene = wallScene();
+  auto dyn = std::make_shared<posh::scene::DynamicScene>(scene);
+  posh::online::EpisodeOptions o;
+  o.planner = "GPMP2";
+  o.parameters = {{"fallback", "evade"}};
+  // Through a whole (short) episode below; here the parsing of the parameter alone.
+  for (const auto& [value, expected] :
+       std::vector<std::pair<std::string, steps::Fallback>>{{"none", steps::Fallback::None},
+                                                            {"brake", steps::Fallback::Brake},
+                                                            {"evade", steps::Fallback::Evade}}) {
+    o.parameters["fallback"] = value;
+    const auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+    auto planner = posh::planners::allocatePlanner("GPMP2", si);
+    posh::planners::applyParameters(*planner, o.parameters);
+    EXPECT_EQ(steps::plannerFallback(*planner), expected) << value;
+  }
+}
+
+posh::online::EpisodeResult wallEpisode(const std::string& fallback) {
+  posh::online::EpisodeOptions o;
+  o.planner = "GPMP2";
+  o.parameters = {{"fallback", fallback}};
+  o.budget = 0.2;
+  return posh::online::runEpisode(wallScene(), o);
+}
+
+TEST(Fallback, AnInfeasiblePlanIsNotFollowedIntoTheWall) {
+  const auto follow = wallEpisode("none");
+  const auto brake = wallEpisode("brake");
+  const auto evade = wallEpisode("evade");
+  ASSERT_EQ(follow.metrics.steps, 20);
+  // Nothing is feasible: every step's plan crosses the wall.
+  EXPECT_EQ(follow.metrics.infeasible_steps, follow.metrics.steps);
+  EXPECT_EQ(follow.metrics.fallback_steps, 0);
+  EXPECT_TRUE(follow.metrics.collided);  // the plan walks into the wall
+  for (const auto* r : {&brake, &evade}) {
+    EXPECT_GT(r->metrics.fallback_steps, r->metrics.steps / 2);
+    EXPECT_FALSE(r->metrics.collided);
+    int recorded = 0;
+    for (const auto& st : r->steps) recorded += st.fallback ? 1 : 0;
+    EXPECT_EQ(recorded, r->metrics.fallback_steps);
+  }
+  // Braking stays near the start; evading backs away from the wall.
+  EXPECT_LT(brake.executed.back().y(), 3.0 + 1.0);
+  EXPECT_LT(evade.executed.back().y(), 3.0);
+}
+
+}  // namespace
