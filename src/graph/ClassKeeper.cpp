@@ -261,8 +261,9 @@ void ClassKeeper::regrow(TrajectoryGraph& graph, const std::vector<Word>& words,
     usable.push_back(&c);
   }
   // Room for the new classes within the chain cap: chains that repeat a kept class go first,
-  // the newest first (the older ones have been optimised longer), never the root's own chain
-  // nor one that others are reached through.
+  // the newest first (the older ones have been optimised longer), never the root's own chain,
+  // nor one that others are reached through, nor one the class hysteresis holds
+  // (TrajectoryGraph::incumbentUses).
   const int want = std::min(s.chains - stats_.surviving, distinct_new);
   std::vector<char> removed(chains.size(), 0);
   if (want > room_cap) {
@@ -282,7 +283,7 @@ void ClassKeeper::regrow(TrajectoryGraph& graph, const std::vector<Word>& words,
       keeper[first] = 1;
     }
     for (std::size_t i = chains.size(); i-- > 0 && want > room_cap;) {
-      if (keeper[i] || !topo.chainRemovable(chains[i])) continue;
+      if (keeper[i] || graph.incumbentUses(chains[i]) || !topo.chainRemovable(chains[i])) continue;
       graph.removeChain(chains[i]);
       removed[i] = 1;
       ++room_cap;

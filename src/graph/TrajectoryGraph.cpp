@@ -405,6 +405,13 @@ const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& sh
   return &best_;
 }
 
+bool TrajectoryGraph::incumbentUses(int chain) const {
+  for (int n : incumbent_.nodes) {
+    if (topology_->node(n).chain == chain) return true;
+  }
+  return false;
+}
+
 void TrajectoryGraph::pathPlanar(const GraphPath& path, std::vector<Eigen::Vector2d>& out) const {
   out.clear();
   for (int n : path.nodes) out.push_back(problem_->value(n).head<2>());

@@ -123,6 +123,9 @@ class TrajectoryGraph {
   /// The last updateBestPath() kept the committed path's class over a cheaper path in another
   /// class (hysteresis).
   bool lastSwitchHeld() const { return switch_held_; }
+  /// Whether the committed path's remainder (the incumbent of the class hysteresis) runs along
+  /// `chain`: class keeping keeps such a chain, or the hysteresis would lose what it holds.
+  bool incumbentUses(int chain) const;
 
   /// Online step: the next node of best() becomes the root at `measured_state` ([p; v]); the
   /// unreachable part is pruned; obstacle factors now read the scene at `time` [s].
