@@ -264,7 +264,7 @@ double predictedClearance(const Motion& motion, const scene::SceneDistance& pred
 }
 
 bool fallbackWins(bool plan_feasible, double plan_clearance, double fallback_clearance) {
-  return !plan_feasible && fallback_clearance > plan_clearance;
+  return !plan_feasible && plan_clearance < 0.0 && fallback_clearance > plan_clearance;
 }
 
 Vector3d motionSample(const Motion& motion, const Vector3d& position, const Vector3d& velocity,

@@ -1,8 +1,9 @@
 // The step rule's fallback for an infeasible plan (planner parameter `fallback`,
 // posh/online/EpisodeSteps.h): evading climbs the predicted clearance, braking holds, and in an
 // episode where no plan can be feasible (a wall across the whole workspace sweeps towards the
-// robot, the goal behind it) the fallback is engaged, counted, recorded per step, and keeps the
-// robot out of the wall, where following the plan runs into it.
+// robot, the goal behind it) the fallback is engaged once the plan's next step is predicted to
+// collide, counted and recorded per step; evading keeps the robot out of the wall, where
+// following the plan runs into it (and braking waits for it).
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -79,9 +80,21 @@ TEST(Fallback, EvadingClimbsThePredictedClearanceAndBrakingHolds) {
   EXPECT_NEAR(clearance(hold), 3.0 - 2 * dt * kWallSpeed - 0.25 - 0.3, 1e-9);
   EXPECT_GT(clearance(evade), clearance(hold) + 0.5 * v * dt);
   EXPECT_LT(clearance(towards), clearance(hold) - v * dt);
-  EXPECT_TRUE(steps::fallbackWins(false, clearance(towards), clearance(hold)));
-  EXPECT_FALSE(steps::fallbackWins(true, clearance(towards), clearance(hold)));
-  EXPECT_FALSE(steps::fallbackWins(false, clearance(evade), clearance(hold)));
+  // 3 m from the wall walking towards it is not predicted to collide yet: the plan is followed.
+  EXPECT_GT(clearance(towards), 0.0);
+  EXPECT_FALSE(steps::fallbackWins(false, clearance(towards), clearance(hold)));
+  // 1.2 m from it, it is: an infeasible plan gives way to the fallback, a feasible one never.
+  const Vector3d near(10, 10.8, 0);
+  steps::Motion into = steps::brakeMotion(near + Vector3d(0, v * dt, 0));
+  into.target_velocity = Vector3d(0, v, 0);
+  const double into_clearance =
+      steps::predictedClearance(into, predicted, *scene, near, still, 0.0, dt, v, 10);
+  const double hold_clearance = steps::predictedClearance(steps::brakeMotion(near), predicted,
+                                                          *scene, near, still, 0.0, dt, v, 10);
+  EXPECT_LT(into_clearance, 0.0);
+  EXPECT_TRUE(steps::fallbackWins(false, into_clearance, hold_clearance));
+  EXPECT_FALSE(steps::fallbackWins(true, into_clearance, hold_clearance));
+  EXPECT_FALSE(steps::fallbackWins(false, hold_clearance, into_clearance));
   // Next to the workspace edge the ascent stops at the robot radius from it.
   const Vector3d low(10, 0.5, 0);
   const steps::Motion pinned = steps::evadeMotion(predicted, *scene, low, low, 0.0, dt, v);
@@ -125,15 +138,17 @@ TEST(Fallback, AnInfeasiblePlanIsNotFollowedIntoTheWall) {
   EXPECT_EQ(follow.metrics.fallback_steps, 0);
   EXPECT_TRUE(follow.metrics.collided);  // the plan walks into the wall
   for (const auto* r : {&brake, &evade}) {
-    EXPECT_GT(r->metrics.fallback_steps, r->metrics.steps / 2);
-    EXPECT_FALSE(r->metrics.collided);
+    // Engaged once the plan's next step runs into the wall, and from then on.
+    EXPECT_GE(r->metrics.fallback_steps, 5);
     int recorded = 0;
     for (const auto& st : r->steps) recorded += st.fallback ? 1 : 0;
     EXPECT_EQ(recorded, r->metrics.fallback_steps);
   }
-  // Braking stays near the start; evading backs away from the wall.
-  EXPECT_LT(brake.executed.back().y(), 3.0 + 1.0);
-  EXPECT_LT(evade.executed.back().y(), 3.0);
+  // Evading outruns the wall (1 m/s against 0.5 m/s). Holding only waits for it: a moving
+  // obstacle runs a braked robot over, which is why evade is the safer fallback.
+  EXPECT_FALSE(evade.metrics.collided);
+  EXPECT_LT(evade.executed.back().y(), brake.executed.back().y() - 2.0);
+  EXPECT_TRUE(brake.metrics.collided);
 }
 
 }  // namespace

@@ -66,7 +66,8 @@ Motion polylineMotion(std::vector<Eigen::Vector3d> plan, const Eigen::Vector3d& 
 
 /// What the step rule does with an infeasible plan (planner parameter `fallback`): follow it
 /// (None), brake and hold, or evade along the predicted clearance gradient. Either fallback is
-/// executed only when it keeps more predicted clearance than the plan's step (fallbackWins()).
+/// executed only when the plan's step is predicted to collide and the fallback keeps more
+/// predicted clearance (fallbackWins()).
 enum class Fallback { None, Brake, Evade };
 /// The planner's `fallback` parameter; None for planners that do not declare it.
 Fallback plannerFallback(const ompl::base::Planner& planner);
@@ -90,8 +91,10 @@ double predictedClearance(const Motion& motion, const scene::SceneDistance& pred
                           const scene::Scene& scene, const Eigen::Vector3d& measured,
                           const Eigen::Vector3d& velocity, double time, double dt, double max_speed,
                           int samples);
-/// Whether the fallback replaces the plan's step: the plan is infeasible and the fallback keeps
-/// strictly more predicted clearance (predictedClearance()) than the plan's step.
+/// Whether the fallback replaces the plan's step: the plan is infeasible, its step is predicted
+/// to collide (predictedClearance() < 0) and the fallback keeps strictly more predicted
+/// clearance. A plan that is infeasible only further ahead is followed: braking whenever some
+/// later part of the plan was infeasible kept robots from their goals (docs/benchmarks.md).
 bool fallbackWins(bool plan_feasible, double plan_clearance, double fallback_clearance);
 
 /// The executed position at fraction s in [0, 1] of the step: the commanded motion from the
