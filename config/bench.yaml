@@ -21,6 +21,8 @@ shared:
   safety_distance: 0.5    # epsilon [m]: clearance beyond the robot radius the obstacle cost wants
   obstacle_sigma: 0.1     # sigma_obs [m]: obstacle factor std dev (smoothness vs. avoidance)
   prediction: constant_velocity  # none (the paper) | constant_velocity | oracle (ceiling only)
+  switch_margin: 0.1      # class hysteresis: another homotopy class must be 10 % cheaper
+  fallback: evade         # infeasible plan whose next step would collide: evade instead
 
 # The planners' own defaults, written out (a test checks that every value below equals the
 # planner default, so `posh run`, `posh plan` and `posh bench` plan alike). Tuned together for

@@ -263,7 +263,8 @@ void ClassKeeper::regrow(TrajectoryGraph& graph, const std::vector<Word>& words,
   // Room for the new classes within the chain cap: chains that repeat a kept class go first,
   // the newest first (the older ones have been optimised longer), never the root's own chain,
   // nor one that others are reached through, nor one the class hysteresis holds
-  // (TrajectoryGraph::incumbentUses).
+  // (TrajectoryGraph::incumbentUses): with switch_margin > 0 the committed path's class is
+  // kept over regrowing a missing class when the cap is full.
   const int want = std::min(s.chains - stats_.surviving, distinct_new);
   std::vector<char> removed(chains.size(), 0);
   if (want > room_cap) {

@@ -63,6 +63,7 @@ TrajectoryGraphSettings settings(int chains, bool keep) {
   s.robot_radius = 0.2;
   s.keep_classes = keep;
   s.regrow_period = 1;
+  s.switch_margin = 0.0;  // class keeping alone (the hysteresis keeps its path's chains)
   return s;
 }
 
@@ -188,6 +189,28 @@ TEST(ClassKeeper, WaitsForTheRegrowPeriodUnlessTheCountDrops) {
   EXPECT_FALSE(keeper.update(g, true).attempted);  // second update
   EXPECT_TRUE(keeper.update(g, true).attempted);   // third: due
   EXPECT_GE(keeper.stats().grown, 1);
+}
+
+TEST(ClassKeeper, KeepsTheChainsTheClassHysteresisHolds) {
+  // As GrowsTheMissingSideBackAfterPruning, with the hysteresis on: the best path's remainder
+  // runs along the chain that repeats the root's class, so that chain stays and the missing
+  // side is not grown within the cap of N_I chains.
+  Disc disc;
+  TrajectoryGraphSettings s = settings(2, true);
+  s.switch_margin = 0.1;
+  TrajectoryGraph g(s, 2, &disc);
+  buildLeftAndCommit(g);
+  std::vector<int> chains;
+  ASSERT_EQ(words(g, &chains), (std::vector<std::string>{"t0", "t0"}));
+  bool held = false;
+  for (int c : chains)
+    held = held || (g.incumbentUses(c) && c != g.topology().node(g.topology().root()).chain);
+  ASSERT_TRUE(held) << "the committed path does not run along the duplicate chain";
+  ClassKeeper keeper;
+  const auto& stats = keeper.update(g, true);
+  EXPECT_TRUE(stats.attempted);
+  EXPECT_EQ(stats.grown, 0);
+  EXPECT_EQ(words(g), (std::vector<std::string>{"t0", "t0"}));
 }
 
 TEST(ChainGraphGrowth, AddChainAppendsNodesEdgesAndCrossEdgesAtTheConstructionLayers) {

@@ -36,7 +36,10 @@ EpisodeResult forestEpisode(bool keep, std::uint64_t run) {
                   {"chains", std::to_string(kChains)},
                   // Ellipses wide enough that the N_I initial chains lie in N_I classes here.
                   {"ellipse_ratio", "0.6"},
-                  {"keep_classes", keep ? "1" : "0"}};
+                  {"keep_classes", keep ? "1" : "0"},
+                  // Class keeping alone: the class hysteresis (switch_margin) keeps the chains
+                  // its committed path runs along, which leaves less room for regrowth.
+                  {"switch_margin", "0"}};
   return posh::online::runEpisode(scene, o);
 }
 

@@ -48,8 +48,10 @@ struct PlannerSettings {
   /// (scene::SceneDistanceOptions::history_window); 0 = the velocity observed now.
   double prediction_window = 0.0;
   /// The online step rule's fallback for an infeasible plan, an index into none | brake | evade
-  /// (online::steps::Fallback); read by online episodes, not by the planner.
-  int fallback = 0;
+  /// (online::steps::Fallback); read by online episodes, not by the planner. evade: collided
+  /// runs 10 -> 1 of 60 on families seeds 100-119 and 9 -> 1 on seeds 120-139, with
+  /// switch_margin 0.1 (docs/benchmarks.md, "Fallback and class hysteresis").
+  int fallback = 2;
 };
 
 enum class ParameterType { Integer, Real, Boolean, Enum, Text };

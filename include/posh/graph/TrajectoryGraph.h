@@ -57,8 +57,10 @@ struct TrajectoryGraphSettings {
   /// Hysteresis on the best path's homotopy class (updateBestPath): after a commit, a best path
   /// in another class than the last one's remainder replaces it only when its cost is below
   /// (1 - switch_margin) times the remainder's, or the remainder became infeasible while it is
-  /// feasible. 0: always the cheapest path (the paper).
-  double switch_margin = 0.0;
+  /// feasible. 0: always the cheapest path (the paper). The default 0.1, with fallback = evade
+  /// (docs/benchmarks.md, "Fallback and class hysteresis"), halved POSH's homotopy switches per
+  /// episode at equal or better success on the families and recordings it was tuned on.
+  double switch_margin = 0.1;
   /// Fastest the robot can move [m/s]; 0 = unlimited. Every support state gets a speed hinge
   /// (SpeedLimitFactor from 0.9 max_speed on, sigma = obstacle_sigma / dt), and an edge whose mean
   /// speed (support-state displacement / dt) exceeds it is infeasible: a robot cannot follow it,
