@@ -61,6 +61,7 @@ struct GraphPlanner::Context {
   // The app's own moving world (owned by `checker`), or null.
   const ompl_bridge::TimedValidityChecker* timed = nullptr;
   Prediction prediction = Prediction::None;  // what `distance` was made for (our scene only)
+  double prediction_window = 0.0;            // [s], the same
   std::unique_ptr<distance::DistanceSource> distance;
   const char* source_kind = "scene";
   double grid_cell = 0.0;  // [m], for an isValid-only checker's field
@@ -80,7 +81,8 @@ GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, const std::string&
                              [this] { return std::to_string(total_iterations_.load()); });
   // The cost of the reported path in the problem's objective (as OMPL's planners report it),
   // not the graph's internal factor cost.
-  addPlannerProgressProperty("best cost REAL", [this] { return std::to_string(last_cost_.load()); });
+  addPlannerProgressProperty("best cost REAL",
+                             [this] { return std::to_string(last_cost_.load()); });
 }
 
 GraphPlanner::~GraphPlanner() {
@@ -247,12 +249,14 @@ std::string GraphPlanner::makeContext(Context& ctx) const {
 
 void GraphPlanner::makeDistance(Context& ctx) const {
   ctx.prediction = prediction();
+  ctx.prediction_window = params_.prediction_window;
   if (ctx.scene) {
     // constant_velocity: predicted poses from the scene's current time; none and oracle: the
     // true poses (none queries them at the current time only, see resolveGraphSettings).
     scene::SceneDistanceOptions options;
     if (prediction() == Prediction::ConstantVelocity) {
       options.poses = scene::SceneDistanceOptions::Poses::Predicted;
+      options.history_window = params_.prediction_window;  // [s]; 0 = the velocity now
     }
     ctx.distance = std::make_unique<scene::SceneDistance>(*ctx.scene, options);
   } else if (ctx.timed) {
@@ -414,7 +418,9 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   had_best_path_ = false;
   // `prediction` changed after setup(), or an isValid-only checker's world may have moved since
   // the last build: the distance source follows before the graph uses it.
-  if ((context_->scene && context_->prediction != prediction()) || context_->grid_cell > 0) {
+  const bool stale_prediction = context_->prediction != prediction() ||
+                                context_->prediction_window != params_.prediction_window;
+  if ((context_->scene && stale_prediction) || context_->grid_cell > 0) {
     makeDistance(*context_);
   }
   const graph::TrajectoryGraphSettings s = graph::resolveGraphSettings(params_, context_->world);
