@@ -46,9 +46,9 @@ const char* kBenchUsage =
     "  over threads. Prints the paper's tables (Markdown) at the end.\n"
     "  --scenes     scene files (default: scenes/narrow_passage.yaml and scenes/forest_*.yaml\n"
     "               when no --family is given either)\n"
-    "  --family     generated scene families (forest, passage, crossing; comma-separated), one\n"
-    "               scene per seed, made in memory as `posh scene FAMILY --seed S` makes them;\n"
-    "               tables pool each family\n"
+    "  --family     generated scene families (forest, passage, crossing, route: 50 m;\n"
+    "               comma-separated), one scene per seed, made in memory as\n"
+    "               `posh scene FAMILY --seed S` makes them; tables pool each family\n"
     "  --seeds      seeds of --family, A:B inclusive (default 0:19); tune on seeds >= 1000\n"
     "  --planners   planner names or variants of the config (default POSH,GPMP2,GPMPGraph)\n"
     "  --runs       Monte-Carlo runs per scene and planner (default 10)\n"
@@ -241,8 +241,9 @@ int benchCommand(const Args& args) {
                   for (const auto& f : split(v, ',')) {
                     const auto valid = scene::sceneFamilies();
                     if (std::find(valid.begin(), valid.end(), f) == valid.end()) {
-                      throw UsageError("unknown --family '" + f +
-                                       "'; valid: forest, passage, crossing");
+                      std::string names;
+                      for (const auto& n : valid) names += (names.empty() ? "" : ", ") + n;
+                      throw UsageError("unknown --family '" + f + "'; valid: " + names);
                     }
                     families.push_back(f);
                   }
