@@ -206,6 +206,9 @@ if(POSH_BUILD_TESTS)
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 300 LABELS install)
 endif()
 
+# ---- layer checks: each public header compiles alone, includes outside a layer fail ---------
+include(${PROJECT_SOURCE_DIR}/cmake/LayerChecks.cmake)
+
 # ---- performance benchmarks: one executable perf_<name> per file under perf/ -----------------
 if(POSH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

@@ -1,0 +1,52 @@
+# ctest layers.unlinked_includes (cmake/LayerChecks.cmake): builds the posh_unlinked_<layer> targets,
+# each TU of which includes a header of a layer its layer does not link, and passes only if every
+# TU failed on exactly that include.
+#   cmake -DPOSH_BINARY_DIR=... -DCONFIG=... -DEXPECTED=<layer-checks/unlinked/expected.cmake> -P
+include(${EXPECTED})
+if(NOT POSH_UNLINKED_TARGETS)
+  message(FATAL_ERROR "no posh_unlinked_* targets: every layer links every other one?")
+endif()
+set(build_args --build ${POSH_BINARY_DIR} --target ${POSH_UNLINKED_TARGETS})
+if(CONFIG)
+  list(APPEND build_args --config ${CONFIG})
+endif()
+if(POSH_KEEP_GOING)
+  list(APPEND build_args -- ${POSH_KEEP_GOING})
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} ${build_args}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "every unlinked include compiled: a layer sees headers of layers it does not link\n${out}")
+endif()
+
+# One line per list element (a semicolon in the output would split a line: harmless here).
+string(REPLACE ";" "," out "${out}")
+string(REPLACE "\n" ";" lines "${out}")
+set(failures "")
+set(checked 0)
+foreach(entry ${POSH_UNLINKED_EXPECTED})
+  string(REPLACE "|" ";" parts "${entry}")
+  list(GET parts 0 tu)
+  list(GET parts 1 header)
+  set(found FALSE)
+  foreach(line ${lines})
+    string(FIND "${line}" "${tu}:" at_tu)
+    string(FIND "${line}" "${header}" at_header)
+    # GCC: "posh/x/Y.h: No such file or directory"; clang: "'posh/x/Y.h' file not found".
+    if(at_tu GREATER -1 AND at_header GREATER at_tu AND
+       (line MATCHES "No such file or directory" OR line MATCHES "file not found"))
+      set(found TRUE)
+      break()
+    endif()
+  endforeach()
+  if(found)
+    math(EXPR checked "${checked} + 1")
+  else()
+    list(APPEND failures "${tu} did not fail on a missing ${header}")
+  endif()
+endforeach()
+if(failures)
+  string(REPLACE ";" "\n  " failures "${failures}")
+  message(FATAL_ERROR "includes outside a layer's link closure:\n  ${failures}\n\nbuild output:\n${out}")
+endif()
+message(STATUS "layers.unlinked_includes: all ${checked} includes outside a layer's closure fail")
