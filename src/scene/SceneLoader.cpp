@@ -16,6 +16,7 @@
 
 #include "LoaderRules.h"
 #include "MapLoader.h"
+#include "posh/scene/SceneLimits.h"
 
 namespace posh::scene {
 
@@ -66,8 +67,8 @@ namespace {
 using loader::clip;
 using loader::formatNumber;
 
-constexpr std::size_t kMaxFileBytes = std::size_t{4} << 20;  // 4 MiB
-constexpr int kMaxNesting = 64;
+using limits::kMaxSceneFileBytes;
+using limits::kMaxSceneNesting;
 
 // ---- pre-scan ----------------------------------------------------------------------------------
 // yaml-cpp parses recursively, one stack frame chain per nesting level. 0.7 has its own depth
@@ -76,9 +77,10 @@ constexpr int kMaxNesting = 64;
 // what looks like a quoted scalar or a comment, so misreading quotes can only over-estimate depth
 // (a spurious error on a pathological file), never under-estimate it.
 void prescan(const std::string& text, const std::string& file) {
-  if (text.size() > kMaxFileBytes) {
+  if (text.size() > kMaxSceneFileBytes) {
     throw SceneError(file, 0, "",
-                     "file too large (" + std::to_string(text.size()) + " bytes, limit 4 MiB)");
+                     "file too large (" + std::to_string(text.size()) + " bytes, limit " +
+                         std::to_string(kMaxSceneFileBytes >> 20) + " MiB)");
   }
   int line = 1;
   int flow = 0;
@@ -113,9 +115,9 @@ void prescan(const std::string& text, const std::string& file) {
       continue;
     }
     if (c == '[' || c == '{') {
-      if (++flow > kMaxNesting) {
+      if (++flow > kMaxSceneNesting) {
         throw SceneError(file, line, "",
-                         "nesting deeper than " + std::to_string(kMaxNesting) + " levels");
+                         "nesting deeper than " + std::to_string(kMaxSceneNesting) + " levels");
       }
     }
     if (quote) {
@@ -179,9 +181,10 @@ void prescan(const std::string& text, const std::string& file) {
         (i + 1 >= text.size() || text[i + 1] == ' ' || text[i + 1] == '\n')) {
       ++dashes;
     }
-    if (static_cast<int>(indents.size()) + dashes > kMaxNesting) {
-      throw SceneError(file, line, "",
-                       "indentation nested deeper than " + std::to_string(kMaxNesting) + " levels");
+    if (static_cast<int>(indents.size()) + dashes > kMaxSceneNesting) {
+      throw SceneError(
+          file, line, "",
+          "indentation nested deeper than " + std::to_string(kMaxSceneNesting) + " levels");
     }
     if (c == '#' && (prev == ' ' || prev == '\t' || prev == '\n' || prev == ',' || prev == '[' ||
                      prev == '{' || prev == ']' || prev == '}' || prev == '"' || prev == '\'')) {
@@ -759,7 +762,7 @@ Scene loadScene(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw SceneError(path, 0, "", std::string("cannot open: ") + std::strerror(errno));
     // Read at most one byte past the limit so a huge file is rejected without reading it all.
-    text.resize(kMaxFileBytes + 1);
+    text.resize(kMaxSceneFileBytes + 1);
     in.read(&text[0], static_cast<std::streamsize>(text.size()));
     if (in.bad()) throw SceneError(path, 0, "", "cannot read the file");
     text.resize(static_cast<std::size_t>(in.gcount()));

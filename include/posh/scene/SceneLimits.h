@@ -24,6 +24,11 @@
 //                between consecutive samples <= 1e4 m/s
 //
 // Angles (angle, rpy) only need to be finite: they are stored as a rotation matrix.
+//
+// The parser itself (SceneLoader.cpp's pre-scan, before yaml-cpp sees the text) refuses a scene
+// file larger than kMaxSceneFileBytes and flow or block nesting deeper than kMaxSceneNesting:
+// yaml-cpp parses recursively, and these bound its stack depth and the loader's memory whatever
+// the input.
 
 #include <cstddef>
 
@@ -47,5 +52,9 @@ constexpr double kMaxMapResolution = kMaxSize;              ///< occupancy-map c
 constexpr int kMaxMapSide = 1 << 15;                        ///< map width or height [cells]
 constexpr std::size_t kMaxMapCells = std::size_t{1} << 22;  ///< map width * height [cells]
 constexpr double kMaxTrackTime = kMaxDuration;              ///< |track sample time| [s]
+
+// The parser's own bounds (see above).
+constexpr std::size_t kMaxSceneFileBytes = std::size_t{4} << 20;  ///< 4 MiB [bytes]
+constexpr int kMaxSceneNesting = 64;  ///< flow ([ {) or block (indent, "- ") levels
 
 }  // namespace posh::scene::limits
