@@ -22,10 +22,13 @@ namespace {
 using testing::Reference;
 using Options = SceneDistanceOptions;
 
-constexpr double kTolerance = 1e-6;  // [m], the required accuracy
-constexpr double kFdStep = 1e-6;     // [m], central differences
+// [m], the required accuracy: the closed forms are exact up to rounding (the largest error over
+// the Accuracy cases is about 1e-14 m, printed per shape), so 1e-12 m leaves a 100x margin.
+constexpr double kTolerance = 1e-12;
+constexpr double kFdStep = 1e-6;  // [m], central differences
 constexpr double kGradTolerance = 1e-5;
-constexpr double kKinkSkip = 1e-4;  // [m], no gradient check closer than this to a kink
+constexpr double kNearSurface = 0.1;  // [m]
+constexpr double kKinkSkip = 1e-4;    // [m], no gradient check closer than this to a kink
 
 /// Reference distance of p to obstacle o placed at `pose` (world frame, independent code).
 Reference referenceAt(const Obstacle& o, const ObstaclePose& pose, const Vec3& p) {
@@ -181,7 +184,7 @@ TEST_P(Accuracy, MatchesAnalyticDistanceAndFiniteDifferences) {
   std::mt19937_64 rng(1234 + static_cast<int>(kind));
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   constexpr int kObstacles = 1000, kPointsPerObstacle = 20;
-  int separated = 0, penetrating = 0, gradient_checks = 0;
+  int separated = 0, penetrating = 0, near_surface = 0, gradient_checks = 0;
   double max_err = 0.0, max_err_fcl = 0.0, max_grad_err = 0.0, max_grad_err_fcl = 0.0;
   std::vector<ObstacleDistance> out;
   for (int k = 0; k < kObstacles; ++k) {
@@ -202,6 +205,7 @@ TEST_P(Accuracy, MatchesAnalyticDistanceAndFiniteDifferences) {
                          : Vec3(o.center + (1.6 * R + 0.5) * r3);
       const Reference ref = referenceAt(o, initialPose(o), p);
       (ref.d < 0.0 ? penetrating : separated) += 1;
+      if (std::abs(ref.d) < kNearSurface) ++near_surface;
 
       exact.distances(p, testing::kInf, 0.0, out);
       ASSERT_EQ(out.size(), 1u);
@@ -240,11 +244,14 @@ TEST_P(Accuracy, MatchesAnalyticDistanceAndFiniteDifferences) {
     }
   }
   std::printf(
-      "[ %-8s ] %d separated, %d penetrating, %d gradient checks; max |d err| exact %.2e, "
-      "fcl %.2e; max |grad err| exact %.2e, fcl %.2e\n",
-      kindName(kind).c_str(), separated, penetrating, gradient_checks, max_err, max_err_fcl,
-      max_grad_err, max_grad_err_fcl);
-  EXPECT_GE(separated + penetrating, 10000);
+      "[ %-8s ] %d separated, %d penetrating, %d within %.2g m of the surface, %d gradient "
+      "checks; max |d err| exact %.2e, fcl %.2e; max |grad err| exact %.2e, fcl %.2e\n",
+      kindName(kind).c_str(), separated, penetrating, near_surface, kNearSurface, gradient_checks,
+      max_err, max_err_fcl, max_grad_err, max_grad_err_fcl);
+  // Both sides of the surface, and the surface itself (where a closed form changes branch and
+  // a sign error shows first), are sampled: a point generator that drifted away from the shape
+  // would leave the tolerance above untested where it matters.
+  EXPECT_GE(near_surface, 1000);  // 1754 to 3211 per shape
   EXPECT_GE(separated, 3000);
   EXPECT_GE(penetrating, 3000);
   EXPECT_GE(gradient_checks, 5000);
