@@ -2,7 +2,7 @@
 //
 //   demo_online_replanning [SCENE.yaml]   (default: the committed scenes/narrow_passage.yaml)
 //
-// The control loop an app writes (docs/design.md §4, Algorithm 1 of the paper):
+// The control loop an app writes (docs/design.md §5, Algorithm 1 of the paper):
 //   solve at t = 0
 //   repeat every control period dt:
 //     execute the first step of the plan      (here: jump to the planned state at t + dt)

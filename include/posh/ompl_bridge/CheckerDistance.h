@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// Distance sources over plain OMPL validity checkers, so the graph planners work with any app's
-/// checker (docs/design.md §4):
+/// checker (docs/design.md §7, OMPL):
 ///  - ClearanceDistance: the checker's clearance() as the signed distance, gradient by central
 ///    finite differences. For checkers that provide clearance (specs != NONE).
 ///  - GridDistanceField: isValid() sampled on a grid over the state-space bounds, turned into a
