@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -15,7 +16,9 @@
 #include <sstream>
 #include <string>
 #include <utility>
+#include <vector>
 
+#include "TestTime.h"
 namespace {
 
 using ::testing::HasSubstr;
@@ -93,10 +96,75 @@ TEST(CliOptions, UnknownLastOptionIsNamedUnknown) {
   EXPECT_THAT(start.output, HasSubstr("option --start needs 2 values"));
 }
 
-// Every option `posh bench --help` lists is accepted (a hand-written list of the options that
-// take a value once left out --family, --seeds, --windows and --window-step). The values are
-// invalid, so each command stops at its own message before any episode runs.
-TEST(CliOptions, BenchAcceptsEveryOptionItLists) {
+// The options of `posh bench --help`'s usage lines, with whether each takes a value: "[--runs N]"
+// does, "[--quiet]" does not.
+std::vector<std::pair<std::string, bool>> benchUsageOptions(const std::string& help) {
+  std::vector<std::pair<std::string, bool>> out;
+  std::istringstream in(help);
+  std::string line;
+  while (std::getline(in, line)) {
+    const bool usage_line = line.rfind("usage:", 0) == 0 ||
+                            (!out.empty() && line.find_first_not_of(' ') != std::string::npos &&
+                             line[line.find_first_not_of(' ')] == '[');
+    if (!usage_line) {
+      if (!out.empty()) break;  // the usage block is over
+      continue;
+    }
+    for (std::size_t at = line.find("--"); at != std::string::npos; at = line.find("--", at + 2)) {
+      std::size_t end = at + 2;
+      while (end < line.size() &&
+             (std::isalnum(static_cast<unsigned char>(line[end])) || line[end] == '-'))
+        ++end;
+      const bool takes_value = end + 1 < line.size() && line[end] == ' ' &&
+                               std::isalpha(static_cast<unsigned char>(line[end + 1]));
+      out.emplace_back(line.substr(at, end - at), takes_value);
+    }
+  }
+  return out;
+}
+
+// Every option `posh bench --help` lists is one bench parses (a hand-written list once left out
+// --family, --seeds, --windows and --window-step): an option that takes a value, given last
+// without one, says it needs a value; a flag is accepted and the command stops at the invalid
+// --runs after it. An option the parser does not know says "unknown option" in both cases.
+TEST(CliOptions, BenchParsesEveryOptionItsHelpLists) {
+  const Result help = runPosh("bench --help");
+  ASSERT_EQ(help.exit_code, 0) << help.output;
+  const auto options = benchUsageOptions(help.output);
+  // The parser of the help itself: 19 options in the usage lines when this test was written.
+  ASSERT_GE(options.size(), 15u) << help.output;
+  // Each option the description list below the usage explains ("  --runs  Monte-Carlo ...") is
+  // in the usage lines too.
+  std::istringstream in(help.output);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("  --", 0) != 0) continue;
+    const std::string described = line.substr(2, line.find(' ', 2) - 2);
+    EXPECT_TRUE(std::any_of(options.begin(), options.end(),
+                            [&](const auto& o) { return o.first == described; }))
+        << described << " is described but not in the usage lines";
+  }
+  int flags = 0;
+  for (const auto& [option, takes_value] : options) {
+    SCOPED_TRACE(option + (takes_value ? " VALUE" : ""));
+    const Result r = runPosh("bench " + option + (takes_value ? "" : " --runs 0"));
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, Not(HasSubstr("unknown option")));
+    if (takes_value) {
+      EXPECT_THAT(r.output, HasSubstr("posh bench: "));
+      EXPECT_THAT(r.output, HasSubstr(option + " needs ")) << r.output;
+    } else {
+      ++flags;
+      EXPECT_THAT(r.output, HasSubstr("posh bench: --runs must be in")) << r.output;
+    }
+  }
+  EXPECT_GE(flags, 3);  // --no-config, --quiet, --verbose
+  // The check can tell: an option bench does not know is named unknown.
+  EXPECT_THAT(runPosh("bench --frobnicate --runs 0").output, HasSubstr("unknown option"));
+}
+
+// Options with invalid values stop each command at its own message before any episode runs.
+TEST(CliOptions, BenchRejectsInvalidValuesWithTheirOwnMessage) {
   const std::pair<std::string, std::string> cases[] = {
       {"--family nope", "unknown --family 'nope'"},
       {"--seeds 5", "--seeds must be A:B, got '5'"},
@@ -208,7 +276,7 @@ TEST(CliScenes, ObstaclesBeyondTheDoubleRangeDoNotHangPlan) {
   const Result r = runPosh("plan " + s.path() + " --time-limit 1");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("workspace.lower: component 0 is outside the scene range"));
-  EXPECT_LT(r.seconds, 30.0);
+  EXPECT_LT(r.seconds, posh::test::wallClockBound(30.0));
 }
 
 TEST(CliScenes, PlanAcrossTheWholeRangeReportsInBoundedTime) {
@@ -219,7 +287,7 @@ TEST(CliScenes, PlanAcrossTheWholeRangeReportsInBoundedTime) {
   const Result r = runPosh("plan " + s.path() + " --planner RRTConnect --time-limit 0.5");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("collision_free: yes"));
-  EXPECT_LT(r.seconds, 30.0) << r.output;
+  EXPECT_LT(r.seconds, posh::test::wallClockBound(30.0)) << r.output;
 }
 
 TEST(CliScenes, TooManyLayersIsOneErrorAtLoadTime) {

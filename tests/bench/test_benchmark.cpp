@@ -18,6 +18,7 @@
 
 #include <ompl/util/Console.h>
 
+#include "TestTime.h"
 #include "posh/bench/BenchConfig.h"
 #include "posh/bench/Benchmark.h"
 #include "posh/bench/Report.h"
@@ -187,7 +188,8 @@ bench::BenchOptions smallOptions(unsigned threads) {
   o.planners = {"POSH", "GPMP2"};
   o.runs = 2;
   o.threads = threads;
-  o.budget = 0.1;
+  // Scaled (TestTime.h) so that a sanitizer build, too, has episodes that finish within it.
+  o.budget = posh::test::planningBudget(0.1);
   return o;
 }
 

@@ -18,6 +18,7 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include "Environments.h"
+#include "TestTime.h"
 #include "posh/planners/PlannerRegistry.h"
 
 namespace ob = ompl::base;
@@ -175,7 +176,8 @@ TEST_P(Conventions, SolveClearSolve) {
 }
 
 // A condition that is already true: an answer at once, TIMEOUT or a valid approximate path.
-// Then a 1 ms limit. Bounds are loose (the suite runs on loaded machines); perf_termination
+// Then a 1 ms limit. Bounds are loose (the suite runs on loaded machines; scaled for sanitizer
+// builds, TestTime.h); perf_termination
 // measures the overshoot itself.
 TEST_P(Conventions, TerminatedConditionReturnsPromptly) {
   const Environment env = posh::conventions::makeEnvironment(GetParam(), 1);
@@ -192,7 +194,7 @@ TEST_P(Conventions, TerminatedConditionReturnsPromptly) {
       const double ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       const std::string what = std::string(name) + " limit " + std::to_string(limit);
-      EXPECT_LT(ms, 50.0) << what;
+      EXPECT_LT(ms, posh::test::wallClockBound(50.0)) << what;
       if (limit == 0.0) {
         EXPECT_TRUE(status == ob::PlannerStatus::TIMEOUT ||
                     status == ob::PlannerStatus::APPROXIMATE_SOLUTION)

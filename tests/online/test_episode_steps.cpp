@@ -44,13 +44,13 @@ TEST(EpisodeSteps, SampleCheckClearanceAndWorkspace) {
   const auto out = steps::checkSample(w.truth, sc, outside, 0.0);
   EXPECT_TRUE(out.hit);
   EXPECT_EQ(out.clearance, -1.0);
-  // On an obstacle's centre: a hit with negative clearance.
+  // On an obstacle's centre (narrow_passage's first obstacle starts inside the workspace): a hit
+  // with negative clearance.
   const Vector3d centre = w.dyn->position(0, 0.0);
-  if (sc.workspace.contains(centre)) {
-    const auto in = steps::checkSample(w.truth, sc, centre, 0.0);
-    EXPECT_TRUE(in.hit);
-    EXPECT_LT(in.clearance, 0.0);
-  }
+  ASSERT_TRUE(sc.workspace.contains(centre)) << centre.transpose();
+  const auto in = steps::checkSample(w.truth, sc, centre, 0.0);
+  EXPECT_TRUE(in.hit);
+  EXPECT_LT(in.clearance, 0.0);
 }
 
 TEST(EpisodeSteps, TallyCountsEverySampleOnce) {

@@ -30,12 +30,22 @@ void expectMetricsComputed(const EpisodeResult& r) {
   EXPECT_GT(m.distance, 0.0);
   EXPECT_GE(m.collision_intensity, 0.0);
   EXPECT_LE(m.collision_intensity, 100.0);
-  EXPECT_GE(m.homotopy_switches, 0);
+  // The counts are those of the step records (a counter that misses or double-counts a step
+  // fails here); the first step has no previous signature to switch from.
+  int switches = 0;
+  for (std::size_t k = 0; k < r.steps.size(); ++k) {
+    if (!r.steps[k].homotopy_switch) continue;
+    ++switches;
+    EXPECT_GT(k, 0u) << "the first step cannot be a switch";
+  }
+  EXPECT_EQ(m.homotopy_switches, switches);
   EXPECT_GT(m.time_first_ms, 0.0);
   EXPECT_GT(m.time_step_median_ms, 0.0);
   EXPECT_GE(m.time_step_p95_ms, m.time_step_median_ms);
   EXPECT_TRUE(std::isfinite(m.min_clearance));
-  EXPECT_GE(m.infeasible_steps, 0);
+  int infeasible = 0;
+  for (const auto& step : r.steps) infeasible += step.plan_feasible ? 0 : 1;
+  EXPECT_EQ(m.infeasible_steps, infeasible);
   EXPECT_EQ(m.collided, m.collision_intensity > 0.0);
   EXPECT_EQ(m.success, m.reached_goal && !m.collided);
   EXPECT_EQ(m.reached_goal, m.final_goal_distance <= 0.5);

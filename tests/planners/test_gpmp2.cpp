@@ -2,6 +2,9 @@
 // input, and agreement of the linear back-ends.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
 #include <ompl/util/Console.h>
 
 #include "PlannerTestUtil.h"
@@ -115,11 +118,25 @@ TEST(GPMP2, LinearBackEndsAgree) {
   }
 }
 
-TEST(GPMP2, AcceptedStepsNeverRaiseTheCost) {
+// The LM records the cost it compared when it accepted a step, so a non-increasing history alone
+// holds by construction. What can fail: one entry per accepted step, each strictly lower, the
+// history's ends being the summary's initial and final costs, and the final one being the cost
+// of the trajectory the planner kept, evaluated afresh factor by factor (Problem::cost, not the
+// normal equations' linearisation the LM used).
+TEST(GPMP2, AcceptedStepsLowerTheCostOfTheKeptTrajectory) {
   const PlanRun r = runGpmp2(loadCommittedScene("multi_obstacle"));
-  const auto& history = r.planner->lastSummary().cost_history;
-  ASSERT_GE(history.size(), 2u);
-  for (std::size_t i = 1; i < history.size(); ++i) EXPECT_LE(history[i], history[i - 1]);
+  ASSERT_EQ(r.status, ob::PlannerStatus::EXACT_SOLUTION);
+  const auto& summary = r.planner->lastSummary();
+  const auto& history = summary.cost_history;
+  ASSERT_GE(summary.accepted_steps, 1);
+  ASSERT_EQ(history.size(), static_cast<std::size_t>(summary.accepted_steps) + 1);
+  EXPECT_EQ(history.front(), summary.initial_cost);
+  EXPECT_EQ(history.back(), summary.final_cost);
+  for (std::size_t i = 1; i < history.size(); ++i) EXPECT_LT(history[i], history[i - 1]) << i;
+  const double recomputed = r.planner->trajectoryGraph()->totalCost();
+  EXPECT_NEAR(summary.final_cost, recomputed, 1e-9 * std::max(1.0, recomputed));
+  std::printf("[ cost     ] initial %.6g, final %.6g, recomputed %.6g, %d accepted steps\n",
+              summary.initial_cost, summary.final_cost, recomputed, summary.accepted_steps);
 }
 
 TEST(GPMP2, ReportsInvalidStartAndGoal) {

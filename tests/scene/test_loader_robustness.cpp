@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "TestTime.h"
 #include "posh/scene/DynamicScene.h"
 #include "posh/scene/SceneDistance.h"
 #include "posh/scene/SceneLimits.h"
@@ -326,7 +327,8 @@ TEST(DistanceGridRobustness, ObstaclesBeyondTheDoubleRangeDoNotHang) {
   double nearest = out[0].distance;
   for (const auto& od : out) nearest = std::min(nearest, od.distance);
   EXPECT_EQ(nearest, -1.0);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+            posh::test::wallClockBound(5.0));
 }
 
 TEST(DistanceGridRobustness, HugeFiniteExtentGivesExactAnswers) {
@@ -371,7 +373,8 @@ TEST(LoaderRobustness, AnchorsAndAliasesAreRefused) {
   }
   const auto t0 = std::chrono::steady_clock::now();
   expectError(text, 24, "", "YAML anchors (&name) are not supported");
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+            posh::test::wallClockBound(10.0));
   // 60k aliases to a vertex list.
   std::string vertices =
       std::string(kValidScene2D) +
