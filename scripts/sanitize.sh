@@ -2,11 +2,12 @@
 # Sanitizer runs, one command each (cmake/Sanitizers.cmake):
 #   scripts/sanitize.sh [address,undefined]   build-asan/: every target under ASan + UBSan, then
 #                                             the whole CTest suite (the consumer test included)
-#   scripts/sanitize.sh thread                build-tsan/: the posh tool under TSan, then a small
-#                                             `posh bench --threads 4` with graph and OMPL planners
+#   scripts/sanitize.sh thread                build-tsan/: every target under TSan, a small
+#                                             `posh bench --threads 4` with graph and OMPL
+#                                             planners, then the whole CTest suite
 # Any finding fails the run (UBSan and TSan halt on the first report). Extra arguments go to
-# ctest (address,undefined) or replace the bench arguments (thread). POSH_JOBS sets the build
-# parallelism (default 2).
+# ctest (both modes). POSH_TSAN_BENCH replaces the bench arguments of the thread mode. POSH_JOBS
+# sets the build parallelism (default 2).
 set -euo pipefail
 POSH_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 mode="${1:-address,undefined}"
@@ -19,20 +20,23 @@ case "$mode" in
   thread)
     build="${POSH_BUILD:-$POSH_ROOT/build-tsan}"
     cmake -S "$POSH_ROOT" -B "$build" -DCMAKE_BUILD_TYPE=Release -DPOSH_SANITIZE=thread \
-      -DPOSH_BUILD_TESTS=OFF -DPOSH_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
-    cmake --build "$build" -j "$jobs" --target posh
-    cd "$POSH_ROOT"
-    if [ $# -eq 0 ]; then
-      set -- --scenes scenes/forest_01.yaml scenes/narrow_passage.yaml \
-        --planners POSH,GPMP2,GPMPGraph,RRTConnect,RRTstar --runs 2 --threads 4 --budget 0.05 \
-        --quiet
-    fi
-    status=0
+      -DPOSH_BUILD_BENCHMARKS=OFF "${launcher[@]}" >/dev/null
+    cmake --build "$build" -j "$jobs"
     # scripts/tsan.supp: reports in uninstrumented OMPL code, each with the reason it is not a race.
-    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$POSH_ROOT/scripts/tsan.supp ${TSAN_OPTIONS:-}" \
-      "$build/posh" bench "$@" || status=$?
-    if [ "$status" -eq 0 ]; then echo "sanitize thread: no TSan report (posh bench $*)"
-    else echo "sanitize thread: FAILED, exit $status (a TSan report halts the run; see above)"; fi
+    export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$POSH_ROOT/scripts/tsan.supp ${TSAN_OPTIONS:-}"
+    # The benchmark with 4 threads: the one place where episodes of several planners run
+    # concurrently (the suite's bench test uses 2).
+    read -r -a bench_args <<<"${POSH_TSAN_BENCH:---scenes scenes/forest_01.yaml scenes/narrow_passage.yaml --planners POSH,GPMP2,GPMPGraph,RRTConnect,RRTstar --runs 2 --threads 4 --budget 0.05 --quiet}"
+    status=0
+    (cd "$POSH_ROOT" && "$build/posh" bench "${bench_args[@]}") || status=$?
+    if [ "$status" -ne 0 ]; then
+      echo "sanitize thread: FAILED, posh bench exit $status (a TSan report halts the run; see above)"
+      exit "$status"
+    fi
+    cd "$build"
+    ctest --output-on-failure --timeout 1800 -j "$jobs" "$@" || status=$?
+    if [ "$status" -eq 0 ]; then echo "sanitize thread: no TSan report (posh bench ${bench_args[*]}; every test passed)"
+    else echo "sanitize thread: FAILED (ctest exit $status); failing tests: $build/Testing/Temporary/LastTestsFailed.log"; fi
     exit "$status"
     ;;
   *address*|*undefined*)
