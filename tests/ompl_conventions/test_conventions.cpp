@@ -176,9 +176,8 @@ TEST_P(Conventions, SolveClearSolve) {
 }
 
 // A condition that is already true: an answer at once, TIMEOUT or a valid approximate path.
-// Then a 1 ms limit. Bounds are loose (the suite runs on loaded machines; scaled for sanitizer
-// builds, TestTime.h); perf_termination
-// measures the overshoot itself.
+// Then a 1 ms limit. Bounds are loose (the suite runs on loaded machines) and scaled for sanitizer
+// builds (TestTime.h); perf_termination measures the overshoot itself.
 TEST_P(Conventions, TerminatedConditionReturnsPromptly) {
   const Environment env = posh::conventions::makeEnvironment(GetParam(), 1);
   for (const char* name : {"POSH", "GPMP2", "GPMPGraph"}) {
