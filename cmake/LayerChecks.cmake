@@ -119,9 +119,10 @@ if(POSH_BUILD_TESTS)
     endif()
   endforeach()
 
-  # The native tool's keep-going flag, so that every TU is compiled, not only the first.
+  # The native tool's keep-going flag, so that every TU is compiled, not only the first (Ninja
+  # also held to two jobs: it would use every core, and its output stays one block per TU).
   if(CMAKE_GENERATOR MATCHES "Ninja")
-    set(keep_going "-k;0")
+    set(keep_going "-k;0;-j;2")
   elseif(CMAKE_GENERATOR MATCHES "Makefiles")
     set(keep_going "-k")
   else()
