@@ -12,6 +12,7 @@
 
 #include <ompl/util/Console.h>
 
+#include "TestTime.h"
 #include "posh/online/Episode.h"
 #include "posh/scene/SceneLoader.h"
 
@@ -30,8 +31,8 @@ EpisodeResult forestEpisode(bool keep, std::uint64_t run) {
   o.planner = "POSH";
   o.run = run;
   // A budget the solves never reach: LM stops on its tolerances, so the episode does not depend
-  // on the machine's load.
-  o.budget = 5.0;
+  // on the machine's load (scaled, so that a sanitizer build does not reach it either).
+  o.budget = posh::test::planningBudget(5.0);
   o.parameters = {{"prediction", "constant_velocity"},
                   {"chains", std::to_string(kChains)},
                   // Ellipses wide enough that the N_I initial chains lie in N_I classes here.
