@@ -212,6 +212,9 @@ if(POSH_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
+# ---- layer checks: each public header compiles alone, includes outside a layer fail ---------
+include(${PROJECT_SOURCE_DIR}/cmake/LayerChecks.cmake)
+
 # ---- performance benchmarks: one executable perf_<name> per file under perf/ -----------------
 if(POSH_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
