@@ -12,6 +12,7 @@
 #include <ompl/util/Console.h>
 
 #include "PlannerTestUtil.h"
+#include "TestTime.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
 
@@ -243,7 +244,8 @@ TEST(POSH, RejectsAnSdfResolutionTooFineForTheBounds) {
     EXPECT_FALSE(planner->isSetup()) << name;
     const auto t0 = std::chrono::steady_clock::now();
     const ob::PlannerStatus status = planner->solve(5.0);
-    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+              posh::test::wallClockBound(1.0));
     EXPECT_NE(status, ob::PlannerStatus::EXACT_SOLUTION) << name;
     EXPECT_NE(status, ob::PlannerStatus::APPROXIMATE_SOLUTION) << name;
     EXPECT_NE(capture.errors.find("sdf_resolution = 0.001"), std::string::npos) << capture.errors;
