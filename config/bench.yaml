@@ -21,7 +21,6 @@ shared:
   safety_distance: 0.5    # epsilon [m]: clearance beyond the robot radius the obstacle cost wants
   obstacle_sigma: 0.1     # sigma_obs [m]: obstacle factor std dev (smoothness vs. avoidance)
   prediction: constant_velocity  # none (the paper) | constant_velocity | oracle (ceiling only)
-  switch_margin: 0.1      # class hysteresis: another homotopy class must be 10 % cheaper
   fallback: evade         # infeasible plan whose next step would collide: evade instead
 
 # The planners' own defaults, written out (a test checks that every value below equals the
@@ -40,6 +39,7 @@ POSH:
   interconnect_noise: 100  # Q_I: GP prior noise scale of the interconnections, in [0.001, 1e6]
   ellipse_ratio: 0.4       # widest initial half-ellipse, fraction of half the start-goal distance
   keep_classes: 1          # grow chains in lost homotopy classes after each step
+  switch_margin: 0.1       # class hysteresis: another homotopy class must be 10 % cheaper
 
 GPMPGraph:
   chains: 6                # the full graph at t = 0, then only its best path (as GPMP2)

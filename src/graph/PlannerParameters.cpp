@@ -140,6 +140,7 @@ std::vector<ParameterSpec> makeTable() {
                       "hysteresis: after a step, the best path changes homotopy class only "
                       "for a path cheaper by this fraction of the committed path's cost (or "
                       "feasible where it is not); 0 = always the cheapest")
+                  .requires(kSeveralChains | kKeptGraph)  // one path has no class to switch to
                   .step(0.05));
   t.push_back(P::enumeration("fallback", {"none", "brake", "evade"}, POSH_PARAM_FIELD(fallback),
                              "online episodes: when the plan is infeasible and its next step "
