@@ -52,6 +52,24 @@ if(POSH_BUILD_TESTS)
   add_test(NAME python.pytest
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set(POSH_PYTEST_ENV "PYTHONPATH=${POSH_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;POSH_CLI=$<TARGET_FILE:posh>;POSH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # A sanitized extension module cannot be loaded into Debian's uninstrumented interpreter (the
+  # runtime must come first: "cannot allocate memory in static TLS block"), so the test preloads
+  # it. The interpreter's own allocations are not ours: no leak report for them.
+  if(POSH_SANITIZE)
+    if(POSH_SANITIZE MATCHES "thread")
+      set(runtime libtsan.so)
+    elseif(POSH_SANITIZE MATCHES "address")
+      set(runtime libasan.so)
+    elseif(POSH_SANITIZE MATCHES "undefined")
+      set(runtime libubsan.so)
+    endif()
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime}
+      OUTPUT_VARIABLE runtime_path OUTPUT_STRIP_TRAILING_WHITESPACE)
+    get_filename_component(runtime_path "${runtime_path}" REALPATH)
+    list(APPEND POSH_PYTEST_ENV "LD_PRELOAD=${runtime_path}"
+      "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  endif()
   set_tests_properties(python.pytest PROPERTIES TIMEOUT 300 LABELS python
-    ENVIRONMENT "PYTHONPATH=${POSH_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;POSH_CLI=$<TARGET_FILE:posh>;POSH_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    ENVIRONMENT "${POSH_PYTEST_ENV}")
 endif()
