@@ -64,7 +64,8 @@ struct GraphPlanner::Context {
   double prediction_window = 0.0;            // [s], the same
   std::unique_ptr<distance::DistanceSource> distance;
   const char* source_kind = "scene";
-  double grid_cell = 0.0;  // [m], for an isValid-only checker's field
+  double grid_cell = 0.0;       // [m], for an isValid-only checker's field; 0 for other checkers
+  bool distance_fresh = false;  // `distance` made since the last graph build
   graph::PlanningWorld world;
 };
 
@@ -259,21 +260,21 @@ void GraphPlanner::makeDistance(Context& ctx) const {
       options.history_window = params_.prediction_window;  // [s]; 0 = the velocity now
     }
     ctx.distance = std::make_unique<scene::SceneDistance>(*ctx.scene, options);
-  } else if (ctx.timed) {
-    if (ctx.checker->getSpecs().clearanceComputationType != ob::StateValidityCheckerSpecs::NONE) {
-      ctx.distance = std::make_unique<ompl_bridge::ClearanceDistance>(si_, ctx.timed);
-    } else {
-      // Fields every dt of the graph, sampled when a query first needs them.
+  } else if (ctx.grid_cell > 0) {
+    // An isValid-only checker, sampled now: a field made at setup() would keep the app's world
+    // as it was then. A timed checker's fields every dt of the graph, when a query needs them.
+    if (ctx.timed) {
       const double dt = graph::resolveGraphSettings(params_, ctx.world).dt;
       ctx.distance =
           std::make_unique<ompl_bridge::TimedGridField>(si_, ctx.timed, ctx.grid_cell, dt);
+    } else {
+      ctx.distance = std::make_unique<ompl_bridge::GridDistanceField>(si_, ctx.grid_cell);
     }
-  } else if (std::string(ctx.source_kind) == "clearance") {
-    ctx.distance = std::make_unique<ompl_bridge::ClearanceDistance>(si_);
   } else {
-    // isValid sampled now: a field made at setup() would keep the app's world as it was then.
-    ctx.distance = std::make_unique<ompl_bridge::GridDistanceField>(si_, ctx.grid_cell);
+    // A checker with clearance: read at the query's time when it is a timed one.
+    ctx.distance = std::make_unique<ompl_bridge::ClearanceDistance>(si_, ctx.timed);
   }
+  ctx.distance_fresh = true;
 }
 
 void GraphPlanner::resampleWorld() {
@@ -420,9 +421,11 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   // the last build: the distance source follows before the graph uses it.
   const bool stale_prediction = context_->prediction != prediction() ||
                                 context_->prediction_window != params_.prediction_window;
-  if ((context_->scene && stale_prediction) || context_->grid_cell > 0) {
+  if ((context_->scene && stale_prediction) ||
+      (context_->grid_cell > 0 && !context_->distance_fresh)) {
     makeDistance(*context_);
   }
+  context_->distance_fresh = false;  // a sampled field is sampled again for the next build
   const graph::TrajectoryGraphSettings s = graph::resolveGraphSettings(params_, context_->world);
   const int d = context_->world.dimension;
   try {
