@@ -32,6 +32,13 @@ int realVectorDimension(const ob::SpaceInformationPtr& si) {
 
 }  // namespace
 
+void PseudoObstacleSource::distances(const Eigen::Vector3d& p, double cutoff, double t,
+                                     std::vector<ObstacleDistance>& out) const {
+  out.clear();
+  ObstacleDistance d;
+  if (minDistance(p, t, &d) < cutoff) out.push_back(d);
+}
+
 // ---- ClearanceDistance ----------------------------------------------------------------------
 
 ClearanceDistance::ClearanceDistance(ob::SpaceInformationPtr si, const TimedValidityChecker* timed,
@@ -56,13 +63,6 @@ double ClearanceDistance::clearance(const Eigen::Vector3d& p, double t) const {
   fromPosition(q, dim_, scratch_);
   return timed_ ? timed_->clearanceAt(scratch_, t)
                 : si_->getStateValidityChecker()->clearance(scratch_);
-}
-
-void ClearanceDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
-                                  std::vector<ObstacleDistance>& out) const {
-  out.clear();
-  ObstacleDistance d;
-  if (minDistance(p, t, &d) < cutoff) out.push_back(d);
 }
 
 double ClearanceDistance::minDistance(const Eigen::Vector3d& p, double t,
@@ -185,13 +185,6 @@ double GridDistanceField::evaluate(const Eigen::Vector3d& p, Eigen::Vector3d* gr
   }
   if (gradient) *gradient = g / cell_;
   return value;
-}
-
-void GridDistanceField::distances(const Eigen::Vector3d& p, double cutoff, double t,
-                                  std::vector<ObstacleDistance>& out) const {
-  out.clear();
-  ObstacleDistance d;
-  if (minDistance(p, t, &d) < cutoff) out.push_back(d);
 }
 
 double GridDistanceField::minDistance(const Eigen::Vector3d& p, double,

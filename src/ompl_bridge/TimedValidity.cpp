@@ -79,13 +79,6 @@ const GridDistanceField& TimedGridField::field(long k) const {
   return *it->second;
 }
 
-void TimedGridField::distances(const Eigen::Vector3d& p, double cutoff, double t,
-                               std::vector<ObstacleDistance>& out) const {
-  out.clear();
-  ObstacleDistance d;
-  if (minDistance(p, t, &d) < cutoff) out.push_back(d);
-}
-
 double TimedGridField::minDistance(const Eigen::Vector3d& p, double t,
                                    ObstacleDistance* nearest) const {
   const double u = t / period_;

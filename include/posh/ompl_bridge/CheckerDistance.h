@@ -25,7 +25,15 @@ namespace posh::ompl_bridge {
 
 class TimedValidityChecker;  // posh/ompl_bridge/TimedValidity.h
 
-class ClearanceDistance final : public distance::DistanceSource {
+/// A source whose world is one pseudo-obstacle (index 0): an OMPL checker's clearance or a
+/// field sampled from it. distances() is its minDistance() when that is below the cut-off.
+class PseudoObstacleSource : public distance::DistanceSource {
+ public:
+  void distances(const Eigen::Vector3d& p, double cutoff, double t,
+                 std::vector<distance::ObstacleDistance>& out) const final;
+};
+
+class ClearanceDistance final : public PseudoObstacleSource {
  public:
   /// @param timed when given (it outlives this source), its clearanceAt(·, t) at the query's
   /// time t instead of si's clearance() (now). @param step finite-difference step [m].
@@ -33,8 +41,6 @@ class ClearanceDistance final : public distance::DistanceSource {
                              const TimedValidityChecker* timed = nullptr, double step = 1e-4);
   ~ClearanceDistance() override;
 
-  void distances(const Eigen::Vector3d& p, double cutoff, double t,
-                 std::vector<distance::ObstacleDistance>& out) const override;
   double minDistance(const Eigen::Vector3d& p, double t,
                      distance::ObstacleDistance* nearest = nullptr) const override;
   int dimension() const override { return dim_; }
@@ -48,7 +54,7 @@ class ClearanceDistance final : public distance::DistanceSource {
   ompl::base::State* scratch_;
 };
 
-class GridDistanceField final : public distance::DistanceSource {
+class GridDistanceField final : public PseudoObstacleSource {
  public:
   /// Whether a state is valid (the grid's samples).
   using Validity = std::function<bool(const ompl::base::State*)>;
@@ -65,8 +71,6 @@ class GridDistanceField final : public distance::DistanceSource {
   /// @throws std::invalid_argument as the constructor.
   static double cellCount(const ompl::base::SpaceInformationPtr& si, double cell);
 
-  void distances(const Eigen::Vector3d& p, double cutoff, double t,
-                 std::vector<distance::ObstacleDistance>& out) const override;
   double minDistance(const Eigen::Vector3d& p, double t,
                      distance::ObstacleDistance* nearest = nullptr) const override;
   int dimension() const override { return dim_; }

@@ -63,15 +63,13 @@ bool checkTimedMotion(const ompl::base::SpaceInformation& si, const TimedValidit
 /// on the checker's clock, each made the first time a query needs it; a query at t is linear in
 /// time between the two fields around t. forget() drops them (the application's world may have
 /// changed): the graph planners call it at every solve, so each solve samples the world anew.
-class TimedGridField final : public distance::DistanceSource {
+class TimedGridField final : public PseudoObstacleSource {
  public:
   /// @param checker outlives this source. @param cell grid cell [m]. @param period time between
   /// fields [s] (the graph's dt).
   TimedGridField(ompl::base::SpaceInformationPtr si, const TimedValidityChecker* checker,
                  double cell, double period);
 
-  void distances(const Eigen::Vector3d& p, double cutoff, double t,
-                 std::vector<distance::ObstacleDistance>& out) const override;
   double minDistance(const Eigen::Vector3d& p, double t,
                      distance::ObstacleDistance* nearest = nullptr) const override;
   int dimension() const override { return dim_; }
