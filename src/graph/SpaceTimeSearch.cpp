@@ -425,6 +425,22 @@ bool SpaceTimeSearch::intersects(const Word* a, const Word* b) const {
   return false;
 }
 
+std::vector<Eigen::Vector3d> SpaceTimeSearch::guidedPath(
+    const std::vector<Eigen::Vector3d>& guide) const {
+  if (!solved_feasible_) throw std::logic_error("SpaceTimeSearch::guidedPath: no feasible solve");
+  if (guide.size() != used_layers_) {
+    throw std::invalid_argument("SpaceTimeSearch::guidedPath: the guide has " +
+                                std::to_string(guide.size()) + " positions, the search " +
+                                std::to_string(used_layers_) + " layers");
+  }
+  std::vector<Eigen::Vector3d> path(used_layers_, problem_->start);
+  // Every cell of B_k has a successor in B_k+1, and B_0 holds the start: the walk never stalls.
+  for (std::size_t k = 0; k + 1 < used_layers_; ++k) {
+    nearestIn(layers_ + (k + 1) * layer_words_, path[k], reach(k), guide[k + 1], path[k + 1]);
+  }
+  return path;
+}
+
 bool SpaceTimeSearch::nearestIn(const Word* set, const Eigen::Vector3d& p, double reach_m,
                                 const Eigen::Vector3d& target, Eigen::Vector3d& out) const {
   int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
@@ -453,12 +469,11 @@ bool SpaceTimeSearch::nearestIn(const Word* set, const Eigen::Vector3d& p, doubl
 }
 
 void SpaceTimeSearch::extractPath(const SpaceTimeProblem& p, SpaceTimeResult& result) {
-  const std::size_t last = layer_count_ - 1;
+  const std::size_t last = used_layers_ - 1;
   const std::size_t ka = static_cast<std::size_t>(result.arrival_layer / m_);
   std::vector<Eigen::Vector3d>& path = result.path;
-  path.assign(layer_count_, p.start);
-  result.path_times.resize(layer_count_);
-  for (std::size_t k = 0; k < layer_count_; ++k) result.path_times[k] = layerTime(k);
+  path.assign(used_layers_, p.start);
+  result.path_times = result.layer_times;
   // In the goal ball at the arrival, back through predecessors (every cell of B_k+1 has one in
   // B_k), forward through successors (every cell of B_k has one in B_k+1).
   if (ka > 0) {
@@ -476,6 +491,8 @@ void SpaceTimeSearch::extractPath(const SpaceTimeProblem& p, SpaceTimeResult& re
 }
 
 SpaceTimeResult SpaceTimeSearch::solve(const SpaceTimeProblem& p) {
+  solved_feasible_ = false;
+  used_layers_ = 0;
   build(p);
   SpaceTimeResult result;
   result.resolution = h_;
@@ -489,7 +506,7 @@ SpaceTimeResult SpaceTimeSearch::solve(const SpaceTimeProblem& p) {
   for (int a = 0; a < dim_; ++a) {
     if (!(p.start[a] >= p.lower[a] && p.start[a] <= p.upper[a])) return finish();
   }
-  const std::size_t last = layer_count_ - 1;
+  std::size_t last = layer_count_ - 1;  // end_after_arrival may bring it forward
   const bool conservative = options_.bound == SpaceTimeOptions::Bound::Conservative;
   // The check times a layer answers for, with their inflation (see the header).
   const std::size_t m = static_cast<std::size_t>(m_);
@@ -519,6 +536,9 @@ SpaceTimeResult SpaceTimeSearch::solve(const SpaceTimeProblem& p) {
     classifyAll(static_free_.data(), p.times[0], radius + inflation, true);
   }
   // Forward: R_0 = {start}, R_k+1 = dilate(R_k) ∩ Free_k+1.
+  const std::size_t stride = static_cast<std::size_t>(p.arrival_stride);
+  bool arrived = false;
+  std::size_t end_layer = 0;
   for (std::size_t k = 0; k <= last; ++k) {
     Word* cur = layers_ + k * layer_words_;
     if (k == 0) {
@@ -530,13 +550,32 @@ SpaceTimeResult SpaceTimeSearch::solve(const SpaceTimeProblem& p) {
     for (std::size_t i = 0; i < layer_words_; ++i) cur[i] &= static_free_[i];
     window(k, [&](double t, double e) { classifyAll(cur, t, radius + e, false); });
     if (!anyBit(cur, layer_words_)) return finish();  // nowhere to be at t_k
+    if (options_.end_after_arrival > 0 && (k * m) % stride == 0 && intersects(cur, goal_.data())) {
+      if (!arrived) {
+        // Layers per arrival step: the end must be a layer at which arrivals count.
+        const std::size_t q = stride / m;
+        const double wanted =
+            std::max(static_cast<double>(options_.end_min_layers),
+                     std::ceil(options_.end_after_arrival * static_cast<double>(k)));
+        end_layer = std::max(k, static_cast<std::size_t>(std::ceil(wanted / q)) * q);
+        arrived = true;
+      }
+      // The first arrival layer from the wanted end on (an obstacle may cover the goal then).
+      if (k >= end_layer) {
+        last = k;
+        break;
+      }
+    }
   }
+  used_layers_ = last + 1;
+  result.layer_times.resize(used_layers_);
+  for (std::size_t k = 0; k < used_layers_; ++k) result.layer_times[k] = layerTime(k);
   // Backward: B_last = R_last ∩ Goal, B_k = R_k ∩ dilate(B_k+1), in place.
   Word* end = layers_ + last * layer_words_;
   for (std::size_t i = 0; i < layer_words_; ++i) end[i] &= goal_[i];
   if (!anyBit(end, layer_words_)) return finish();
   result.feasible = true;
-  const std::size_t stride = static_cast<std::size_t>(p.arrival_stride);
+  solved_feasible_ = true;
   std::size_t earliest = last;  // times.size() - 1 is a multiple of the stride
   for (std::size_t k = last; k-- > 0;) {
     Word* cur = layers_ + k * layer_words_;

@@ -87,6 +87,13 @@ struct SpaceTimeOptions {
   double max_inflation_per_radius = 0.5;
   /// Return one trajectory (SpaceTimeResult::path).
   bool path = false;
+  /// > 0: the search ends soon after the earliest arrival instead of at times.back(): at the
+  /// first arrival layer k_a, the wanted end becomes max(end_min_layers, ceil(end_after_arrival
+  /// k_a)), and the search ends at the first arrival layer from there on where the goal ball is
+  /// reachable (at times.back() at the latest); the answer is for that end. A planner sizes its
+  /// graph with it.
+  double end_after_arrival = 0.0;
+  int end_min_layers = 0;
   /// With resolution 0: cells per layer at most (the cell side grows to fit).
   std::size_t max_cells = std::size_t{1} << 18;
   /// Refuse problems whose layers would need more memory than this [bytes].
@@ -102,7 +109,9 @@ struct SpaceTimeResult {
   /// With SpaceTimeOptions::path and feasible: one position per layer (cell centres, the
   /// first the start) at path_times, in the goal ball at arrival_time and at the end.
   std::vector<Eigen::Vector3d> path;
-  std::vector<double> path_times;     ///< [s]
+  std::vector<double> path_times;  ///< [s]
+  /// Times of the layers searched [s] (with end_after_arrival, fewer than the problem's).
+  std::vector<double> layer_times;
   double resolution = 0.0;            ///< cell side used [m]
   int layer_stride = 1;               ///< check times per layer used
   std::int64_t cells = 0;             ///< cells per layer
@@ -118,6 +127,16 @@ class SpaceTimeSearch {
   /// dimension other than the source's, an empty box, a non-positive speed, ...) or one over
   /// max_memory_bytes, naming the field.
   SpaceTimeResult solve(const SpaceTimeProblem& problem);
+
+  /// After a feasible solve() (and before the next; the problem it was given must still exist),
+  /// one more trajectory of the solution set,
+  /// kept near `guide` (a position per layer of the result's layer_times, e.g. a chain's
+  /// initial shape): forwards from the start, each layer's position is the cell of the set
+  /// (cells on trajectories that end in the goal ball) within reach of the previous one that is
+  /// nearest to the guide's. It always reaches the goal ball at the last layer.
+  /// @throws std::logic_error without a feasible solve, std::invalid_argument for a guide of
+  /// another length.
+  std::vector<Eigen::Vector3d> guidedPath(const std::vector<Eigen::Vector3d>& guide) const;
 
  private:
   using Word = std::uint64_t;
@@ -153,9 +172,11 @@ class SpaceTimeSearch {
   int words_per_row_ = 1;
   std::size_t layer_words_ = 0;
   std::size_t layer_count_ = 0;  // K / m + 1
-  int m_ = 1;                    // check times per layer
-  double h_ = 0.0;               // cell side [m]
-  double slack_ = 0.0;           // optimistic half-diagonal, 0 when conservative [m]
+  std::size_t used_layers_ = 0;  // layers of the last solve (end_after_arrival: fewer)
+  bool solved_feasible_ = false;
+  int m_ = 1;           // check times per layer
+  double h_ = 0.0;      // cell side [m]
+  double slack_ = 0.0;  // optimistic half-diagonal, 0 when conservative [m]
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();  // centre of cell (0, 0, 0) [m]
   int start_cell_[3] = {0, 0, 0};
   Word tail_mask_ = ~Word{0};
