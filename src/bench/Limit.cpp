@@ -8,7 +8,7 @@
 
 #include "posh/scene/DynamicScene.h"
 #include "posh/scene/SceneDistance.h"
-#include "posh/scene/Track.h"
+#include "posh/scene/SpaceTimeHints.h"
 
 namespace posh::bench {
 
@@ -50,38 +50,12 @@ LimitOutcome computeLimit(const std::shared_ptr<const scene::Scene>& sc, std::ui
   problem.max_speed = sc->robot.max_speed;
   problem.times = episodeCheckTimes(*sc, samples_per_step);
   problem.arrival_stride = samples_per_step;
-  // Static obstacles always present, and the map (index obstacles.size()), never move.
-  problem.static_obstacles.assign(sc->obstacles.size() + 1, 1);
-  for (std::size_t i = 0; i < sc->obstacles.size(); ++i) {
-    const auto& motion = sc->obstacles[i].motion;
-    const bool always = std::isinf(motion.present_from) && std::isinf(motion.present_until);
-    problem.static_obstacles[i] = !sc->obstacles[i].isMoving() && always;
-  }
-  // What lets the search reuse a distance over nearby times: the fastest obstacle, and the
-  // times at which obstacles appear or vanish.
-  problem.max_obstacle_speed = 0.0;
-  for (const auto& o : sc->obstacles) {
-    const auto& motion = o.motion;
-    double speed = 0.0;
-    switch (motion.kind) {
-      case scene::MotionKind::Static:
-        break;
-      case scene::MotionKind::Bounce:
-        speed = motion.velocity.norm();
-        break;
-      case scene::MotionKind::RandomAcceleration:
-        speed = std::max(motion.max_speed, motion.initial_velocity.norm());
-        break;
-      case scene::MotionKind::Waypoints:
-        speed = motion.speed;
-        break;
-      case scene::MotionKind::Track:
-        speed = scene::trackMaxSpeed(motion);
-        break;
-    }
-    problem.max_obstacle_speed = std::max(problem.max_obstacle_speed, speed);
-    if (std::isfinite(motion.present_from)) problem.appear_times.push_back(motion.present_from);
-    if (std::isfinite(motion.present_until)) problem.vanish_times.push_back(motion.present_until);
+  {
+    scene::MotionHints hints = scene::motionHints(*sc);
+    problem.static_obstacles = std::move(hints.static_obstacles);
+    problem.max_obstacle_speed = hints.max_obstacle_speed;
+    problem.appear_times = std::move(hints.appear_times);
+    problem.vanish_times = std::move(hints.vanish_times);
   }
   graph::SpaceTimeSearch search(truth, options);
   graph::SpaceTimeResult r = search.solve(problem);
