@@ -17,9 +17,6 @@
 namespace posh::graph {
 
 namespace {
-// Where the speed hinge starts, as a fraction of max_speed (see addNodeFactors).
-constexpr double kSpeedHingeFraction = 0.9;
-
 // Pruned variables are kept (factor-free) until they are this fraction of all variables; see
 // TrajectoryGraph::retired_. A committed step prunes a few nodes; GPMPGraph collapsing to one
 // chain prunes most of them and so removes them at once.
@@ -105,31 +102,65 @@ TrajectoryGraph::TrajectoryGraph(TrajectoryGraphSettings settings, int dimension
 
 TrajectoryGraph::~TrajectoryGraph() = default;
 
+InitialShape::InitialShape(const VectorXd& start, const VectorXd& goal, int chain, int chains,
+                           double ellipse_ratio, double total_time)
+    : p0_(start), axis_(goal - start), total_(total_time) {
+  const int d = static_cast<int>(start.size());
+  half_ = 0.5 * axis_.norm();
+  u_ = axis_.norm() > 1e-12 ? VectorXd(axis_ / axis_.norm()) : VectorXd(VectorXd::Unit(d, 0));
+  // A direction normal to the start-goal axis (in the xy plane when there is one).
+  normal_ = VectorXd::Zero(d);
+  normal_[0] = -u_[1];
+  normal_[1] = u_[0];
+  if (normal_.norm() < 1e-9) normal_ = VectorXd::Unit(d, 0);
+  normal_.normalize();
+  straight_ = chains == 1;
+  b_ = straight_ ? 0.0
+                 : ellipse_ratio * half_ * (-1.0 + 2.0 * chain / static_cast<double>(chains - 1));
+}
+
+void InitialShape::at(double s, VectorXd& p, VectorXd& v) const {
+  if (straight_) {
+    // GPMP2: the straight line at constant velocity.
+    p = p0_ + axis_ * s;
+    v = axis_ / total_;
+    return;
+  }
+  // Half-ellipse from start to goal with minor radius b (b = 0: the straight line), traversed
+  // with a smoothstep time profile so the robot leaves the start and reaches the goal at rest,
+  // as the start (v = 0 at t = 0) and goal priors ask.
+  const double theta = M_PI * s * s * (3.0 - 2.0 * s);
+  const double theta_rate = M_PI * 6.0 * s * (1.0 - s) / total_;  // d theta / dt [1/s]
+  const VectorXd mid = p0_ + 0.5 * axis_;
+  p = mid - half_ * std::cos(theta) * u_ + b_ * std::sin(theta) * normal_;
+  v = theta_rate * (half_ * std::sin(theta) * u_ + b_ * std::cos(theta) * normal_);
+}
+
+std::vector<VectorXd> InitialShape::positions(int layers) const {
+  std::vector<VectorXd> out(static_cast<std::size_t>(layers) + 1);
+  VectorXd v;
+  for (int j = 0; j <= layers; ++j) at(static_cast<double>(j) / layers, out[j], v);
+  return out;
+}
+
 void TrajectoryGraph::initialValues(const VectorXd& start_state, const VectorXd& goal,
                                     const std::vector<std::vector<VectorXd>>* seeds,
-                                    std::vector<VectorXd>& values) const {
+                                    SeedTiming timing, std::vector<VectorXd>& values) const {
   const int n = settings_.support_states;
   const int d = dim_;
   const VectorXd p0 = start_state.head(d);
-  const VectorXd axis = goal - p0;
-  const double half = 0.5 * axis.norm();
-  VectorXd u = axis.norm() > 1e-12 ? VectorXd(axis / axis.norm()) : VectorXd(VectorXd::Unit(d, 0));
-  // A direction normal to the start-goal axis (in the xy plane when there is one).
-  VectorXd normal = VectorXd::Zero(d);
-  normal[0] = -u[1];
-  normal[1] = u[0];
-  if (normal.norm() < 1e-9) normal = VectorXd::Unit(d, 0);
-  normal.normalize();
   const double total = n * settings_.dt;
   values.assign(topology_->nodes().size(), VectorXd::Zero(2 * d));
-  for (int c = 0; c < topology_->chains(); ++c) {
-    const int chains = topology_->chains();
-    const double b = chains == 1 ? 0.0
-                                 : settings_.ellipse_ratio * half *
-                                       (-1.0 + 2.0 * c / static_cast<double>(chains - 1));
+  const int chains = topology_->chains();
+  for (int c = 0; c < chains; ++c) {
+    const InitialShape shape(p0, goal, c, chains, settings_.ellipse_ratio, total);
     std::vector<VectorXd> seed_points;
     if (seeds != nullptr && c < static_cast<int>(seeds->size()) && (*seeds)[c].size() >= 2) {
-      seed_points = resample((*seeds)[c], n);
+      const auto& seed = (*seeds)[c];
+      require(timing == SeedTiming::ArcLength || static_cast<int>(seed.size()) == n + 1,
+              "a timed seed needs one position per layer (" + std::to_string(n + 1) + "), not " +
+                  std::to_string(seed.size()));
+      seed_points = timing == SeedTiming::PerLayer ? seed : resample(seed, n);
     }
     for (int j = 1; j < n; ++j) {
       const int node = topology_->chainNode(c, j);
@@ -137,20 +168,8 @@ void TrajectoryGraph::initialValues(const VectorXd& start_state, const VectorXd&
       if (!seed_points.empty()) {
         p = seed_points[j];
         v = (seed_points[j + 1] - seed_points[j - 1]) / (2.0 * settings_.dt);
-      } else if (chains == 1) {
-        // GPMP2: the straight line at constant velocity.
-        p = p0 + axis * (static_cast<double>(j) / n);
-        v = axis / total;
       } else {
-        // Half-ellipse from start to goal with minor radius b (b = 0: the straight line),
-        // traversed with a smoothstep time profile so the robot leaves the start and reaches
-        // the goal at rest, as the start (v = 0 at t = 0) and goal priors ask.
-        const double s = static_cast<double>(j) / n;
-        const double theta = M_PI * s * s * (3.0 - 2.0 * s);
-        const double theta_rate = M_PI * 6.0 * s * (1.0 - s) / total;  // d theta / dt [1/s]
-        const VectorXd mid = p0 + 0.5 * axis;
-        p = mid - half * std::cos(theta) * u + b * std::sin(theta) * normal;
-        v = theta_rate * (half * std::sin(theta) * u + b * std::cos(theta) * normal);
+        shape.at(static_cast<double>(j) / n, p, v);
       }
       values[node] << p, v;
     }
@@ -161,7 +180,7 @@ void TrajectoryGraph::initialValues(const VectorXd& start_state, const VectorXd&
 
 bool TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, double time,
                             const std::vector<std::vector<VectorXd>>* seeds,
-                            const std::function<bool()>& should_stop) {
+                            const std::function<bool()>& should_stop, SeedTiming timing) {
   require(start_state.size() == 2 * dim_ && start_state.allFinite(),
           "start state must have 2 * dimension finite entries");
   require(goal.size() == dim_ && goal.allFinite(), "goal must have dimension finite entries");
@@ -171,7 +190,7 @@ bool TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
   optimized_ = false;
   query_->time = time;
   std::vector<VectorXd> values;
-  initialValues(start_state, goal, seeds, values);
+  initialValues(start_state, goal, seeds, timing, values);
   for (std::size_t i = 0; i < values.size(); ++i) problem_->addVariable(i, values[i]);
 
   // Per node an obstacle, a bounds and a speed factor, per edge a GP prior and check_inter hinges,

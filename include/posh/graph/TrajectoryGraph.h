@@ -29,6 +29,10 @@ inline constexpr int kFallbackSupportStates = 20;
 /// Start-to-goal time [s] when neither the planner parameter nor a scene gives one.
 inline constexpr double kFallbackTotalTime = 10.0;
 
+/// Where the speed hinge on every support state starts, as a fraction of max_speed; the
+/// space-time seeds move no faster, so the optimisation does not start them against it.
+inline constexpr double kSpeedHingeFraction = 0.9;
+
 /// Every setting of the graph planners, with the defaults the planners document. N_I, R_I, Q_I,
 /// ellipse_ratio and keep_classes were tuned together on seeds 1000-1039 of the forest, passage
 /// and crossing families (docs/benchmarks.md, "Settings for every family"); config/bench.yaml
@@ -94,6 +98,30 @@ struct TrajectoryGraphSettings {
   int regrow_period = 4;
 };
 
+/// The initial shape of chain `chain` of `chains` from start to goal over `total_time` [s]: a
+/// half-ellipse of minor radius ellipse_ratio * (half the start-goal distance), spread evenly in
+/// [-ratio, ratio] over the chains, traversed with a smoothstep profile (at rest at both ends);
+/// one chain: the straight line at constant velocity. The graph's ellipse initialisation, and
+/// the guide a space-time seed follows.
+class InitialShape {
+ public:
+  InitialShape(const Eigen::VectorXd& start, const Eigen::VectorXd& goal, int chain, int chains,
+               double ellipse_ratio, double total_time);
+  /// Position and velocity [m, m/s] at time fraction s in [0, 1].
+  void at(double s, Eigen::VectorXd& p, Eigen::VectorXd& v) const;
+  /// Positions at layers 0 .. layers (equal time steps).
+  std::vector<Eigen::VectorXd> positions(int layers) const;
+
+ private:
+  Eigen::VectorXd p0_, axis_, u_, normal_;
+  double half_ = 0, b_ = 0, total_ = 1;
+  bool straight_ = false;
+};
+
+/// How TrajectoryGraph::build reads seeds: polylines resampled at equal arc length over the
+/// layers, or one position per layer as given (a timed trajectory, e.g. a space-time search's).
+enum class SeedTiming { ArcLength, PerLayer };
+
 class TrajectoryGraph {
  public:
   /// @param dimension workspace dimension, 2 or 3. @param source outlives the graph.
@@ -104,13 +132,16 @@ class TrajectoryGraph {
 
   /// Builds the graph from scratch. start_state is [p; v] (2D entries), goal a position (D).
   /// `time` is the scene time the obstacles are read at [s]. `seeds`, if given, replace the
-  /// ellipse initialisation: one polyline of positions per chain, resampled to the layers.
+  /// ellipse initialisation of the first seeds->size() chains: one polyline of positions per
+  /// chain, resampled to the layers (SeedTiming::ArcLength) or one position per layer, N + 1 of
+  /// them (SeedTiming::PerLayer; velocities are central differences).
   /// `should_stop`, if set, is polled while the factors are made (a large graph takes
   /// milliseconds); when it returns true the build is abandoned and the graph is left unbuilt.
   /// @return false if it was cancelled.
   bool build(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal, double time,
              const std::vector<std::vector<Eigen::VectorXd>>* seeds = nullptr,
-             const std::function<bool()>& should_stop = {});
+             const std::function<bool()>& should_stop = {},
+             SeedTiming timing = SeedTiming::ArcLength);
   bool built() const { return topology_ != nullptr; }
 
   /// Optimises the whole graph from its current values (warm start). should_stop is checked
@@ -209,7 +240,7 @@ class TrajectoryGraph {
   /// The edge between support states `from` and `to` (their values) is at most max_speed fast.
   bool withinSpeed(const double* from, const double* to) const;
   void initialValues(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal,
-                     const std::vector<std::vector<Eigen::VectorXd>>* seeds,
+                     const std::vector<std::vector<Eigen::VectorXd>>* seeds, SeedTiming timing,
                      std::vector<Eigen::VectorXd>& values) const;
   void applyRemoval(const ChainGraph::Removed& removed);
   /// Hysteresis: the remainder of the committed path (incumbent_) if it is still alive, in
