@@ -22,6 +22,8 @@ shared:
   obstacle_sigma: 0.1     # sigma_obs [m]: obstacle factor std dev (smoothness vs. avoidance)
   prediction: constant_velocity  # none (the paper) | constant_velocity | oracle (ceiling only)
   fallback: evade         # infeasible plan whose next step would collide: evade instead
+  arrival: earliest       # fixed = at the horizon (the paper); earliest = as soon as safe, then hold
+  arrival_slack: 1.1      # graph arrival / the earliest the planner's space-time search finds
 
 # The planners' own defaults, written out (a test checks that every value below equals the
 # planner default, so `posh run`, `posh plan` and `posh bench` plan alike). Tuned together for

@@ -70,6 +70,22 @@ std::vector<ParameterSpec> makeTable() {
                           formatReal(kFallbackTotalTime) + " s without a scene)")
                   .zeroIsAuto()
                   .step(1.0));
+  t.push_back(P::enumeration(
+      "arrival", {"fixed", "earliest"},
+      {[](const S& s) { return s.arrival; }, [](S& s, int i) { s.arrival = i; }},
+      "when the graph reaches the goal: fixed = at total_time (the paper: the scene's horizon); "
+      "earliest = arrival_slack times the earliest collision-free arrival a space-time search "
+      "finds against the predicted obstacles, then hold at the goal (fixed when it finds none)"));
+  t.push_back(P::real("arrival_slack", POSH_PARAM_FIELD(arrival_slack), 1.0, 10.0,
+                      "arrival = earliest: the graph's arrival time over the earliest one the "
+                      "search finds (room for the optimisation to keep clear)")
+                  .step(0.05));
+  t.push_back(P::boolean("space_time_seeds", POSH_PARAM_FIELD(space_time_seeds),
+                         "seed the chains from the space-time search against the predicted "
+                         "obstacles, each kept near its half-ellipse, instead of the half-"
+                         "ellipses themselves (chains whose seed repeats another's homotopy "
+                         "class keep their ellipse)")
+                  .requires(kSeveralChains));
   t.push_back(P::real("max_speed", POSH_PARAM_FIELD(graph.max_speed), util::kMinRobotSpeed,
                       util::kMaxSpeed,
                       "fastest the robot moves [m/s]: edges faster than this are infeasible; "

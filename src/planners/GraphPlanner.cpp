@@ -19,11 +19,13 @@
 #include <ompl/util/Exception.h>
 
 #include "posh/graph/PlannerParameters.h"
+#include "posh/graph/SpaceTimeSeeder.h"
 #include "posh/ompl_bridge/CheckerDistance.h"
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/ompl_bridge/TimedValidity.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/SceneDistance.h"
+#include "posh/scene/SpaceTimeHints.h"
 #include "posh/util/Limits.h"
 
 namespace posh::planners {
@@ -67,6 +69,9 @@ struct GraphPlanner::Context {
   double grid_cell = 0.0;       // [m], for an isValid-only checker's field; 0 for other checkers
   bool distance_fresh = false;  // `distance` made since the last graph build
   graph::PlanningWorld world;
+  // What the planner's space-time search knows of the world besides the distances: the box,
+  // the robot, and for our scene which obstacles never move and how fast the others can.
+  graph::SpaceTimeProblem space_time;
 };
 
 GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, const std::string& kind_name)
@@ -187,6 +192,9 @@ std::string GraphPlanner::makeContext(Context& ctx) const {
     w.upper[k] = rv->getBounds().high[k];
   }
   ctx.checker = base_checker;
+  ctx.space_time.dimension = w.dimension;
+  ctx.space_time.lower = w.lower;
+  ctx.space_time.upper = w.upper;
   if (const auto* checker =
           dynamic_cast<const ompl_bridge::SceneValidityChecker*>(base_checker.get())) {
     // Our scene: exact FCL distances and gradients, obstacles at the scene's time.
@@ -199,6 +207,13 @@ std::string GraphPlanner::makeContext(Context& ctx) const {
     w.robot_radius = sc.robot.radius;
     w.robot_max_speed = sc.robot.max_speed;
     w.knows_time = true;
+    {
+      scene::MotionHints hints = scene::motionHints(sc);
+      ctx.space_time.static_obstacles = std::move(hints.static_obstacles);
+      ctx.space_time.max_obstacle_speed = hints.max_obstacle_speed;
+      ctx.space_time.appear_times = std::move(hints.appear_times);
+      ctx.space_time.vanish_times = std::move(hints.vanish_times);
+    }
     makeDistance(ctx);
     return "";
   }
@@ -426,8 +441,20 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
     makeDistance(*context_);
   }
   context_->distance_fresh = false;  // a sampled field is sampled again for the next build
-  const graph::TrajectoryGraphSettings s = graph::resolveGraphSettings(params_, context_->world);
+  graph::TrajectoryGraphSettings s = graph::resolveGraphSettings(params_, context_->world);
   const int d = context_->world.dimension;
+  graph::SeedPlan space_time;
+  if (ptc) {
+    status = ob::PlannerStatus::TIMEOUT;
+    return false;
+  }
+  const bool fixed_arrival = params_.arrival == 0;
+  const bool search_seeds =
+      params_.space_time_seeds && kind_.has(graph::kSeveralChains) && params_.seed_planner.empty();
+  if (!fixed_arrival || search_seeds) {
+    space_time = searchSpaceTime(s, start, goal, search_seeds);
+    if (space_time.feasible && !fixed_arrival) s.support_states = space_time.layers;
+  }
   try {
     graph_ = std::make_unique<graph::TrajectoryGraph>(s, d, context_->distance.get());
   } catch (const std::invalid_argument& e) {
@@ -437,10 +464,12 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   }
   VectorXd start_state = VectorXd::Zero(2 * d);
   start_state.head(d) = start;
-  const auto seeds = seedChains(start, goal, s.chains, ptc);
+  const bool timed_seeds = !space_time.seeds.empty();
+  const auto seeds = timed_seeds ? space_time.seeds : seedChains(start, goal, s.chains, ptc);
   const std::function<bool()> stop = [&ptc] { return static_cast<bool>(ptc); };
   if (ptc ||
-      !graph_->build(start_state, goal, worldTime(), seeds.empty() ? nullptr : &seeds, stop)) {
+      !graph_->build(start_state, goal, worldTime(), seeds.empty() ? nullptr : &seeds, stop,
+                     timed_seeds ? graph::SeedTiming::PerLayer : graph::SeedTiming::ArcLength)) {
     graph_.reset();  // the next solve() builds afresh
     status = ob::PlannerStatus::TIMEOUT;
     return false;
@@ -451,6 +480,34 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   class_keeper_.reset();
   afterCommit(*graph_, class_keeper_, false);
   return true;
+}
+
+graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettings& s,
+                                              const VectorXd& start, const VectorXd& goal,
+                                              bool seeds) {
+  graph::SpaceTimeProblem& world = context_->space_time;
+  world.robot_radius = s.robot_radius;
+  world.max_speed = s.max_speed;
+  graph::SeedRequest request;
+  request.start = start;
+  request.goal = goal;
+  request.time = worldTime();
+  request.seeds = seeds;
+  request.frozen = !s.time_aware;
+  request.max_layers = s.support_states;
+  if (params_.arrival != 0) {
+    request.slack = params_.arrival_slack;
+    // Our scene's horizon is the episode's deadline: a graph built later gets what is left.
+    if (context_->scene && params_.total_time <= 0 && params_.support_states <= 0) {
+      const double left = context_->world.horizon_duration - request.time;
+      request.max_layers = std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)),
+                                      graph::kMinArrivalLayers, s.support_states);
+    }
+  }
+  graph::SpaceTimeSeeder seeder(*context_->distance, world);
+  graph::SeedPlan plan = seeder.plan(s, request);
+  if (!plan.feasible) plan.layers = s.support_states;
+  return plan;
 }
 
 std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(

@@ -38,6 +38,11 @@ EpisodeResult forestEpisode(bool keep, std::uint64_t run) {
                   // Ellipses wide enough that the N_I initial chains lie in N_I classes here.
                   {"ellipse_ratio", "0.6"},
                   {"keep_classes", keep ? "1" : "0"},
+                  // The paper's time model and initialisation: a graph spanning the 60 steps
+                  // (with arrival = earliest it reaches the goal in about half of them and then
+                  // holds), and the half-ellipses themselves as the chains.
+                  {"arrival", "fixed"},
+                  {"space_time_seeds", "0"},
                   // Class keeping alone: the class hysteresis (switch_margin) keeps the chains
                   // its committed path runs along, which leaves less room for regrowth.
                   {"switch_margin", "0"}};

@@ -127,7 +127,18 @@ TEST(POSH, SolvesTheNarrowPassageAtTimeZeroWithTheDefaultChains) {
   EXPECT_GE(minClearance(*solution(s.pdef), *s.dyn), 0.0);
   const auto& g = *s.planner->trajectoryGraph();
   EXPECT_EQ(g.topology().chains(), chains);
-  EXPECT_EQ(g.topology().aliveNodeCount(), 2u + static_cast<std::size_t>(chains) * 29u);
+  // Arrival at the earliest the search finds (21 m at 0.9 of the 3 m/s limit, about 8 s, times
+  // the slack): fewer layers than the 15 s horizon's 30.
+  const int layers = g.settings().support_states;
+  EXPECT_LT(layers, 30);
+  EXPECT_GE(layers, 10);
+  EXPECT_EQ(g.topology().aliveNodeCount(), 2u + static_cast<std::size_t>(chains) * (layers - 1));
+  // The paper's fixed arrival: the scene's horizon, 30 layers.
+  ASSERT_EQ(s.planner->setParameter("arrival", "fixed"), "");
+  s.planner->clear();
+  ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
+  EXPECT_EQ(s.planner->trajectoryGraph()->topology().aliveNodeCount(),
+            2u + static_cast<std::size_t>(chains) * 29u);
 }
 
 TEST(POSH, PlannerDataExportsTheWholeGraph) {

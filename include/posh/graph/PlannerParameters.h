@@ -35,8 +35,17 @@ struct PlannerSettings {
   double total_time = 0.0;        ///< start to goal [s]; 0 = the scene's horizon (or fallback)
   int path_density = 5;           ///< interpolated states per edge of the returned path
   double sdf_resolution = 0.0;    ///< cell of the field sampled from isValid [m]; 0 = auto
-  std::string seed_planner;       ///< "" = half-ellipses, "sampler", or an OMPL planner name
-  double seed_time = 0.05;        ///< time for each seeding planner run [s]
+  /// When the graph reaches the goal, an index into fixed | earliest: fixed = at total_time
+  /// (the paper), earliest = arrival_slack times the earliest arrival the planner's space-time
+  /// search finds against its predicted obstacles (docs/design.md §4.1).
+  int arrival = 1;
+  /// Graph arrival / earliest found arrival, >= 1. 1.1: on families seeds 100-139 (120
+  /// episodes) POSH succeeded in 90.8 % (1.0: 84.2 %, 1.2: 86.7 %, fixed arrival: 88.3 %) and
+  /// arrived 1.22-1.32 times the limit's earliest (fixed: 1.76-1.95).
+  double arrival_slack = 1.1;
+  bool space_time_seeds = true;  ///< chains seeded from that search (PlannerSettings::arrival)
+  std::string seed_planner;      ///< "" = half-ellipses, "sampler", or an OMPL planner name
+  double seed_time = 0.05;       ///< time for each seeding planner run [s]
   /// What the obstacle factors know of the future, an index into none | constant_velocity |
   /// oracle (planners::Prediction); anything but none makes the graph time-aware
   /// (resolveGraphSettings). The default

@@ -59,6 +59,7 @@
 
 #include "posh/graph/ClassKeeper.h"
 #include "posh/graph/PlannerParameters.h"
+#include "posh/graph/SpaceTimeSeeder.h"
 #include "posh/graph/TrajectoryGraph.h"
 
 namespace posh::planners {
@@ -227,6 +228,11 @@ class GraphPlanner : public ompl::base::Planner {
   static std::string checkSeedPlanner(const std::string& name);
   /// "" or the reason setup() cannot go on; fills `ctx` on success.
   std::string makeContext(Context& ctx) const;
+  /// The space-time search of the time model (graph::SpaceTimeSeeder) from `start` now: the
+  /// graph's layers under arrival = earliest, and seeds if asked.
+  graph::SeedPlan searchSpaceTime(const graph::TrajectoryGraphSettings& s,
+                                  const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                                  bool seeds);
   void makeDistance(Context& ctx) const;
   /// Samples an isValid-only checker's world again (a kept graph's next solve).
   void resampleWorld();

@@ -1,0 +1,278 @@
+// The time model (docs/design.md §4.1): the space-time search ending soon after the earliest
+// arrival, trajectories kept near a guide, the seeder's per-chain seeds in distinct homotopy
+// classes, and what the planners make of them: POSH's plan at t = 0 collision-free wherever
+// the limit says a trajectory exists (oracle prediction), and an episode that arrives about as
+// early as the limit instead of at the horizon.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "posh/bench/Limit.h"
+#include "posh/graph/SpaceTimeSearch.h"
+#include "posh/graph/SpaceTimeSeeder.h"
+#include "posh/homotopy/HSignature.h"
+#include "posh/online/Episode.h"
+#include "posh/planners/GraphPlanner.h"
+#include "posh/planners/PlannerRegistry.h"
+#include "posh/scene/DynamicScene.h"
+#include "posh/scene/SceneDistance.h"
+#include "posh/scene/SceneFamilies.h"
+#include "posh/scene/SceneLoader.h"
+
+#include "../planners/PlannerTestUtil.h"
+
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+using posh::graph::SpaceTimeOptions;
+using posh::graph::SpaceTimeProblem;
+using posh::graph::SpaceTimeSearch;
+
+// A 20 x 10 m hall from (2, 5) to (18, 5), robot radius 0.5 m at 1 m/s, dt 0.5 s, with the
+// obstacles given (YAML list entries).
+std::shared_ptr<const posh::scene::Scene> hall(const std::string& obstacles, double duration) {
+  const std::string yaml =
+      "name: hall\n"
+      "workspace: {dimension: 2, lower: [0, 0], upper: [20, 10]}\n"
+      "robot: {radius: 0.5, max_speed: 1.0}\n"
+      "start: [2, 5]\n"
+      "goal: [18, 5]\n"
+      "horizon: {duration: " +
+      std::to_string(duration) +
+      ", dt: 0.5}\n"
+      "noise: {execution: 0, localization: 0}\n"
+      "seed: 1\n"
+      "obstacles:\n" +
+      obstacles;
+  return std::make_shared<const posh::scene::Scene>(posh::scene::parseScene(yaml));
+}
+
+// A wall at x = 10 with a gap y in [4, 6].
+const std::string kWall =
+    "  - {name: wall_low, shape: box, size: [1, 4], center: [10, 2]}\n"
+    "  - {name: wall_high, shape: box, size: [1, 4], center: [10, 8]}\n";
+// A disc of radius 1.5 m in the middle of the hall.
+const std::string kPillar = "  - {name: pillar, shape: circle, radius: 1.5, center: [10, 5]}\n";
+
+SpaceTimeProblem hallProblem(const posh::scene::Scene& sc, double until) {
+  SpaceTimeProblem p;
+  p.dimension = 2;
+  p.lower = sc.workspace.lower;
+  p.upper = sc.workspace.upper;
+  p.start = sc.start;
+  p.goal = sc.goal;
+  p.goal_tolerance = 0.5;
+  p.robot_radius = sc.robot.radius;
+  p.max_speed = sc.robot.max_speed;
+  for (double t = 0; t <= until + 1e-9; t += 0.5) p.times.push_back(t);
+  return p;
+}
+
+SpaceTimeOptions grid() {
+  SpaceTimeOptions o;
+  o.layer_stride = 1;
+  o.resolution = 0.1;
+  return o;
+}
+
+TEST(TimeModel, SearchEndsAfterTheEarliestArrivalTimesTheFactor) {
+  const auto sc = hall(kWall, 40);
+  const posh::scene::DynamicScene dyn(sc, 0);
+  const posh::scene::SceneDistance truth(dyn);
+  const SpaceTimeProblem p = hallProblem(*sc, 40);
+  SpaceTimeSearch full(truth, grid());
+  const auto whole = full.solve(p);
+  ASSERT_TRUE(whole.feasible);
+  EXPECT_EQ(whole.layer_times.size(), p.times.size());
+  // Straight through the gap at full speed: 15.5 m to the goal ball, 15.5 s (layer 31).
+  EXPECT_DOUBLE_EQ(whole.arrival_time, 15.5);
+  SpaceTimeOptions o = grid();
+  o.end_after_arrival = 1.5;
+  SpaceTimeSearch early(truth, o);
+  const auto cut = early.solve(p);
+  ASSERT_TRUE(cut.feasible);
+  EXPECT_DOUBLE_EQ(cut.arrival_time, 15.5);
+  // ceil(1.5 * 31) = 47 layers after the start.
+  ASSERT_EQ(cut.layer_times.size(), 48u);
+  EXPECT_DOUBLE_EQ(cut.layer_times.back(), 23.5);
+  // A floor on the end.
+  o.end_after_arrival = 1.0;
+  o.end_min_layers = 60;
+  SpaceTimeSearch floor(truth, o);
+  EXPECT_EQ(floor.solve(p).layer_times.size(), 61u);
+}
+
+TEST(TimeModel, GuidedPathFollowsTheGuideWhereItCanAndIsFeasible) {
+  const auto sc = hall(kPillar, 30);
+  const posh::scene::DynamicScene dyn(sc, 0);
+  const posh::scene::SceneDistance truth(dyn);
+  const SpaceTimeProblem p = hallProblem(*sc, 30);
+  SpaceTimeSearch search(truth, grid());
+  EXPECT_THROW(search.guidedPath({}), std::logic_error);
+  ASSERT_TRUE(search.solve(p).feasible);
+  const std::size_t layers = p.times.size();
+  EXPECT_THROW(search.guidedPath(std::vector<Vector3d>(layers - 1)), std::invalid_argument);
+  // Guides along y = 8 and y = 2 (above and below the pillar), and one through it.
+  for (const double y : {8.0, 2.0, 5.0}) {
+    std::vector<Vector3d> guide(layers);
+    for (std::size_t k = 0; k < layers; ++k) {
+      const double s = static_cast<double>(k) / (layers - 1);
+      guide[k] = Vector3d(2 + 16 * s, k == 0 || k + 1 == layers ? 5.0 : y, 0);
+    }
+    const auto path = search.guidedPath(guide);
+    ASSERT_EQ(path.size(), layers);
+    EXPECT_EQ(path.front(), p.start);
+    EXPECT_LE((path.back() - p.goal).norm(), p.goal_tolerance + 1e-9);
+    double y_at_pillar = 0;
+    for (std::size_t k = 0; k < layers; ++k) {
+      EXPECT_GE(truth.minDistance(path[k], p.times[k]), p.robot_radius - 1e-9) << "layer " << k;
+      if (k > 0) {
+        EXPECT_LE((path[k] - path[k - 1]).norm(), 0.5 * 1.0 + 1e-6);
+      }
+      if (std::fabs(path[k].x() - 10) < 0.1) y_at_pillar = path[k].y();
+    }
+    // It passes the pillar on the guide's side (the middle guide on one of them).
+    if (y > 5) {
+      EXPECT_GT(y_at_pillar, 7.0);
+    } else if (y < 5) {
+      EXPECT_LT(y_at_pillar, 3.0);
+    } else {
+      EXPECT_GT(std::fabs(y_at_pillar - 5), 2.0);
+    }
+  }
+}
+
+TEST(TimeModel, SeederGivesOneSeedPerClassAndSizesTheGraph) {
+  const auto sc = hall(kPillar, 30);
+  const posh::scene::DynamicScene dyn(sc, 0);
+  const posh::scene::SceneDistance truth(dyn);
+  SpaceTimeProblem world = hallProblem(*sc, 0);
+  world.times.clear();
+  posh::graph::SpaceTimeSeeder seeder(truth, world);
+  posh::graph::TrajectoryGraphSettings s;
+  s.chains = 3;
+  s.dt = 0.5;
+  s.ellipse_ratio = 0.6;
+  s.max_obstacles = 1;
+  posh::graph::SeedRequest request;
+  request.start = sc->start.head(2);
+  request.goal = sc->goal.head(2);
+  request.max_layers = 60;
+  request.slack = 1.25;
+  const auto plan = seeder.plan(s, request);
+  ASSERT_TRUE(plan.feasible);
+  // Around the pillar, kept at the robot radius plus the safety distance (1.5 + 0.5 + 0.5 m):
+  // two 7.60 m tangents and a 1.59 m arc, less the goal ball's 0.25 m, at the seeds' 0.9 m/s
+  // (kSpeedHingeFraction): 18.4 s, and a grid whose directions keep about 90 % of the speed at
+  // worst.
+  EXPECT_GT(plan.earliest_arrival, 18.4);
+  EXPECT_LT(plan.earliest_arrival, 21.5);
+  const int earliest_layer = static_cast<int>(std::lround(plan.earliest_arrival / 0.5));
+  EXPECT_EQ(plan.layers, static_cast<int>(std::ceil(1.25 * earliest_layer)));
+  ASSERT_EQ(plan.seeds.size(), 3u);
+  // The outer chains' guides pass on either side; the middle one's, straight through the
+  // pillar, is bent to a side one of them already holds, so it keeps its ellipse.
+  std::vector<posh::homotopy::Word> words;
+  for (const auto& seed : plan.seeds) {
+    if (seed.empty()) continue;
+    ASSERT_EQ(static_cast<int>(seed.size()), plan.layers + 1);
+    std::vector<Eigen::Vector2d> planar;
+    for (const auto& q : seed) planar.push_back(q.head<2>());
+    words.push_back(posh::homotopy::signature(planar, {Eigen::Vector2d(10, 5)}));
+  }
+  ASSERT_EQ(words.size(), 2u);
+  EXPECT_NE(words[0], words[1]);
+  EXPECT_TRUE(plan.seeds[1].empty());
+  // Fixed arrival: the graph keeps max_layers, and the seeds span them.
+  request.slack = 0;
+  const auto fixed = seeder.plan(s, request);
+  ASSERT_TRUE(fixed.feasible);
+  EXPECT_EQ(fixed.layers, 60);
+  EXPECT_EQ(fixed.seeds.front().size(), 61u);
+}
+
+// The plan's smallest clearance against the true obstacles at its own times, every state of
+// the returned dense path and the midpoint of each pair (the planner's path is 5 states per
+// edge).
+double plannedClearance(const posh::planners::GraphPlanner& planner,
+                        const posh::scene::DynamicScene& dyn) {
+  const posh::scene::SceneDistance truth(dyn);
+  const auto& states = planner.lastPathStates();
+  const auto& times = planner.lastPathTimes();
+  const int d = dyn.scene().dimension();
+  double worst = 1e300;
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    Vector3d p = Vector3d::Zero();
+    p.head(d) = states[i].head(d);
+    worst = std::min(worst, truth.minDistance(p, dyn.time() + times[i]) - dyn.scene().robot.radius);
+    if (i + 1 < states.size()) {
+      Vector3d q = Vector3d::Zero();
+      q.head(d) = states[i + 1].head(d);
+      const double t = dyn.time() + 0.5 * (times[i] + times[i + 1]);
+      worst = std::min(worst, truth.minDistance(0.5 * (p + q), t) - dyn.scene().robot.radius);
+    }
+  }
+  return worst;
+}
+
+TEST(TimeModel, OraclePlanAtStartIsCollisionFreeWhereTheLimitIsFeasible) {
+  // Generated scenes at seeds no table uses, and committed ones.
+  std::vector<std::shared_ptr<const posh::scene::Scene>> scenes;
+  for (const char* family : {"forest", "passage", "crossing"}) {
+    for (std::uint64_t seed = 2000; seed < 2004; ++seed) {
+      scenes.push_back(std::make_shared<const posh::scene::Scene>(
+          posh::scene::generateFamilyScene(family, seed)));
+    }
+  }
+  scenes.push_back(posh::testing::loadCommittedScene("narrow_passage"));
+  scenes.push_back(posh::testing::loadCommittedScene("forest_01"));
+  int feasible = 0;
+  for (const auto& sc : scenes) {
+    const auto limit = posh::bench::computeLimit(sc, 0, 1, 0);
+    if (!limit.feasible) continue;
+    ++feasible;
+    auto dyn = std::make_shared<posh::scene::DynamicScene>(sc, 0);
+    const auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+    auto planner = posh::planners::allocatePlanner("POSH", si);
+    auto* graph = dynamic_cast<posh::planners::GraphPlanner*>(planner.get());
+    ASSERT_NE(graph, nullptr);
+    ASSERT_EQ(graph->setParameter("prediction", "oracle"), "");
+    planner->setProblemDefinition(posh::testing::makeProblem(si, *sc));
+    planner->setup();
+    planner->solve(5.0);
+    // Collision-free at its own times, by the motion validator's timed check and by sampling
+    // the true distances here. (The graph's own feasibility also asks every edge to be within
+    // the speed limit; a rest-to-rest GP profile to an early arrival can exceed it in the
+    // middle, which the step rule clips: docs/design.md §4.1.)
+    EXPECT_TRUE(graph->lastCheck().passed)
+        << sc->name << ": " << graph->lastCheck().reason << " at " << graph->lastCheck().failed_at;
+    EXPECT_GE(plannedClearance(*graph, *dyn), 0.0) << sc->name;
+  }
+  EXPECT_GE(feasible, 10);
+}
+
+TEST(TimeModel, EarliestArrivalReachesTheGoalAboutAsEarlyAsTheLimit) {
+  const auto sc = hall(kPillar, 40);
+  const auto limit = posh::bench::computeLimit(sc, 0, 10, 0);
+  ASSERT_TRUE(limit.feasible);
+  posh::online::EpisodeOptions o;
+  o.planner = "POSH";
+  o.budget = 1.0;
+  o.parameters = {{"arrival", "earliest"}};
+  const auto early = posh::online::runEpisode(sc, o);
+  EXPECT_TRUE(early.metrics.success);
+  EXPECT_GT(early.metrics.time_to_goal, 0.0);
+  EXPECT_LE(early.metrics.time_to_goal, 1.3 * limit.time_to_goal);
+  // The paper's fixed arrival takes the whole horizon.
+  o.parameters = {{"arrival", "fixed"}};
+  const auto fixed = posh::online::runEpisode(sc, o);
+  EXPECT_TRUE(fixed.metrics.success);
+  EXPECT_GE(fixed.metrics.time_to_goal, 0.9 * 40);
+}
+
+}  // namespace
