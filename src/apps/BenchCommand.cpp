@@ -44,8 +44,8 @@ const char* kBenchUsage =
     "  Monte-Carlo benchmark (docs/design.md §9): every scene x planner x run r online\n"
     "  episode, run r of every planner on the same world (obstacle motion and noise), spread\n"
     "  over threads. Prints the paper's tables (Markdown) at the end.\n"
-    "  --scenes     scene files (default: scenes/narrow_passage.yaml and scenes/forest_*.yaml\n"
-    "               when no --family is given either)\n"
+    "  --scenes     scene files (default: scenes/narrow_passage.yaml, scenes/forest_*.yaml and\n"
+    "               scenes/tracks/building_recording.yaml when no --family is given either)\n"
     "  --family     generated scene families (forest, passage, crossing, route: 50 m;\n"
     "               comma-separated), one scene per seed, made in memory as\n"
     "               `posh scene FAMILY --seed S` makes them; tables pool each family\n"
@@ -113,6 +113,11 @@ std::vector<std::string> defaultScenes() {
   }
   std::sort(forest.begin(), forest.end());
   out.insert(out.end(), forest.begin(), forest.end());
+  // The recorded building crossing: one long episode (180 s horizon, 14 m) that shows whether
+  // a planner arrives when it can or when the horizon ends.
+  if (fs::is_regular_file(dir / "tracks" / "building_recording.yaml", ec)) {
+    out.push_back((dir / "tracks" / "building_recording.yaml").string());
+  }
   return out;
 }
 
