@@ -22,7 +22,7 @@ shared:
 
 POSH:
   chains: 4               # N_I = 4: the paper's POSH (Tables II and III)
-  interconnect_ratio: 1.0 # R_I: fully connected chains (the paper's Fig. 5c); chosen on runs 100-119
+  interconnect_ratio: 1.0 # R_I: every state interconnected; chosen on runs 100-119
   interconnect_noise: 100 # Q_I: the planner default
   ellipse_ratio: 0.4      # the planner default
   keep_classes: 0         # the paper's POSH only prunes; it never regrows lost classes
