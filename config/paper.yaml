@@ -1,6 +1,7 @@
 # The paper's protocol for `posh bench` (docs/benchmarks.md, "The paper's protocol"): the three
 # planners as the paper ran them, without what this repository added beyond it (prediction,
-# fallback, class keeping, class hysteresis; config/bench.yaml has those). Same format as
+# fallback, class keeping, class hysteresis, earliest arrival, space-time seeds;
+# config/bench.yaml has those). Same format as
 # config/bench.yaml (docs/design.md §9):
 #   posh bench --config config/paper.yaml --scenes scenes/narrow_passage.yaml \
 #       --planners POSH,GPMP2,GPMPGraph --runs 20
@@ -19,6 +20,7 @@ shared:
   fallback: none          # the paper follows its best plan, feasible or not
   safety_distance: 0.45   # epsilon [m], equal for all (the paper); chosen on runs 100-119
   obstacle_sigma: 0.1     # sigma_obs [m], equal for all (the paper); config/bench.yaml's value
+  arrival: fixed          # the paper's graph reaches the goal at the horizon
 
 POSH:
   chains: 4               # N_I = 4: the paper's POSH (Tables II and III)
@@ -27,6 +29,7 @@ POSH:
   ellipse_ratio: 0.4      # the planner default
   keep_classes: 0         # the paper's POSH only prunes; it never regrows lost classes
   switch_margin: 0        # the paper's A* takes the cheapest path every step, no hysteresis
+  space_time_seeds: 0     # the paper's chains start on half-ellipses
 
 # GPMP-GRAPH as the paper sets it up: the full graph at t = 0, then only its best path. It gets
 # POSH's graph, so the two differ only in what POSH keeps after t = 0.
@@ -35,5 +38,6 @@ GPMPGraph:
   interconnect_ratio: 1.0
   interconnect_noise: 100
   ellipse_ratio: 0.4
+  space_time_seeds: 0
 
 GPMP2: {}                 # one chain, straight-line initialisation; only `shared` applies

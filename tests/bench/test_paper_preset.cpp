@@ -51,6 +51,11 @@ TEST(PaperPreset, HoldsThePapersView) {
     // The paper plans against the obstacles where they are now and follows its plan.
     EXPECT_EQ(spec.settings.at("prediction"), "none") << spec.label;
     EXPECT_EQ(spec.settings.at("fallback"), "none") << spec.label;
+    // Its graph reaches the goal at the horizon, its chains start on half-ellipses.
+    EXPECT_EQ(spec.settings.at("arrival"), "fixed") << spec.label;
+    if (spec.label != "GPMP2") {
+      EXPECT_EQ(spec.settings.at("space_time_seeds"), "0") << spec.label;
+    }
   }
   // POSH as published: no class regrowth, always the cheapest path, the paper's N_I = 4.
   EXPECT_EQ(specs[0].settings.at("keep_classes"), "0");
