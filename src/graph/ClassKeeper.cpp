@@ -149,8 +149,7 @@ void ClassKeeper::chainSignatures(const TrajectoryGraph& graph,
 const ClassStats& ClassKeeper::update(TrajectoryGraph& graph, bool regrow_allowed) {
   stats_ = {};
   ++steps_since_attempt_;
-  if (!graph.built() || graph.dimension() != 2 || graph.atGoal() ||
-      !graph.source().obstacleDiscs(graph.time(), discs_)) {
+  if (!graph.built() || graph.dimension() != 2 || graph.atGoal() || !graph.classObstacles(discs_)) {
     last_classes_ = -1;
     return stats_;
   }

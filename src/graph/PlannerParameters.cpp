@@ -80,6 +80,13 @@ std::vector<ParameterSpec> makeTable() {
                       "arrival = earliest: the graph's arrival time over the earliest one the "
                       "search finds (room for the optimisation to keep clear)")
                   .step(0.05));
+  t.push_back(P::real("window", POSH_PARAM_FIELD(window), 1.0, 3600.0,
+                      "receding horizon [s], arrival = earliest: a goal further than the robot "
+                      "covers in this long is planned to the window's end along the static "
+                      "world's cost-to-go, rebuilt ahead when half of it is behind; 0 = the "
+                      "whole horizon")
+                  .zeroIsAuto()
+                  .step(5.0));
   t.push_back(P::boolean("space_time_seeds", POSH_PARAM_FIELD(space_time_seeds),
                          "seed the chains from the space-time search against the predicted "
                          "obstacles, each kept near its half-ellipse, instead of the half-"

@@ -33,8 +33,11 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
   out.earliest_arrival = std::numeric_limits<double>::quiet_NaN();
   const int d = static_cast<int>(request.start.size());
   const double speed_of_world = problem_.max_speed;
+  const Eigen::Vector3d box_lower = problem_.lower, box_upper = problem_.upper;
   const auto finish = [&]() {
     problem_.max_speed = speed_of_world;
+    problem_.lower = box_lower;
+    problem_.upper = box_upper;
     out.search_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return out;
@@ -54,6 +57,10 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
     p.times[j] = request.time + settings.dt * static_cast<double>(j) / kChecksPerLayer;
   }
   p.arrival_stride = kChecksPerLayer;
+  if (request.clip_box) {
+    p.lower = p.lower.cwiseMax(request.lower);
+    p.upper = p.upper.cwiseMin(request.upper);
+  }
   std::vector<char> moving_flags;
   if (request.frozen) {
     moving_flags.swap(p.static_obstacles);

@@ -145,7 +145,8 @@ std::vector<VectorXd> InitialShape::positions(int layers) const {
 
 void TrajectoryGraph::initialValues(const VectorXd& start_state, const VectorXd& goal,
                                     const std::vector<std::vector<VectorXd>>* seeds,
-                                    SeedTiming timing, std::vector<VectorXd>& values) const {
+                                    SeedTiming timing, const VectorXd& goal_velocity,
+                                    std::vector<VectorXd>& values) const {
   const int n = settings_.support_states;
   const int d = dim_;
   const VectorXd p0 = start_state.head(d);
@@ -175,12 +176,14 @@ void TrajectoryGraph::initialValues(const VectorXd& start_state, const VectorXd&
     }
   }
   values[topology_->root()] = start_state;
-  values[topology_->goal()] << goal, VectorXd::Zero(d);
+  values[topology_->goal()] << goal,
+      goal_velocity.size() == d ? goal_velocity : VectorXd(VectorXd::Zero(d));
 }
 
 bool TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, double time,
                             const std::vector<std::vector<VectorXd>>* seeds,
-                            const std::function<bool()>& should_stop, SeedTiming timing) {
+                            const std::function<bool()>& should_stop, SeedTiming timing,
+                            const VectorXd& goal_velocity) {
   require(start_state.size() == 2 * dim_ && start_state.allFinite(),
           "start state must have 2 * dimension finite entries");
   require(goal.size() == dim_ && goal.allFinite(), "goal must have dimension finite entries");
@@ -190,7 +193,9 @@ bool TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
   optimized_ = false;
   query_->time = time;
   std::vector<VectorXd> values;
-  initialValues(start_state, goal, seeds, timing, values);
+  require(goal_velocity.size() == 0 || (goal_velocity.size() == dim_ && goal_velocity.allFinite()),
+          "goal velocity must be empty or have dimension finite entries");
+  initialValues(start_state, goal, seeds, timing, goal_velocity, values);
   for (std::size_t i = 0; i < values.size(); ++i) problem_->addVariable(i, values[i]);
 
   // Per node an obstacle, a bounds and a speed factor, per edge a GP prior and check_inter hinges,
@@ -263,8 +268,8 @@ void TrajectoryGraph::addNodeFactors(int node) {
         }));
   }
   if (node == topology_->goal()) {
-    VectorXd goal_state(2 * dim_);
-    goal_state << problem_->value(node).head(dim_), VectorXd::Zero(dim_);
+    // At the goal as initialised: at rest, or a window end's velocity.
+    const VectorXd goal_state = problem_->value(node);
     node_factors_[node].prior = problem_->addFactor(
         std::make_shared<factors::PriorFactor>(node, goal_state, settings_.goal_sigma));
   }
@@ -431,6 +436,31 @@ bool TrajectoryGraph::incumbentUses(int chain) const {
   return false;
 }
 
+bool TrajectoryGraph::classObstacles(std::vector<distance::ObstacleDisc>& out) const {
+  if (!source().obstacleDiscs(time(), out)) return false;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (std::size_t n = 0; n < topology_->nodes().size(); ++n) {
+    if (!topology_->node(n).alive) continue;
+    const Eigen::Vector2d p = problem_->value(n).head<2>();
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double widen = 0.5 * (problem_->value(topology_->goal()).head<2>() -
+                              problem_->value(topology_->root()).head<2>())
+                                 .norm();
+  lo.array() -= widen;
+  hi.array() += widen;
+  out.erase(std::remove_if(out.begin(), out.end(),
+                           [&](const distance::ObstacleDisc& d) {
+                             const Eigen::Vector2d c = d.centre.head<2>();
+                             return (c.array() < lo.array()).any() ||
+                                    (c.array() > hi.array()).any();
+                           }),
+            out.end());
+  return true;
+}
+
 void TrajectoryGraph::pathPlanar(const GraphPath& path, std::vector<Eigen::Vector2d>& out) const {
   out.clear();
   for (int n : path.nodes) out.push_back(problem_->value(n).head<2>());
@@ -461,8 +491,7 @@ GraphPath TrajectoryGraph::holdClass(GraphPath candidate) {
   }
   // Feasibility first, as bestPath() ranks: a feasible candidate beats an infeasible incumbent.
   if (candidate.feasible && !kept.feasible) return candidate;
-  if (!(candidate.cost < (1.0 - settings_.switch_margin) * kept.cost) &&
-      source().obstacleDiscs(time(), discs_)) {
+  if (!(candidate.cost < (1.0 - settings_.switch_margin) * kept.cost) && classObstacles(discs_)) {
     centres_.clear();
     for (const auto& d : discs_) centres_.push_back(d.centre.head<2>());
     pathPlanar(candidate, planar_);

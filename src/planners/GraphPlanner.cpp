@@ -18,6 +18,7 @@
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Exception.h>
 
+#include "posh/graph/CostToGo.h"
 #include "posh/graph/PlannerParameters.h"
 #include "posh/graph/SpaceTimeSeeder.h"
 #include "posh/ompl_bridge/CheckerDistance.h"
@@ -72,6 +73,9 @@ struct GraphPlanner::Context {
   // What the planner's space-time search knows of the world besides the distances: the box,
   // the robot, and for our scene which obstacles never move and how fast the others can.
   graph::SpaceTimeProblem space_time;
+  // The receding horizon's cost-to-go on the static world, for the goal it was made for.
+  std::unique_ptr<graph::CostToGo> cost_to_go;
+  VectorXd cost_to_go_goal;
 };
 
 GraphPlanner::GraphPlanner(const ob::SpaceInformationPtr& si, const std::string& kind_name)
@@ -318,6 +322,7 @@ void GraphPlanner::clear() {
   last_check_ = {};
   last_cost_ = std::numeric_limits<double>::infinity();
   stepped_ = false;
+  windowed_ = false;
   had_best_path_ = false;
   sampled_goal_of_ = nullptr;
   total_iterations_ = 0;
@@ -410,7 +415,11 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
   ob::PlannerStatus status;
   // A stepped graph accepts an invalid start (the robot is where it is); whether it is kept is
   // decided once the start and goal are read.
-  const bool may_keep = graph_ && graph_->built() && !graph_->atGoal() && !problem_changed_;
+  // A receding-horizon window is rebuilt ahead once half of it is behind the robot.
+  const bool window_spent =
+      windowed_ && graph_ && graph_->built() && graph_->rootLayer() >= window_rebuild_layer_;
+  const bool may_keep =
+      graph_ && graph_->built() && !graph_->atGoal() && !problem_changed_ && !window_spent;
   if (!readStartAndGoal(start, goal, status, may_keep && stepped_)) return status;
   // Polled from here on before every step that can take long (seeding, factor construction,
   // pattern, linearisation, analysis, each LM iteration, the refinement).
@@ -451,10 +460,38 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   const bool fixed_arrival = params_.arrival == 0;
   const bool search_seeds =
       params_.space_time_seeds && kind_.has(graph::kSeveralChains) && params_.seed_planner.empty();
+  // Receding horizon: a goal further than the window reaches is replaced by the window's end
+  // on the static cost-to-go, passed at the speed the window plans for.
+  VectorXd target = goal, target_velocity;
+  windowed_ = false;
+  window_rebuild_layer_ = 0;
+  if (!fixed_arrival && params_.window > 0 && s.max_speed > 0) {
+    if (const graph::CostToGo* field = costToGo(goal)) {
+      Eigen::Vector3d from = Eigen::Vector3d::Zero();
+      from.head(d) = start;
+      const double speed = graph::kSpeedHingeFraction * s.max_speed / params_.arrival_slack;
+      const double reach = speed * params_.window;
+      if (field->cost(from) > reach + 2.0 * field->cell()) {
+        const Eigen::Vector3d end = field->along(from, reach);
+        const Eigen::Vector3d beyond = field->along(from, reach + 2.0 * field->cell());
+        target = end.head(d);
+        const Eigen::Vector3d heading = beyond - end;
+        target_velocity = heading.norm() > 0 ? VectorXd((speed / heading.norm()) * heading.head(d))
+                                             : VectorXd(VectorXd::Zero(d));
+        windowed_ = true;
+      }
+    }
+  }
+  if (windowed_) {
+    s.support_states = std::min(
+        s.support_states, std::max(graph::kMinArrivalLayers,
+                                   static_cast<int>(std::ceil(params_.window / s.dt - 1e-9))));
+  }
   if (!fixed_arrival || search_seeds) {
-    space_time = searchSpaceTime(s, start, goal, search_seeds);
+    space_time = searchSpaceTime(s, start, target, search_seeds, windowed_);
     if (space_time.feasible && !fixed_arrival) s.support_states = space_time.layers;
   }
+  if (windowed_) window_rebuild_layer_ = std::max(1, s.support_states / 2);
   try {
     graph_ = std::make_unique<graph::TrajectoryGraph>(s, d, context_->distance.get());
   } catch (const std::invalid_argument& e) {
@@ -465,11 +502,12 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   VectorXd start_state = VectorXd::Zero(2 * d);
   start_state.head(d) = start;
   const bool timed_seeds = !space_time.seeds.empty();
-  const auto seeds = timed_seeds ? space_time.seeds : seedChains(start, goal, s.chains, ptc);
+  const auto seeds = timed_seeds ? space_time.seeds : seedChains(start, target, s.chains, ptc);
   const std::function<bool()> stop = [&ptc] { return static_cast<bool>(ptc); };
   if (ptc ||
-      !graph_->build(start_state, goal, worldTime(), seeds.empty() ? nullptr : &seeds, stop,
-                     timed_seeds ? graph::SeedTiming::PerLayer : graph::SeedTiming::ArcLength)) {
+      !graph_->build(start_state, target, worldTime(), seeds.empty() ? nullptr : &seeds, stop,
+                     timed_seeds ? graph::SeedTiming::PerLayer : graph::SeedTiming::ArcLength,
+                     target_velocity)) {
     graph_.reset();  // the next solve() builds afresh
     status = ob::PlannerStatus::TIMEOUT;
     return false;
@@ -482,9 +520,33 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   return true;
 }
 
+const graph::CostToGo* GraphPlanner::costToGo(const VectorXd& goal) {
+  Context& ctx = *context_;
+  if (ctx.cost_to_go && ctx.cost_to_go_goal == goal) return ctx.cost_to_go.get();
+  ctx.cost_to_go.reset();
+  const graph::PlanningWorld& w = ctx.world;
+  graph::CostToGoProblem p;
+  p.dimension = w.dimension;
+  p.lower = w.lower;
+  p.upper = w.upper;
+  p.goal.head(w.dimension) = goal;
+  p.robot_radius = w.robot_radius;
+  p.time = worldTime();
+  // Our scene's static obstacles; an app's checker knows no kinds: its world now.
+  p.static_obstacles = ctx.space_time.static_obstacles;
+  try {
+    ctx.cost_to_go = std::make_unique<graph::CostToGo>(*ctx.distance, p);
+  } catch (const std::invalid_argument& e) {
+    OMPL_WARN("%s: no receding horizon: %s", getName().c_str(), e.what());
+    return nullptr;
+  }
+  ctx.cost_to_go_goal = goal;
+  return ctx.cost_to_go.get();
+}
+
 graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettings& s,
                                               const VectorXd& start, const VectorXd& goal,
-                                              bool seeds) {
+                                              bool seeds, bool window) {
   graph::SpaceTimeProblem& world = context_->space_time;
   world.robot_radius = s.robot_radius;
   world.max_speed = s.max_speed;
@@ -504,8 +566,18 @@ graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettin
                                       graph::kMinArrivalLayers, s.support_states);
     }
   }
-  graph::SpaceTimeSeeder seeder(*context_->distance, world);
-  graph::SeedPlan plan = seeder.plan(s, request);
+  if (window) {
+    // The window's part of the world: the box around start and window end, with room for
+    // the chains' ellipses and detours.
+    Eigen::Vector3d a = Eigen::Vector3d::Zero(), b = Eigen::Vector3d::Zero();
+    a.head(start.size()) = start;
+    b.head(goal.size()) = goal;
+    const double margin = 0.5 * (a - b).norm() + s.robot_radius + s.safety_distance;
+    request.clip_box = true;
+    request.lower = a.cwiseMin(b).array() - margin;
+    request.upper = a.cwiseMax(b).array() + margin;
+  }
+  graph::SeedPlan plan = graph::SpaceTimeSeeder(*context_->distance, world).plan(s, request);
   if (!plan.feasible) plan.layers = s.support_states;
   return plan;
 }

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "posh/bench/Limit.h"
+#include "posh/graph/CostToGo.h"
 #include "posh/graph/SpaceTimeSearch.h"
 #include "posh/graph/SpaceTimeSeeder.h"
 #include "posh/homotopy/HSignature.h"
@@ -273,6 +274,87 @@ TEST(TimeModel, EarliestArrivalReachesTheGoalAboutAsEarlyAsTheLimit) {
   const auto fixed = posh::online::runEpisode(sc, o);
   EXPECT_TRUE(fixed.metrics.success);
   EXPECT_GE(fixed.metrics.time_to_goal, 0.9 * 40);
+}
+
+}  // namespace
+
+namespace {
+
+TEST(TimeModel, CostToGoIsThePathLengthAroundStaticObstacles) {
+  // The hall with its wall at x = 10 and a gap y in [4, 6].
+  const auto sc = hall(kWall, 30);
+  const posh::scene::DynamicScene dyn(sc, 0);
+  const posh::scene::SceneDistance truth(dyn);
+  posh::graph::CostToGoProblem p;
+  p.lower = sc->workspace.lower;
+  p.upper = sc->workspace.upper;
+  p.goal = sc->goal;
+  p.robot_radius = 0.5;
+  p.cell = 0.1;
+  const posh::graph::CostToGo field(truth, p);
+  // On the goal's side of the wall, free space: the straight distance, and 8-connected steps
+  // are at most 8.3 % longer (the octile metric), plus a cell.
+  const Vector3d near(14, 2, 0);
+  const double straight = (near - sc->goal).norm();
+  EXPECT_GE(field.cost(near), straight - 0.1);
+  EXPECT_LE(field.cost(near), 1.083 * straight + 0.1);
+  // From behind the wall at y = 1 the way leads through the gap, whose free part (radius 0.5)
+  // is y in [4.5, 5.5]: at least the distance to the gap's corner and on to the goal.
+  const Vector3d behind(6, 1, 0);
+  const Vector3d corner(9, 4.5, 0), corner2(11, 4.5, 0);
+  const double via = (behind - corner).norm() + 2.0 + (corner2 - sc->goal).norm();
+  EXPECT_GE(field.cost(behind), via - 0.2);
+  EXPECT_LE(field.cost(behind), 1.083 * via + 0.2);
+  // Walking down the field from there passes the gap, never through the wall.
+  for (double d = 0.5; d < field.cost(behind); d += 0.5) {
+    const Vector3d q = field.along(behind, d);
+    EXPECT_GE(truth.minDistance(q, 0.0), 0.5 - 0.1) << "at " << d << " m";
+  }
+  EXPECT_LE((field.along(behind, 1e9) - sc->goal).norm(), 1e-9);
+  // A goal outside the box is refused.
+  p.goal = Vector3d(30, 5, 0);
+  EXPECT_THROW(posh::graph::CostToGo(truth, p), std::invalid_argument);
+}
+
+TEST(TimeModel, RecedingHorizonKeepsTheGraphToTheWindow) {
+  const auto sc =
+      std::make_shared<const posh::scene::Scene>(posh::scene::generateFamilyScene("route", 2001));
+  auto dyn = std::make_shared<posh::scene::DynamicScene>(sc, 0);
+  const auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+  auto planner = posh::planners::allocatePlanner("POSH", si);
+  auto* graph = dynamic_cast<posh::planners::GraphPlanner*>(planner.get());
+  ASSERT_NE(graph, nullptr);
+  ASSERT_EQ(graph->setParameter("window", "10"), "");
+  auto pdef = posh::testing::makeProblem(si, *sc);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const int window_layers = static_cast<int>(std::ceil(10.0 / sc->horizon.dt));
+  const int d = sc->dimension();
+  std::vector<VectorXd> window_ends;  // one per graph built
+  for (int step = 0; step < 3 * window_layers; ++step) {
+    planner->solve(5.0);
+    const auto* g = graph->trajectoryGraph();
+    ASSERT_NE(g, nullptr);
+    EXPECT_LE(g->settings().support_states, window_layers) << "step " << step;
+    // The graph ends at a window end short of the goal, until the goal is within a window.
+    const VectorXd end = g->state(g->topology().goal()).head(d);
+    EXPECT_GT((end - sc->goal.head(d)).norm(), 1.0) << "step " << step;
+    if (window_ends.empty() || (window_ends.back() - end).norm() > 1e-6) window_ends.push_back(end);
+    ASSERT_TRUE(graph->canCommitStep());
+    dyn->advance(sc->horizon.dt);
+    const VectorXd next = graph->plannedStateAt(sc->horizon.dt).head(d);
+    graph->commitStep(next);
+    posh::ompl_bridge::fromPosition(Vector3d(next.x(), next.y(), 0), d, pdef->getStartState(0));
+  }
+  // Rebuilt ahead about every half window.
+  EXPECT_GE(window_ends.size(), 4u);
+  // And the whole episode arrives.
+  posh::online::EpisodeOptions o;
+  o.planner = "POSH";
+  o.budget = 1.0;
+  o.parameters = {{"window", "10"}};
+  const auto episode = posh::online::runEpisode(sc, o);
+  EXPECT_TRUE(episode.metrics.reached_goal);
 }
 
 }  // namespace

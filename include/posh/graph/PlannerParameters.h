@@ -44,8 +44,14 @@ struct PlannerSettings {
   /// arrived 1.22-1.32 times the limit's earliest (fixed: 1.76-1.95).
   double arrival_slack = 1.1;
   bool space_time_seeds = true;  ///< chains seeded from that search (PlannerSettings::arrival)
-  std::string seed_planner;      ///< "" = half-ellipses, "sampler", or an OMPL planner name
-  double seed_time = 0.05;       ///< time for each seeding planner run [s]
+  /// Receding horizon [s] (docs/design.md §4.2): with arrival = earliest, a goal further than
+  /// the robot covers in this long is planned to a window end on the static cost-to-go instead,
+  /// and the graph is rebuilt ahead when half of it is behind; 0 = the whole horizon. 20 s
+  /// windows none of the families or recordings (a 3 m/s robot covers 49 m in a window at the
+  /// default slack, a 1.5 m/s one 24.5 m): it bounds the long routes only.
+  double window = 20.0;
+  std::string seed_planner;  ///< "" = half-ellipses, "sampler", or an OMPL planner name
+  double seed_time = 0.05;   ///< time for each seeding planner run [s]
   /// What the obstacle factors know of the future, an index into none | constant_velocity |
   /// oracle (planners::Prediction); anything but none makes the graph time-aware
   /// (resolveGraphSettings). The default

@@ -32,6 +32,10 @@ struct SeedRequest {
   double slack = 0.0;
   bool seeds = true;    ///< extract one seed per chain
   bool frozen = false;  ///< the source is read at `time` only (prediction none, no clock)
+  /// Search only this box's part of the world's (a receding horizon's window), so the search's
+  /// cost follows the window, not the route. [m]
+  bool clip_box = false;
+  Eigen::Vector3d lower = Eigen::Vector3d::Zero(), upper = Eigen::Vector3d::Zero();
 };
 
 struct SeedPlan {

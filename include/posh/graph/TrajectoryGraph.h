@@ -134,14 +134,17 @@ class TrajectoryGraph {
   /// `time` is the scene time the obstacles are read at [s]. `seeds`, if given, replace the
   /// ellipse initialisation of the first seeds->size() chains: one polyline of positions per
   /// chain, resampled to the layers (SeedTiming::ArcLength) or one position per layer, N + 1 of
-  /// them (SeedTiming::PerLayer; velocities are central differences).
+  /// them (SeedTiming::PerLayer; velocities are central differences). `goal_velocity` (D
+  /// entries; empty: at rest) is the velocity the goal prior asks for: a receding horizon's
+  /// window end is passed, not stopped at.
   /// `should_stop`, if set, is polled while the factors are made (a large graph takes
   /// milliseconds); when it returns true the build is abandoned and the graph is left unbuilt.
   /// @return false if it was cancelled.
   bool build(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal, double time,
              const std::vector<std::vector<Eigen::VectorXd>>* seeds = nullptr,
              const std::function<bool()>& should_stop = {},
-             SeedTiming timing = SeedTiming::ArcLength);
+             SeedTiming timing = SeedTiming::ArcLength,
+             const Eigen::VectorXd& goal_velocity = Eigen::VectorXd());
   bool built() const { return topology_ != nullptr; }
 
   /// Optimises the whole graph from its current values (warm start). should_stop is checked
@@ -187,6 +190,14 @@ class TrajectoryGraph {
   /// Removes a chain (class keeping makes room with it) and what becomes unreachable, with their
   /// factors (ChainGraph::removeChain). best() is cleared.
   void removeChain(int chain);
+
+  /// The obstacles (2D) that can tell this graph's paths' homotopy classes apart: those whose
+  /// reference point lies in the box of the alive nodes widened by half the root-goal distance
+  /// (where chains grown from the root run). Two paths with the same ends are homotopic unless
+  /// an obstacle lies inside the loop they make, which is inside their box, so the others change
+  /// no comparison; dropping them keeps class bookkeeping independent of the route's length.
+  /// False when the source knows no obstacle discs.
+  bool classObstacles(std::vector<distance::ObstacleDisc>& out) const;
 
   /// Retargets the obstacle factors to read the scene at `time` [s] (no structural change).
   void setTime(double time);
@@ -241,6 +252,7 @@ class TrajectoryGraph {
   bool withinSpeed(const double* from, const double* to) const;
   void initialValues(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal,
                      const std::vector<std::vector<Eigen::VectorXd>>* seeds, SeedTiming timing,
+                     const Eigen::VectorXd& goal_velocity,
                      std::vector<Eigen::VectorXd>& values) const;
   void applyRemoval(const ChainGraph::Removed& removed);
   /// Hysteresis: the remainder of the committed path (incumbent_) if it is still alive, in

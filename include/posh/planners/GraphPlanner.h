@@ -58,6 +58,7 @@
 #include <ompl/geometric/PathGeometric.h>
 
 #include "posh/graph/ClassKeeper.h"
+#include "posh/graph/CostToGo.h"
 #include "posh/graph/PlannerParameters.h"
 #include "posh/graph/SpaceTimeSeeder.h"
 #include "posh/graph/TrajectoryGraph.h"
@@ -232,7 +233,10 @@ class GraphPlanner : public ompl::base::Planner {
   /// graph's layers under arrival = earliest, and seeds if asked.
   graph::SeedPlan searchSpaceTime(const graph::TrajectoryGraphSettings& s,
                                   const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
-                                  bool seeds);
+                                  bool seeds, bool window);
+  /// The receding horizon's cost-to-go to `goal`, made on first use per goal; nullptr when the
+  /// world has no finite box.
+  const graph::CostToGo* costToGo(const Eigen::VectorXd& goal);
   void makeDistance(Context& ctx) const;
   /// Samples an isValid-only checker's world again (a kept graph's next solve).
   void resampleWorld();
@@ -246,6 +250,8 @@ class GraphPlanner : public ompl::base::Planner {
   Eigen::VectorXd root_position_;    // the start position the graph's root was given
   Eigen::VectorXd built_goal_;       // the goal position the graph was built for
   bool stepped_ = false;             // commitStep() ran since the graph was built
+  bool windowed_ = false;            // the graph ends at a receding horizon's window end
+  int window_rebuild_layer_ = 0;     // windowed: the root layer from which solve() rebuilds
   bool had_best_path_ = false;       // a best path was found since the graph was built
   bool problem_changed_ = true;      // setProblemDefinition() since the last build
   const ompl::base::Goal* sampled_goal_of_ = nullptr;  // the region goal_state_ was drawn from
