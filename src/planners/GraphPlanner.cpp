@@ -465,12 +465,15 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   VectorXd target = goal, target_velocity;
   windowed_ = false;
   window_rebuild_layer_ = 0;
-  if (!fixed_arrival && params_.window > 0 && s.max_speed > 0) {
+  const double window_speed = graph::kSpeedHingeFraction * s.max_speed / params_.arrival_slack;
+  const double reach = window_speed * params_.window;
+  // The field is made only for a goal the window cannot reach in a straight line (the path
+  // along the field is never shorter): short problems never pay for it.
+  if (!fixed_arrival && params_.window > 0 && s.max_speed > 0 && (goal - start).norm() > reach) {
     if (const graph::CostToGo* field = costToGo(goal)) {
       Eigen::Vector3d from = Eigen::Vector3d::Zero();
       from.head(d) = start;
-      const double speed = graph::kSpeedHingeFraction * s.max_speed / params_.arrival_slack;
-      const double reach = speed * params_.window;
+      const double speed = window_speed;
       if (field->cost(from) > reach + 2.0 * field->cell()) {
         const Eigen::Vector3d end = field->along(from, reach);
         const Eigen::Vector3d beyond = field->along(from, reach + 2.0 * field->cell());
