@@ -18,6 +18,8 @@
 //   2 oracle; the target for 1 is within 1.3x of 0 (BM_PoshForestReplan/14/1 vs /14/0).
 //   BM_PoshForestReplanKeepClasses: the same replan with class keeping attempting a regrowth at
 //   the commit (keep_classes 1, regrow_period 1), pooled forests, prediction none / cv.
+//   BM_PoshForest{FirstSolve,Replan}TunedLm, BM_PoshChainsTunedLm: the same with the opt-in LM
+//   damping (lm_lambda_policy gain_ratio, and for the replans lm_warm_damping 1).
 // - BM_PoshChains / BM_PoshLayers: POSH first-solve time vs chains {1, 2, 4, 8} and vs the number
 //   of layers (support states) on forest_01.
 //
@@ -319,9 +321,15 @@ const char* const kPredictions[] = {"none", "constant_velocity", "oracle"};
 // keep: class keeping on, with an attempt at every commit (regrow_period 1), so the replan
 // includes the regrowth whenever the commit left fewer than N_I classes (counter grown_chains:
 // chains grown per replan).
-void poshForest(benchmark::State& st, bool replan, bool keep = false) {
+// tuned_lm: the opt-in damping of docs/performance.md "Replan damping" (lm_lambda_policy
+// gain_ratio, lm_warm_damping 1).
+void poshForest(benchmark::State& st, bool replan, bool keep = false, bool tuned_lm = false) {
   std::map<std::string, std::string> params = kPoshParams;
   params["prediction"] = kPredictions[st.range(1)];
+  if (tuned_lm) {
+    params["lm_lambda_policy"] = "gain_ratio";
+    params["lm_warm_damping"] = "1";
+  }
   if (keep) {
     params["keep_classes"] = "1";
     params["regrow_period"] = "1";
@@ -388,6 +396,21 @@ BENCHMARK(BM_PoshForestReplanKeepClasses)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
+void BM_PoshForestFirstSolveTunedLm(benchmark::State& st) {
+  poshForest(st, false, false, true);
+}
+void BM_PoshForestReplanTunedLm(benchmark::State& st) {
+  poshForest(st, true, false, true);
+}
+BENCHMARK(BM_PoshForestFirstSolveTunedLm)
+    ->ArgsProduct({{14}, {0, 1}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoshForestReplanTunedLm)
+    ->ArgsProduct({{14}, {0, 1}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
 // ---- (e) POSH vs chains and vs layers ----------------------------------------------------------
 
 void poshScaling(benchmark::State& st, const std::map<std::string, std::string>& params) {
@@ -417,6 +440,12 @@ BENCHMARK(BM_PoshChains)
     ->Arg(8)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
+void BM_PoshChainsTunedLm(benchmark::State& st) {
+  poshScaling(st, {{"chains", std::to_string(st.range(0))},
+                   {"interconnect_ratio", "0.5"},
+                   {"lm_lambda_policy", "gain_ratio"}});
+}
+BENCHMARK(BM_PoshChainsTunedLm)->Arg(1)->Arg(8)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 // Layers = support states over the scene's 30 s horizon (the default is the scene's 60).
 void BM_PoshLayers(benchmark::State& st) {

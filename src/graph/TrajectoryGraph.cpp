@@ -1,5 +1,6 @@
 #include "posh/graph/TrajectoryGraph.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -24,6 +25,10 @@ constexpr double kSpeedHingeFraction = 0.9;
 // TrajectoryGraph::retired_. A committed step prunes a few nodes; GPMPGraph collapsing to one
 // chain prunes most of them and so removes them at once.
 constexpr double kRetiredFraction = 0.25;
+
+// Largest damping a replan starts with (optimize()): the converged lambdas of the forest replans
+// are 1e-5 to 1e-1.
+constexpr double kWarmLambdaMax = 1.0;
 }  // namespace
 
 using Eigen::VectorXd;
@@ -287,10 +292,21 @@ solver::LevenbergMarquardtSummary TrajectoryGraph::optimize(
   options.should_stop = should_stop;
   options.relative_tolerance =
       optimized_ ? settings_.replan_relative_tolerance : settings_.lm.relative_tolerance;
+  // warm_damping: a replan starts at the damping the last optimisation converged with instead
+  // of at lm.lambda_initial, from which its first steps were often rejected while lambda climbed
+  // back (docs/performance.md, "Replan damping").
+  options.lambda_initial = settings_.lm.lambda_initial;
+  if (settings_.warm_damping && optimized_ && warm_lambda_ > options.lambda_initial) {
+    options.lambda_initial = std::min(warm_lambda_, kWarmLambdaMax);
+  }
   lm_->setOptions(options);
   optimized_ = true;
   prepareQueryTimes();
-  return lm_->optimize(*problem_);
+  const solver::LevenbergMarquardtSummary summary = lm_->optimize(*problem_);
+  // Only a converged lambda says something about the problem (one that ended at lambda_max
+  // would make the next replan overflow at once).
+  warm_lambda_ = summary.converged() ? summary.final_lambda : 0.0;
+  return summary;
 }
 
 void TrajectoryGraph::prepareQueryTimes() {

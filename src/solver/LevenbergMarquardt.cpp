@@ -181,6 +181,7 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   };
 
   double lambda = std::max(o.lambda_initial, o.lambda_min);
+  s.initial_lambda = lambda;
   double nu = 2.0;
   // Raise lambda after a rejected step or a failed factorisation; false on overflow.
   auto raiseLambda = [&]() {
@@ -262,6 +263,13 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
         const double t = 2.0 * rho - 1.0;
         lambda *= std::max(1.0 / 3.0, 1.0 - t * t * t);
         nu = 2.0;
+      } else if (o.lambda_policy == LambdaPolicy::GainRatio) {
+        // Trust-region thresholds (Nocedal & Wright, Algorithm 4.1): a poor ratio keeps the
+        // damping, a fair one lowers it by half the usual factor (on the log scale).
+        if (rho >= 0.75)
+          lambda *= o.lambda_down;
+        else if (rho >= 0.25)
+          lambda *= std::sqrt(o.lambda_down);
       } else {
         lambda *= o.lambda_down;
       }

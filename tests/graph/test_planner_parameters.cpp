@@ -125,6 +125,16 @@ TEST(PlannerParameters, ValuesAreStoredInTheSettings) {
   EXPECT_EQ(setPlannerParameter(s, "lm_lambda_initial", "1e-3"), "");
   EXPECT_EQ(s.graph.lm.lambda_initial, 1e-3);
   EXPECT_EQ(s.graph.lm.lambda_min, 1e-3);  // the floor follows the start value
+  EXPECT_EQ(s.graph.lm.lambda_policy, posh::solver::LambdaPolicy::Fixed);
+  EXPECT_EQ(setPlannerParameter(s, "lm_lambda_policy", "gain_ratio"), "");
+  EXPECT_EQ(s.graph.lm.lambda_policy, posh::solver::LambdaPolicy::GainRatio);
+  EXPECT_EQ(setPlannerParameter(s, "lm_lambda_policy", "nielsen"), "");
+  EXPECT_EQ(s.graph.lm.lambda_policy, posh::solver::LambdaPolicy::Nielsen);
+  EXPECT_NE(setPlannerParameter(s, "lm_lambda_policy", "fast"), "");
+  EXPECT_EQ(s.graph.lm.lambda_policy, posh::solver::LambdaPolicy::Nielsen);
+  EXPECT_FALSE(s.graph.warm_damping);
+  EXPECT_EQ(setPlannerParameter(s, "lm_warm_damping", "1"), "");
+  EXPECT_TRUE(s.graph.warm_damping);
   EXPECT_EQ(setPlannerParameter(s, "support_states", "0"), "");  // 0 = auto
   EXPECT_EQ(setPlannerParameter(s, "total_time", "0"), "");
   EXPECT_EQ(setPlannerParameter(s, "chains", "1e1"), "");  // an integral real is an integer

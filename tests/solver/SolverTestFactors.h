@@ -156,6 +156,25 @@ class SqrtFactor final : public Factor {
   }
 };
 
+/// e = exp(x0) - b on a 1-block: a smooth nonlinearity whose Gauss-Newton step from x0 = 0
+/// over- or undershoots by an amount set by b, so a test can pick the step's gain ratio.
+class ExpFactor final : public Factor {
+ public:
+  ExpFactor(Key key, double b) : Factor({key}, 1), b_(b) {}
+  int evaluate(const double* const* x, int n, double* error,
+               double* const* jacobians) const override {
+    error[0] = std::exp(x[0][0]) - b_;
+    if (jacobians) {
+      for (int c = 0; c < n; ++c) jacobians[0][c] = 0.0;
+      jacobians[0][0] = std::exp(x[0][0]);
+    }
+    return 1;
+  }
+
+ private:
+  double b_;
+};
+
 // Dense J and e of the whole problem at its current values, straight from the factors.
 inline void denseJacobian(const Problem& problem, Eigen::MatrixXd& J, Eigen::VectorXd& e) {
   const int n = problem.blockDim();

@@ -93,7 +93,64 @@ TEST_P(RosenbrockTest, ConvergesToOptimumAndNeverRaisesCost) {
 INSTANTIATE_TEST_SUITE_P(
     Modes, RosenbrockTest,
     ::testing::Combine(::testing::Values(DampingMode::Marquardt, DampingMode::Identity),
-                       ::testing::Values(LambdaPolicy::Fixed, LambdaPolicy::Nielsen)));
+                       ::testing::Values(LambdaPolicy::Fixed, LambdaPolicy::Nielsen,
+                                         LambdaPolicy::GainRatio)));
+
+// One LM step from x = 0 on e = exp(x) - b, Marquardt damping, lambda_initial 1e-3 and no floor.
+// The expected lambda after the step follows from the gain ratio rho computed here by hand:
+// H = J^2 = 1, g = e0, dx = -g / (H (1 + lambda)), model decrease 0.5 (lambda H dx^2 - g dx).
+struct OneStep {
+  double rho = 0.0;
+  bool accepted = false;
+  double lambda_after = 0.0;  // what the LM reports
+};
+OneStep oneExpStep(double b, LambdaPolicy policy) {
+  const double lambda = 1e-3;
+  Problem p(1);
+  p.addVariable(0, Eigen::VectorXd::Zero(1));
+  p.addFactor(std::make_shared<ExpFactor>(0, b));
+  LevenbergMarquardtOptions o;
+  o.lambda_policy = policy;
+  o.lambda_initial = lambda;
+  o.lambda_min = 1e-12;
+  o.max_iterations = 1;
+  o.relative_tolerance = 0.0;
+  LevenbergMarquardt lm(o);
+  const auto s = lm.optimize(p);
+  const double e0 = 1.0 - b;
+  const double dx = -e0 / (1.0 + lambda);
+  const double e1 = std::exp(dx) - b;
+  const double model = 0.5 * (lambda * dx * dx - e0 * dx);
+  OneStep out;
+  out.rho = (0.5 * e0 * e0 - 0.5 * e1 * e1) / model;
+  out.accepted = s.accepted_steps == 1;
+  out.lambda_after = s.final_lambda;
+  EXPECT_EQ(s.iterations, 1);
+  EXPECT_DOUBLE_EQ(s.initial_lambda, lambda);
+  return out;
+}
+
+TEST(LevenbergMarquardt, GainRatioLowersDampingOnlyAsFarAsTheStepVouchesFor) {
+  // b = 1.1: nearly linear, rho ~ 1; b = 2: rho ~ 0.48; b = 2.2: accepted with rho ~ 0.13;
+  // b = 3: the step raises the cost.
+  const OneStep good = oneExpStep(1.1, LambdaPolicy::GainRatio);
+  ASSERT_TRUE(good.accepted);
+  ASSERT_GE(good.rho, 0.75);
+  EXPECT_NEAR(good.lambda_after, 1e-4, 1e-18);
+  const OneStep fair = oneExpStep(2.0, LambdaPolicy::GainRatio);
+  ASSERT_TRUE(fair.accepted);
+  ASSERT_TRUE(fair.rho >= 0.25 && fair.rho < 0.75) << fair.rho;
+  EXPECT_NEAR(fair.lambda_after, 1e-3 * std::sqrt(0.1), 1e-15);
+  const OneStep poor = oneExpStep(2.2, LambdaPolicy::GainRatio);
+  ASSERT_TRUE(poor.accepted);
+  ASSERT_TRUE(poor.rho > 0.0 && poor.rho < 0.25) << poor.rho;
+  EXPECT_DOUBLE_EQ(poor.lambda_after, 1e-3);
+  const OneStep bad = oneExpStep(3.0, LambdaPolicy::GainRatio);
+  ASSERT_FALSE(bad.accepted);
+  EXPECT_NEAR(bad.lambda_after, 1e-2, 1e-16);
+  // Fixed lowers it tenfold whatever the ratio.
+  EXPECT_NEAR(oneExpStep(2.2, LambdaPolicy::Fixed).lambda_after, 1e-4, 1e-18);
+}
 
 // Three unknown 2D points located by exact ranges to four anchors (pinned by tight priors) and
 // to each other: the optimum is the truth with zero cost.

@@ -92,6 +92,10 @@ struct TrajectoryGraphSettings {
   /// Class keeping: after an attempt that left fewer than N_I classes, the next attempt waits
   /// this many committed steps unless the class count drops meanwhile.
   int regrow_period = 4;
+  /// A replan's LM starts at the damping the last optimisation converged with (capped at 1)
+  /// instead of lm.lambda_initial. Off: on the families (seeds 100-119) it cut the replans'
+  /// iterations but lowered success (docs/performance.md, "Replan damping").
+  bool warm_damping = false;
 };
 
 class TrajectoryGraph {
@@ -266,6 +270,7 @@ class TrajectoryGraph {
   std::vector<solver::Key> retired_;
   std::vector<double> query_times_;  // scratch of prepareQueryTimes()
   bool optimized_ = false;           // optimize() ran since build(): the next one is a warm replan
+  double warm_lambda_ = 0.0;         // lambda the last optimize() converged with (0: it did not)
 };
 
 }  // namespace posh::graph

@@ -33,6 +33,13 @@ enum class LambdaPolicy {
   /// Nielsen (1999): accepted: lambda *= max(1/3, 1 - (2 rho - 1)^3), nu = 2; rejected:
   /// lambda *= nu, nu *= 2. Adapts to the gain ratio rho instead of a fixed factor.
   Nielsen,
+  /// Fixed, except that an accepted step lowers lambda only as far as its gain ratio rho
+  /// (actual / predicted decrease) vouches for the model: rho >= 0.75: lambda *= lambda_down;
+  /// 0.25 <= rho < 0.75: lambda *= sqrt(lambda_down); rho < 0.25: lambda unchanged. Rejected:
+  /// lambda *= lambda_up. With the obstacle hinges, Fixed accepted a step at some lambda with
+  /// rho ~ 0.2, dropped lambda tenfold and had the next step rejected, every other iteration
+  /// (docs/performance.md, "Replan damping").
+  GainRatio,
 };
 
 /// Why optimize() stopped.
@@ -57,8 +64,8 @@ struct LevenbergMarquardtOptions {
   double lambda_initial = 1e-5;  ///< initial damping (as in the POSH paper)
   DampingMode damping = DampingMode::Marquardt;
   LambdaPolicy lambda_policy = LambdaPolicy::Fixed;
-  double lambda_up = 10.0;   ///< factor on a rejected step / failed factorisation (Fixed)
-  double lambda_down = 0.1;  ///< factor on an accepted step (Fixed)
+  double lambda_up = 10.0;  ///< factor on a rejected step / failed factorisation (Fixed, GainRatio)
+  double lambda_down = 0.1;  ///< factor on an accepted step (Fixed; GainRatio: a good one)
   /// Lambda never goes below this. Default = lambda_initial: with hinge costs the Gauss-Newton
   /// model is over-optimistic whenever a step brings new points near an obstacle, and a lambda
   /// decayed to 1e-12 then needed a streak of 7-9 rejected steps to climb back (GPMP2 on
@@ -91,6 +98,7 @@ struct LevenbergMarquardtSummary {
   int failed_factorizations = 0;  ///< attempts whose damped system was not PD
   double initial_cost = 0.0;
   double final_cost = 0.0;
+  double initial_lambda = 0.0;  ///< damping of the first step attempt
   double final_lambda = 0.0;
   /// Evaluating the factors with Jacobians and assembling H, g at the initial point (the
   /// linearisation of an accepted step is done with its trial, in time_evaluate).
