@@ -63,6 +63,8 @@ std::string toString(TerminationReason reason);
 struct LevenbergMarquardtOptions {
   double lambda_initial = 1e-5;  ///< initial damping (as in the POSH paper)
   DampingMode damping = DampingMode::Marquardt;
+  /// Fixed: GainRatio took 15-30 % fewer iterations on the forests but lowered the families'
+  /// success rates by 3-4 points (docs/performance.md, "Replan damping").
   LambdaPolicy lambda_policy = LambdaPolicy::Fixed;
   double lambda_up = 10.0;  ///< factor on a rejected step / failed factorisation (Fixed, GainRatio)
   double lambda_down = 0.1;  ///< factor on an accepted step (Fixed; GainRatio: a good one)
