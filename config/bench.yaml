@@ -24,7 +24,7 @@ shared:
   fallback: evade         # infeasible plan whose next step would collide: evade instead
   arrival: earliest       # fixed = at the horizon (the paper); earliest = as soon as safe, then hold
   arrival_slack: 1.1      # graph arrival / the earliest the planner's space-time search finds
-  window: 20              # receding horizon [s]: longer routes plan to a window end, rebuilt ahead
+  window: 10              # receding horizon [s]: farther goals are planned to a window end, rebuilt ahead
 
 # The planners' own defaults, written out (a test checks that every value below equals the
 # planner default, so `posh run`, `posh plan` and `posh bench` plan alike). Tuned together for

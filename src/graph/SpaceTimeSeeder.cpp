@@ -84,7 +84,7 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
   }
   SpaceTimeSearch search(source_, options);
   // The goal ball holds at least one cell centre: a cell.
-  p.goal_tolerance = cell;
+  p.goal_tolerance = std::max(cell, request.goal_tolerance);
   SpaceTimeResult r;
   try {
     // First with the clearance the obstacle cost asks for, so that seeds and the arrival leave
@@ -107,6 +107,14 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
   out.earliest_arrival = r.arrival_time - request.time;
   out.layers = static_cast<int>(r.layer_times.size()) - 1;
   if (out.layers < 2) return finish();  // the search cannot end before 2 layers, but be safe
+  // The end: a trajectory guided straight at the goal ends in the ball's cell nearest it.
+  std::vector<Vector3d> guide(static_cast<std::size_t>(out.layers) + 1, Vector3d::Zero());
+  for (std::size_t k = 0; k < guide.size(); ++k) {
+    const double s = static_cast<double>(k) / out.layers;
+    guide[k].head(d) = request.start + s * (request.goal - request.start);
+  }
+  out.end =
+      request.goal_tolerance > 0 ? VectorXd(search.guidedPath(guide).back().head(d)) : request.goal;
   if (!request.seeds) return finish();
   // One seed per chain near its ellipse; a seed in the class of an earlier one keeps the
   // ellipse, so the chains still explore distinct classes (2D).
@@ -118,7 +126,6 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
     for (const auto& disc : discs_) centres.push_back(disc.centre.head<2>());
   }
   std::vector<homotopy::Word> words;
-  std::vector<Vector3d> guide(static_cast<std::size_t>(out.layers) + 1, Vector3d::Zero());
   std::vector<Eigen::Vector2d> planar;
   out.seeds.assign(static_cast<std::size_t>(chains), {});
   // Outer chains first: their guides are the most distinct, so a middle chain whose guide
@@ -146,7 +153,7 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
     seed.reserve(path.size());
     for (const auto& q : path) seed.push_back(q.head(d));
     seed.front() = request.start;
-    seed.back() = request.goal;
+    seed.back() = out.end;
   }
   return finish();
 }

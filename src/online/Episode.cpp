@@ -365,6 +365,8 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   }
   planner->setProblemDefinition(pdef);
   planner->setup();
+  // Stepped every control step from the first: a receding horizon's window from t = 0.
+  if (auto* graph = dynamic_cast<planners::GraphPlanner*>(planner.get())) graph->setOnline(true);
 
   // Noise has its own stream, separate from the obstacles', so every planner of run r sees the
   // same noise sequence as long as it takes the same number of steps.

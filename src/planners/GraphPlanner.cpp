@@ -35,6 +35,13 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 using Eigen::VectorXd;
 
+namespace {
+// A solve before any commitStep (a one-shot query, or an online loop's first) plans the whole
+// route up to this many windows' reach: a one-shot caller wants a path to the goal, and a
+// route this short is cheap enough to plan whole once.
+constexpr double kWholeRouteWindows = 4.0;
+}  // namespace
+
 const char* toString(Prediction p) {
   switch (p) {
     case Prediction::None:
@@ -323,6 +330,8 @@ void GraphPlanner::clear() {
   last_cost_ = std::numeric_limits<double>::infinity();
   stepped_ = false;
   windowed_ = false;
+  window_owed_ = false;
+  online_ = false;
   had_best_path_ = false;
   sampled_goal_of_ = nullptr;
   total_iterations_ = 0;
@@ -416,8 +425,11 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
   // A stepped graph accepts an invalid start (the robot is where it is); whether it is kept is
   // decided once the start and goal are read.
   // A receding-horizon window is rebuilt ahead once half of it is behind the robot.
+  // A whole-route graph that only a one-shot solve was owed is replaced by a window once the
+  // planner is stepped online.
   const bool window_spent =
-      windowed_ && graph_ && graph_->built() && graph_->rootLayer() >= window_rebuild_layer_;
+      graph_ && graph_->built() &&
+      ((windowed_ && graph_->rootLayer() >= window_rebuild_layer_) || (window_owed_ && online_));
   const bool may_keep =
       graph_ && graph_->built() && !graph_->atGoal() && !problem_changed_ && !window_spent;
   if (!readStartAndGoal(start, goal, status, may_keep && stepped_)) return status;
@@ -464,12 +476,21 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   // on the static cost-to-go, passed at the speed the window plans for.
   VectorXd target = goal, target_velocity;
   windowed_ = false;
+  window_owed_ = false;
   window_rebuild_layer_ = 0;
   const double window_speed = graph::kSpeedHingeFraction * s.max_speed / params_.arrival_slack;
   const double reach = window_speed * params_.window;
   // The field is made only for a goal the window cannot reach in a straight line (the path
-  // along the field is never shorter): short problems never pay for it.
-  if (!fixed_arrival && params_.window > 0 && s.max_speed > 0 && (goal - start).norm() > reach) {
+  // along the field is never shorter): short problems never pay for it. Until the planner is
+  // stepped online (commitStep) a solve is taken for a one-shot query, which wants the whole
+  // route, unless that is more than kWholeRouteWindows windows long.
+  const double straight = (goal - start).norm();
+  bool use_window = !fixed_arrival && params_.window > 0 && s.max_speed > 0 && straight > reach;
+  if (use_window && !online_ && straight <= kWholeRouteWindows * reach) {
+    use_window = false;
+    window_owed_ = true;
+  }
+  if (use_window) {
     if (const graph::CostToGo* field = costToGo(goal)) {
       Eigen::Vector3d from = Eigen::Vector3d::Zero();
       from.head(d) = start;
@@ -493,6 +514,7 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   if (!fixed_arrival || search_seeds) {
     space_time = searchSpaceTime(s, start, target, search_seeds, windowed_);
     if (space_time.feasible && !fixed_arrival) s.support_states = space_time.layers;
+    if (space_time.feasible && windowed_) target = space_time.end;  // clear of moving obstacles
   }
   if (windowed_) window_rebuild_layer_ = std::max(1, s.support_states / 2);
   try {
@@ -579,6 +601,8 @@ graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettin
     request.clip_box = true;
     request.lower = a.cwiseMin(b).array() - margin;
     request.upper = a.cwiseMax(b).array() + margin;
+    // Anywhere within one planned step of the window end.
+    request.goal_tolerance = graph::kSpeedHingeFraction * s.max_speed * s.dt;
   }
   graph::SeedPlan plan = graph::SpaceTimeSeeder(*context_->distance, world).plan(s, request);
   if (!plan.feasible) plan.layers = s.support_states;
@@ -677,6 +701,7 @@ void GraphPlanner::commitStep(const VectorXd& measured) {
   graph_->commit(state, worldTime());
   root_position_ = state.head(d);
   stepped_ = true;
+  online_ = true;
   afterCommit(*graph_, class_keeper_, true);
 }
 
@@ -705,10 +730,11 @@ std::shared_ptr<og::PathGeometric> GraphPlanner::toOmplPath(
   }
   si_->freeState(st);
   // OMPL's planners start at the start state itself and end at the goal state itself; the
-  // graph's root and goal are pinned by priors only up to their sigma (about 1e-5 m).
+  // graph's root and goal are pinned by priors only up to their sigma (about 1e-5 m). A
+  // receding horizon's graph ends at its window end, not at the goal.
   if (path->getStateCount() == 0 && start_state_) path->append(start_state_);
   if (start_state_) si_->copyState(path->getState(0), start_state_);
-  if (goal_state_ && path->getStateCount() >= 2) {
+  if (goal_state_ && path->getStateCount() >= 2 && !windowed_) {
     si_->copyState(path->getState(path->getStateCount() - 1), goal_state_);
   }
   return path;
@@ -918,13 +944,16 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   // the check rejects disagrees with it on purpose; no margin repairs that.
   const bool check_sees_the_plans_world =
       timed_check ? !last_check_.planned_against_prediction : !timed_plan;
-  if (!exact && best.feasible && !online && !ptc && check_sees_the_plans_world) {
+  last_check_.collision_free = all_valid;
+  // (A window's plan ends short of the goal by design: nothing to repair.)
+  if (!exact && !windowed_ && best.feasible && !online && !ptc && check_sees_the_plans_world) {
     // The graph thinks the plan is collision-free but the app's check says no: penetrations
     // between obstacle checks or a field's resolution. Repair while time is left. (Not mid
     // episode: a replan's budget is the step's, and the executed plan is the graph's.)
     if (auto repaired = refine(best, goal, ptc)) {
       path = repaired;
       exact = true;
+      last_check_.collision_free = true;
     }
   }
   last_check_.passed = exact;

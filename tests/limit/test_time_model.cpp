@@ -247,10 +247,11 @@ TEST(TimeModel, OraclePlanAtStartIsCollisionFreeWhereTheLimitIsFeasible) {
     planner->setup();
     planner->solve(5.0);
     // Collision-free at its own times, by the motion validator's timed check and by sampling
-    // the true distances here. (The graph's own feasibility also asks every edge to be within
-    // the speed limit; a rest-to-rest GP profile to an early arrival can exceed it in the
-    // middle, which the step rule clips: docs/design.md §4.1.)
-    EXPECT_TRUE(graph->lastCheck().passed)
+    // the true distances here (to the goal, or to the window's end on the longer scenes). (The
+    // graph's own feasibility also asks every edge to be within the speed limit; a rest-to-rest GP
+    // profile to an early arrival can exceed it in the middle, which the step rule clips:
+    // docs/design.md §4.1.)
+    EXPECT_TRUE(graph->lastCheck().collision_free)
         << sc->name << ": " << graph->lastCheck().reason << " at " << graph->lastCheck().failed_at;
     EXPECT_GE(plannedClearance(*graph, *dyn), 0.0) << sc->name;
   }

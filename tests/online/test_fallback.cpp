@@ -123,7 +123,8 @@ TEST(Fallback, PlannersReportTheirFallbackParameter) {
 posh::online::EpisodeResult wallEpisode(const std::string& fallback) {
   posh::online::EpisodeOptions o;
   o.planner = "GPMP2";
-  o.parameters = {{"fallback", fallback}};
+  // Plans to the goal itself, across the wall: a receding-horizon window would end short of it.
+  o.parameters = {{"fallback", fallback}, {"window", "0"}};
   o.budget = 0.2;
   return posh::online::runEpisode(wallScene(), o);
 }

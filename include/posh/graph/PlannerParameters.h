@@ -46,10 +46,11 @@ struct PlannerSettings {
   bool space_time_seeds = true;  ///< chains seeded from that search (PlannerSettings::arrival)
   /// Receding horizon [s] (docs/design.md §4.2): with arrival = earliest, a goal further than
   /// the robot covers in this long is planned to a window end on the static cost-to-go instead,
-  /// and the graph is rebuilt ahead when half of it is behind; 0 = the whole horizon. 20 s
-  /// windows none of the families or recordings (a 3 m/s robot covers 49 m in a window at the
-  /// default slack, a 1.5 m/s one 24.5 m): it bounds the long routes only.
-  double window = 20.0;
+  /// and the graph is rebuilt ahead when half of it is behind; 0 = the whole horizon. 10 s:
+  /// POSH succeeded in 80 of the 88 tuning windows (75 with 20 s, which windows none of them),
+  /// 106 of 120 family episodes at seeds 100-139 (109) and 18 of 20 routes at seeds 100-119
+  /// (16), at a fraction of the per-step cost (docs/benchmarks.md).
+  double window = 10.0;
   std::string seed_planner;  ///< "" = half-ellipses, "sampler", or an OMPL planner name
   double seed_time = 0.05;   ///< time for each seeding planner run [s]
   /// What the obstacle factors know of the future, an index into none | constant_velocity |

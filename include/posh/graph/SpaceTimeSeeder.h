@@ -35,6 +35,9 @@ struct SeedRequest {
   /// Search only this box's part of the world's (a receding horizon's window), so the search's
   /// cost follows the window, not the route. [m]
   bool clip_box = false;
+  /// Radius of the goal ball [m]; 0: one cell. A window end is a point on the static world's
+  /// shortest path that a moving obstacle may cover: the search ends anywhere near it.
+  double goal_tolerance = 0.0;
   Eigen::Vector3d lower = Eigen::Vector3d::Zero(), upper = Eigen::Vector3d::Zero();
 };
 
@@ -46,6 +49,9 @@ struct SeedPlan {
   /// the chain's half-ellipse (its seed would repeat an earlier chain's homotopy class).
   std::vector<std::vector<Eigen::VectorXd>> seeds;
   double search_ms = 0.0;  ///< wall time of the search and the seeds [ms]
+  /// Feasible: where the search's trajectory nearest the goal ends (in the goal ball); every
+  /// seed ends there, the graph's goal node should too.
+  Eigen::VectorXd end;
 };
 
 class SpaceTimeSeeder {

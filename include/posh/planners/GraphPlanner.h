@@ -89,6 +89,9 @@ struct PlanCheck {
   /// that knows time), so the factors saw a world the check does not.
   bool planned_against_prediction = false;
   bool passed = false;  ///< every state and segment accepted (and the goal reached)
+  /// Every state and segment accepted, whether or not the plan reaches the goal (a receding
+  /// horizon's plan ends at its window end).
+  bool collision_free = false;
   /// When the check failed: the time after the root [s] of the first rejected segment's
   /// start, and why in words (empty when it passed).
   double failed_at = std::numeric_limits<double>::quiet_NaN();
@@ -112,6 +115,12 @@ class GraphPlanner : public ompl::base::Planner {
   const graph::GraphPlannerKind& kind() const { return kind_; }
   /// Why the last setup() failed ("" when it succeeded or has not run).
   const std::string& setupError() const { return setup_error_; }
+
+  /// Declares that solve() is called in an online loop that steps the plan (commitStep), so a
+  /// receding horizon's window applies from the first solve. Without it, a solve before the
+  /// first commitStep is taken for a one-shot query and plans the whole route (up to four
+  /// windows long; docs/design.md §4.2). clear() forgets it.
+  void setOnline(bool online) { online_ = online; }
 
   /// Online step: re-roots the graph at the next node of the last best path with the robot's
   /// measured state: [p; v] (2 * dimension entries), or the position only (dimension entries),
@@ -251,6 +260,8 @@ class GraphPlanner : public ompl::base::Planner {
   Eigen::VectorXd built_goal_;       // the goal position the graph was built for
   bool stepped_ = false;             // commitStep() ran since the graph was built
   bool windowed_ = false;            // the graph ends at a receding horizon's window end
+  bool window_owed_ = false;         // whole route only because no commitStep came yet
+  bool online_ = false;              // commitStep() ran since setup() / clear()
   int window_rebuild_layer_ = 0;     // windowed: the root layer from which solve() rebuilds
   bool had_best_path_ = false;       // a best path was found since the graph was built
   bool problem_changed_ = true;      // setProblemDefinition() since the last build
