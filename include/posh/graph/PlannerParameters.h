@@ -47,9 +47,9 @@ struct PlannerSettings {
   /// Receding horizon [s] (docs/design.md §4.2): with arrival = earliest, a goal further than
   /// the robot covers in this long is planned to a window end on the static cost-to-go instead,
   /// and the graph is rebuilt ahead when half of it is behind; 0 = the whole horizon. 10 s:
-  /// POSH succeeded in 80 of the 88 tuning windows (75 with 20 s, which windows none of them),
-  /// 106 of 120 family episodes at seeds 100-139 (109) and 18 of 20 routes at seeds 100-119
-  /// (16), at a fraction of the per-step cost (docs/benchmarks.md).
+  /// POSH succeeded in 78 of the 88 tuning windows (75 with 20 s, which windows none of them),
+  /// 105 of 120 family episodes at seeds 100-139 (109) and 18 of 20 routes at seeds 100-119
+  /// (17), at about half the per-step cost (docs/benchmarks.md).
   double window = 10.0;
   std::string seed_planner;  ///< "" = half-ellipses, "sampler", or an OMPL planner name
   double seed_time = 0.05;   ///< time for each seeding planner run [s]
