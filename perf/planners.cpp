@@ -127,6 +127,7 @@ struct Setup {
     planners::applyParameters(*planner, params);
     planner->setProblemDefinition(pdef);
     planner->setup();
+    planner->setOnline(true);  // stepped online from the first solve, as the episodes are
   }
 
   // Back to t = 0 and the scene's own start, with no graph.
