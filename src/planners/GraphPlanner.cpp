@@ -330,8 +330,7 @@ void GraphPlanner::clear() {
   last_cost_ = std::numeric_limits<double>::infinity();
   stepped_ = false;
   windowed_ = false;
-  window_owed_ = false;
-  online_ = false;
+  window_owed_ = false;  // (online_ stays: how the app uses the planner, not the plan's data)
   had_best_path_ = false;
   sampled_goal_of_ = nullptr;
   total_iterations_ = 0;

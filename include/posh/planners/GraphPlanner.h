@@ -119,7 +119,8 @@ class GraphPlanner : public ompl::base::Planner {
   /// Declares that solve() is called in an online loop that steps the plan (commitStep), so a
   /// receding horizon's window applies from the first solve. Without it, a solve before the
   /// first commitStep is taken for a one-shot query and plans the whole route (up to four
-  /// windows long; docs/design.md §4.2). clear() forgets it.
+  /// windows long; docs/design.md §4.2). Kept across clear(): it is how the app uses the
+  /// planner, not part of the plan.
   void setOnline(bool online) { online_ = online; }
 
   /// Online step: re-roots the graph at the next node of the last best path with the robot's
@@ -261,7 +262,7 @@ class GraphPlanner : public ompl::base::Planner {
   bool stepped_ = false;             // commitStep() ran since the graph was built
   bool windowed_ = false;            // the graph ends at a receding horizon's window end
   bool window_owed_ = false;         // whole route only because no commitStep came yet
-  bool online_ = false;              // commitStep() ran since setup() / clear()
+  bool online_ = false;              // setOnline(true), or commitStep() ran
   int window_rebuild_layer_ = 0;     // windowed: the root layer from which solve() rebuilds
   bool had_best_path_ = false;       // a best path was found since the graph was built
   bool problem_changed_ = true;      // setProblemDefinition() since the last build
