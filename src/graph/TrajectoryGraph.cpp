@@ -18,6 +18,8 @@
 namespace posh::graph {
 
 namespace {
+// Room around the graph's nodes in which its queries are prepared [m] (prepareQueryTimes).
+constexpr double kQueryBoxRoom = 1.0;
 // Pruned variables are kept (factor-free) until they are this fraction of all variables; see
 // TrajectoryGraph::retired_. A committed step prunes a few nodes; GPMPGraph collapsing to one
 // chain prunes most of them and so removes them at once.
@@ -348,7 +350,23 @@ void TrajectoryGraph::prepareQueryTimes() {
     for (const auto& g : interpolators3_)
       query_times_.push_back(query_->queryTime(offset + g->tau()));
   }
-  query_->source->prepareTimes(query_times_, query_->maxCutoff());
+  // Where the queries will be: around the alive nodes, with room for the interpolated points
+  // and the optimiser's steps (a query outside the box is still exact, only slower). The
+  // source then prepares what is near the graph, not the whole scene: a receding horizon's
+  // step costs the same on a long route as on a short one.
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (std::size_t n = 0; n < topology_->nodes().size(); ++n) {
+    if (!topology_->node(n).alive) continue;
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    p.head(dim_) = problem_->value(n).head(dim_);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double room = kQueryBoxRoom + settings_.max_speed * settings_.dt;
+  lo.array() -= room;
+  hi.array() += room;
+  query_->source->prepareTimesNear(query_times_, query_->maxCutoff(), lo, hi);
 }
 
 double TrajectoryGraph::factorCost(solver::FactorId id) const {

@@ -239,6 +239,12 @@ struct SceneDistance::Impl {
     std::vector<double> request;
     std::vector<Eigen::Vector3d> lo, hi, now_p, now_v;
     std::vector<char> linear;  // predicted: extrapolated from the current kinematics
+    // prepareTimesNear: the box the queries were promised to lie in, the cut-off the bodies
+    // were chosen for, and the bodies in the grids (ascending; every body without a box).
+    bool region = false;
+    Eigen::Vector3d region_lo = Eigen::Vector3d::Zero(), region_hi = Eigen::Vector3d::Zero();
+    double include_cutoff = 0.0;
+    std::vector<std::size_t> included;
   } frames;
 
   // Predicted poses with a history window: each moving obstacle's observed motion, fitted once
@@ -439,32 +445,58 @@ struct SceneDistance::Impl {
   // inflated bounding ball at every time of the group (an axis-aligned box).
   void buildGroupGrid(int g, double cutoff) {
     const std::size_t n = bodies.size();
+    const std::size_t m = frames.included.size();
     const double c = std::max(cutoff, 0.0) + kQueryMargin;
-    frames.lo.resize(n);
-    frames.hi.resize(n);
+    frames.lo.resize(m);
+    frames.hi.resize(m);
     const Eigen::Vector3d inf = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-    for (std::size_t i = 0; i < n; ++i) {
-      frames.lo[i] = inf;
-      frames.hi[i] = -inf;
+    for (std::size_t k = 0; k < m; ++k) {
+      frames.lo[k] = inf;
+      frames.hi[k] = -inf;
     }
     for (std::size_t f = 0; f < frames.times.size(); ++f) {
       if (frames.group[f] != g) continue;
       const Eigen::Vector3d* centers = frames.centers.data() + f * n;
-      for (std::size_t i = 0; i < n; ++i) {
-        frames.lo[i] = frames.lo[i].cwiseMin(centers[i]);
-        frames.hi[i] = frames.hi[i].cwiseMax(centers[i]);
+      for (std::size_t k = 0; k < m; ++k) {
+        const Eigen::Vector3d& p = centers[frames.included[k]];
+        frames.lo[k] = frames.lo[k].cwiseMin(p);
+        frames.hi[k] = frames.hi[k].cwiseMax(p);
       }
     }
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d r = Eigen::Vector3d::Constant(bodies[i].bound + c);
-      frames.lo[i] -= r;
-      frames.hi[i] += r;
-      if (dim == 2) frames.lo[i].z() = frames.hi[i].z() = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(bodies[frames.included[k]].bound + c);
+      frames.lo[k] -= r;
+      frames.hi[k] += r;
+      if (dim == 2) frames.lo[k].z() = frames.hi[k].z() = 0.0;
     }
-    frames.grids[static_cast<std::size_t>(g)].build(dim, frames.lo.data(), frames.hi.data(), n, c);
+    // Cells hold indices into `included`.
+    frames.grids[static_cast<std::size_t>(g)].build(dim, frames.lo.data(), frames.hi.data(), m, c);
   }
 
-  void prepare(const DynamicScene& scene, const std::vector<double>& times, double cutoff) {
+  // The bodies that come within `cutoff` of the region at one of the prepared times (every body
+  // without a region).
+  void chooseIncluded(double cutoff) {
+    const std::size_t n = bodies.size();
+    frames.included.clear();
+    frames.include_cutoff = std::max(cutoff, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      bool near = !frames.region;
+      const double reach = bodies[i].bound + frames.include_cutoff + kQueryMargin;
+      const Eigen::Vector3d lo = frames.region_lo.array() - reach;
+      const Eigen::Vector3d hi = frames.region_hi.array() + reach;
+      for (std::size_t f = 0; !near && f < frames.times.size(); ++f) {
+        const Eigen::Vector3d& p = frames.centers[f * n + i];
+        near = (p.head(dim).array() >= lo.head(dim).array()).all() &&
+               (p.head(dim).array() <= hi.head(dim).array()).all();
+        if (!bodies[i].moving) break;  // the same centre at every time
+      }
+      if (near) frames.included.push_back(i);
+    }
+  }
+
+  void prepare(const DynamicScene& scene, const std::vector<double>& times, double cutoff,
+               const Eigen::Vector3d* region_lo = nullptr,
+               const Eigen::Vector3d* region_hi = nullptr) {
     const bool predicted = options.poses == SceneDistanceOptions::Poses::Predicted;
     // FCL's narrowphase reads the objects' transforms: it keeps the single-time cache.
     if (options.narrowphase != SceneDistanceOptions::Narrowphase::Exact || moving_objects.empty()) {
@@ -483,7 +515,16 @@ struct SceneDistance::Impl {
     const double scene_time = predicted ? scene.time() : 0.0;
     const bool same_poses = frames.active && frames.request == frames.times &&
                             (!predicted || scene_time == frames.scene_time);
-    if (same_poses && !(cutoff > frames.cutoff)) return;
+    const bool region = region_lo != nullptr && region_hi != nullptr;
+    const bool same_region =
+        region == frames.region &&
+        (!region || (frames.region_lo == *region_lo && frames.region_hi == *region_hi));
+    if (same_poses && same_region && !(cutoff > frames.cutoff)) return;
+    frames.region = region;
+    if (region) {
+      frames.region_lo = *region_lo;
+      frames.region_hi = *region_hi;
+    }
     const std::size_t n = bodies.size();
     const std::size_t count = frames.request.size();
     if (!same_poses) {
@@ -561,6 +602,7 @@ struct SceneDistance::Impl {
         frames.slot_time[h] = static_cast<int>(f);
       }
     }
+    chooseIncluded(cutoff);
     frames.cutoff = -1.0;  // no grids (few obstacles, or no finite cut-off to build them for)
     if (grid.enabled && cutoff <= kGridMaxCutoff) {
       frames.cutoff = std::max(cutoff, 0.0);
@@ -569,9 +611,15 @@ struct SceneDistance::Impl {
     frames.active = true;
   }
 
-  // distances() at prepared time f.
-  void framedDistances(int f, const Eigen::Vector3d& q, double cutoff,
+  // distances() at prepared time f; false (nothing added) for a query the preparation does not
+  // cover: outside the promised region, or with a larger cut-off than its bodies were chosen for.
+  bool framedDistances(int f, const Eigen::Vector3d& q, double cutoff,
                        std::vector<ObstacleDistance>& out) {
+    if (frames.region && (cutoff > frames.include_cutoff ||
+                          (q.head(dim).array() < frames.region_lo.head(dim).array()).any() ||
+                          (q.head(dim).array() > frames.region_hi.head(dim).array()).any())) {
+      return false;
+    }
     const std::size_t n = bodies.size();
     const Eigen::Vector3d* centers = frames.centers.data() + static_cast<std::size_t>(f) * n;
     const char* absent = frames.absent.data() + static_cast<std::size_t>(f) * n;
@@ -585,18 +633,20 @@ struct SceneDistance::Impl {
       if (cells.valid()) {  // else no grid at this extent: scan
         const auto [first, last] = cells.cell(q);
         for (const std::size_t* it = first; it != last; ++it) {
-          if (absent[*it] || beyondAt(*it, q, cutoff, centers[*it])) continue;
-          evaluateAt(*it, q, centers[*it], od);
+          const std::size_t i = frames.included[*it];
+          if (absent[i] || beyondAt(i, q, cutoff, centers[i])) continue;
+          evaluateAt(i, q, centers[i], od);
           if (od.distance < cutoff) out.push_back(od);
         }
-        return;
+        return true;
       }
     }
-    for (std::size_t i = 0; i < n; ++i) {
+    for (const std::size_t i : frames.included) {
       if (absent[i] || beyondAt(i, q, cutoff, centers[i])) continue;
       evaluateAt(i, q, centers[i], od);
       if (od.distance < cutoff) out.push_back(od);
     }
+    return true;
   }
 
   // FCL's closed form for a separated probe sphere; false when FCL reports contact (then the
@@ -853,6 +903,12 @@ void SceneDistance::prepareTimes(const std::vector<double>& times, double cutoff
   impl_->prepare(scene_, times, cutoff);
 }
 
+void SceneDistance::prepareTimesNear(const std::vector<double>& times, double cutoff,
+                                     const Eigen::Vector3d& lower,
+                                     const Eigen::Vector3d& upper) const {
+  impl_->prepare(scene_, times, cutoff, &lower, &upper);
+}
+
 bool SceneDistance::obstacleDiscs(double t, std::vector<distance::ObstacleDisc>& out) const {
   out.clear();
   const Scene& sc = scene_.scene();
@@ -884,8 +940,7 @@ void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
     if (od.distance < cutoff) out.push_back(od);
   };
   if (m.bodies.empty()) return add_map();
-  if (const int f = m.findFrame(scene_, t); f >= 0) {
-    m.framedDistances(f, q, cutoff, out);
+  if (const int f = m.findFrame(scene_, t); f >= 0 && m.framedDistances(f, q, cutoff, out)) {
     return add_map();
   }
   m.ensurePoses(scene_, t);

@@ -475,7 +475,10 @@ TEST(Poses, PredictedPosesFollowTheSceneTime) {
 // prepareTimes() must not change any result: prepared times (per-time poses and swept grids),
 // unprepared times and minDistance all equal an unprepared source's answers to the bit, for true
 // and predicted poses, in 2D and 3D, also after the scene time moves (stale predicted frames).
-void checkPreparedTimes(int dim, int count, Options::Poses poses, std::uint64_t seed) {
+// With `region`, prepareTimesNear() promises a box smaller than the scene: queries inside it and
+// outside it (which the promise does not cover) must be exact as well.
+void checkPreparedTimes(int dim, int count, Options::Poses poses, std::uint64_t seed,
+                        bool region = false) {
   std::mt19937_64 rng(seed);
   World w = makeWorld(dim, randomScene(dim, count, 0.7, rng));
   Options options;
@@ -489,7 +492,11 @@ void checkPreparedTimes(int dim, int count, Options::Poses poses, std::uint64_t 
     std::vector<double> times;
     for (int layer = 0; layer < 8; ++layer)
       for (int k = 0; k < 4; ++k) times.push_back(w.dynamic->time() + 0.5 * layer + 0.125 * k);
-    prepared.prepareTimes(times, 8.0);
+    if (region) {
+      prepared.prepareTimesNear(times, 8.0, Vec3::Constant(-15.0), Vec3::Constant(15.0));
+    } else {
+      prepared.prepareTimes(times, 8.0);
+    }
     times.push_back(w.dynamic->time() + 0.3);  // not prepared
     for (int j = 0; j < 400; ++j) {
       const double t = times[static_cast<std::size_t>(j) % times.size()];
@@ -536,6 +543,12 @@ TEST(PreparedTimes, EqualUnpreparedQueries2D) {
 TEST(PreparedTimes, EqualUnpreparedQueries3D) {
   checkPreparedTimes(3, 40, Options::Poses::Predicted, 24);
   checkPreparedTimes(3, 40, Options::Poses::True, 25);
+}
+
+TEST(PreparedTimes, NearABoxEqualUnpreparedQueriesInsideAndOutsideIt) {
+  checkPreparedTimes(2, 40, Options::Poses::Predicted, 26, true);
+  checkPreparedTimes(2, 40, Options::Poses::True, 27, true);
+  checkPreparedTimes(3, 40, Options::Poses::Predicted, 28, true);
 }
 
 TEST(PreparedTimes, QueriesDoNotAllocate) {

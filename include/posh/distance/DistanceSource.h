@@ -49,6 +49,16 @@ class DistanceSource {
   /// Must not change any result: queries at other times stay exact. Not thread-safe, like the
   /// queries. Default: nothing to prepare.
   virtual void prepareTimes(const std::vector<double>& /*times*/, double /*cutoff*/) const {}
+  /// The same with a promise about where: the coming queries at these times lie in the box
+  /// [lower, upper] [m] (a receding horizon's graph), so the source may leave out of its
+  /// preparation what is farther than the cut-off from it, and its cost follows the box, not
+  /// the scene. Queries outside the box, or with a larger cut-off, stay exact (a slower path).
+  /// Default: prepareTimes(times, cutoff).
+  virtual void prepareTimesNear(const std::vector<double>& times, double cutoff,
+                                const Eigen::Vector3d& /*lower*/,
+                                const Eigen::Vector3d& /*upper*/) const {
+    prepareTimes(times, cutoff);
+  }
 
   /// The obstacles present at time t [s] as bounding discs around their reference points, in
   /// obstacle index order (`out` is cleared first). False when the source knows no obstacles as

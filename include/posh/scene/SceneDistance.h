@@ -118,6 +118,10 @@ class SceneDistance final : public DistanceSource {
   /// belong to the scene time they were made at and are ignored once it moves. Results are
   /// bit-identical either way. Calling it again with the same times (and scene time) is free.
   void prepareTimes(const std::vector<double>& times, double cutoff) const override;
+  /// Only the obstacles that come within the cut-off of the box at one of the times enter the
+  /// prepared grids; the poses are still made for all (minDistance() reads them).
+  void prepareTimesNear(const std::vector<double>& times, double cutoff,
+                        const Eigen::Vector3d& lower, const Eigen::Vector3d& upper) const override;
 
   const DynamicScene& dynamicScene() const { return scene_; }
 
