@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
   planner->setup();
   // The POSH-specific view (best path states and times) of the same planner object.
   auto& graph_planner = dynamic_cast<posh::planners::GraphPlanner&>(*planner);
+  graph_planner.setOnline(true);  // stepped from the first solve: a window from t = 0
 
   auto timedSolve = [&](double& ms) {
     const auto t0 = std::chrono::steady_clock::now();
