@@ -354,15 +354,8 @@ void TrajectoryGraph::prepareQueryTimes() {
   // and the optimiser's steps (a query outside the box is still exact, only slower). The
   // source then prepares what is near the graph, not the whole scene: a receding horizon's
   // step costs the same on a long route as on a short one.
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (std::size_t n = 0; n < topology_->nodes().size(); ++n) {
-    if (!topology_->node(n).alive) continue;
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    p.head(dim_) = problem_->value(n).head(dim_);
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
+  Eigen::Vector3d lo, hi;
+  aliveBox(lo, hi);
   const double room = kQueryBoxRoom + settings_.max_speed * settings_.dt;
   lo.array() -= room;
   hi.array() += room;
@@ -470,16 +463,22 @@ bool TrajectoryGraph::incumbentUses(int chain) const {
   return false;
 }
 
-bool TrajectoryGraph::classObstacles(std::vector<distance::ObstacleDisc>& out) const {
-  if (!source().obstacleDiscs(time(), out)) return false;
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector2d hi = -lo;
+void TrajectoryGraph::aliveBox(Eigen::Vector3d& lo, Eigen::Vector3d& hi) const {
+  lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  hi = -lo;
   for (std::size_t n = 0; n < topology_->nodes().size(); ++n) {
     if (!topology_->node(n).alive) continue;
-    const Eigen::Vector2d p = problem_->value(n).head<2>();
+    Eigen::Vector3d p = Eigen::Vector3d::Zero();
+    p.head(dim_) = problem_->value(n).head(dim_);
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
+}
+
+bool TrajectoryGraph::classObstacles(std::vector<distance::ObstacleDisc>& out) const {
+  if (!source().obstacleDiscs(time(), out)) return false;
+  Eigen::Vector3d lo, hi;
+  aliveBox(lo, hi);
   const double widen = 0.5 * (problem_->value(topology_->goal()).head<2>() -
                               problem_->value(topology_->root()).head<2>())
                                  .norm();
@@ -488,8 +487,8 @@ bool TrajectoryGraph::classObstacles(std::vector<distance::ObstacleDisc>& out) c
   out.erase(std::remove_if(out.begin(), out.end(),
                            [&](const distance::ObstacleDisc& d) {
                              const Eigen::Vector2d c = d.centre.head<2>();
-                             return (c.array() < lo.array()).any() ||
-                                    (c.array() > hi.array()).any();
+                             return (c.array() < lo.head<2>().array()).any() ||
+                                    (c.array() > hi.head<2>().array()).any();
                            }),
             out.end());
   return true;

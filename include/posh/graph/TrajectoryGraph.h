@@ -262,6 +262,8 @@ class TrajectoryGraph {
   /// Hysteresis: the remainder of the committed path (incumbent_) if it is still alive, in
   /// another class than `candidate` and not beaten by switch_margin; else `candidate`.
   GraphPath holdClass(GraphPath candidate);
+  /// The axis-aligned box of the alive nodes' positions [m] (z = 0 in 2D).
+  void aliveBox(Eigen::Vector3d& lo, Eigen::Vector3d& hi) const;
   /// The path's support positions (x, y) followed by the goal, for its h-signature.
   void pathPlanar(const GraphPath& path, std::vector<Eigen::Vector2d>& out) const;
 
