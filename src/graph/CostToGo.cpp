@@ -61,31 +61,20 @@ CostToGo::CostToGo(const distance::DistanceSource& source, const CostToGoProblem
   const std::int64_t start = index(g[0], g[1], g[2]);
   cost_[static_cast<std::size_t>(start)] = 0.0f;
   queue.push({0.0f, start});
-  const int zr = dim_ == 3 ? 1 : 0;
   while (!queue.empty()) {
-    const auto [c, i] = queue.top();
+    // (Not a structured binding: C++17 lambdas cannot capture one.)
+    const float c = queue.top().first;
+    const std::int64_t i = queue.top().second;
     queue.pop();
     if (c > cost_[static_cast<std::size_t>(i)]) continue;
-    const int x = static_cast<int>(i % n_[0]);
-    const int y = static_cast<int>((i / n_[0]) % n_[1]);
-    const int z = static_cast<int>(i / (static_cast<std::int64_t>(n_[0]) * n_[1]));
-    for (int dz = -zr; dz <= zr; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const int nx = x + dx, ny = y + dy, nz = z + dz;
-          if (nx < 0 || ny < 0 || nz < 0 || nx >= n_[0] || ny >= n_[1] || nz >= n_[2]) continue;
-          const std::int64_t j = index(nx, ny, nz);
-          if (!free[static_cast<std::size_t>(j)]) continue;
-          const float step =
-              static_cast<float>(h_ * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)));
-          if (c + step < cost_[static_cast<std::size_t>(j)]) {
-            cost_[static_cast<std::size_t>(j)] = c + step;
-            queue.push({c + step, j});
-          }
-        }
+    forNeighbours(i, [&](std::int64_t j, double hop) {
+      if (!free[static_cast<std::size_t>(j)]) return;
+      const float step = static_cast<float>(hop);
+      if (c + step < cost_[static_cast<std::size_t>(j)]) {
+        cost_[static_cast<std::size_t>(j)] = c + step;
+        queue.push({c + step, j});
       }
-    }
+    });
   }
 }
 
@@ -96,11 +85,16 @@ void CostToGo::cellOf(const Eigen::Vector3d& p, int c[3]) const {
   }
 }
 
+void CostToGo::coords(std::int64_t i, int c[3]) const {
+  c[0] = static_cast<int>(i % n_[0]);
+  c[1] = static_cast<int>((i / n_[0]) % n_[1]);
+  c[2] = static_cast<int>(i / (static_cast<std::int64_t>(n_[0]) * n_[1]));
+}
+
 Eigen::Vector3d CostToGo::centre(std::int64_t i) const {
-  const int x = static_cast<int>(i % n_[0]);
-  const int y = static_cast<int>((i / n_[0]) % n_[1]);
-  const int z = static_cast<int>(i / (static_cast<std::int64_t>(n_[0]) * n_[1]));
-  Eigen::Vector3d c = origin_ + h_ * Eigen::Vector3d(x, y, z);
+  int x[3];
+  coords(i, x);
+  Eigen::Vector3d c = origin_ + h_ * Eigen::Vector3d(x[0], x[1], x[2]);
   if (dim_ == 2) c.z() = 0.0;
   return c;
 }
@@ -147,7 +141,6 @@ Eigen::Vector3d CostToGo::along(const Eigen::Vector3d& p, double distance) const
   if (i < 0) return p;
   Eigen::Vector3d at = p;
   double left = distance;
-  const int zr = dim_ == 3 ? 1 : 0;
   while (left > 0) {
     const Eigen::Vector3d c = centre(i);
     const double hop = (c - at).norm();
@@ -156,24 +149,14 @@ Eigen::Vector3d CostToGo::along(const Eigen::Vector3d& p, double distance) const
     at = c;
     if (cost_[static_cast<std::size_t>(i)] <= 0.0f) return goal_;
     // The neighbour of lowest cost (Dijkstra's predecessor, or one as good).
-    const int x = static_cast<int>(i % n_[0]);
-    const int y = static_cast<int>((i / n_[0]) % n_[1]);
-    const int z = static_cast<int>(i / (static_cast<std::int64_t>(n_[0]) * n_[1]));
     std::int64_t next = i;
     float lowest = cost_[static_cast<std::size_t>(i)];
-    for (int dz = -zr; dz <= zr; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx, ny = y + dy, nz = z + dz;
-          if (nx < 0 || ny < 0 || nz < 0 || nx >= n_[0] || ny >= n_[1] || nz >= n_[2]) continue;
-          const std::int64_t j = index(nx, ny, nz);
-          if (cost_[static_cast<std::size_t>(j)] < lowest) {
-            lowest = cost_[static_cast<std::size_t>(j)];
-            next = j;
-          }
-        }
+    forNeighbours(i, [&](std::int64_t j, double) {
+      if (cost_[static_cast<std::size_t>(j)] < lowest) {
+        lowest = cost_[static_cast<std::size_t>(j)];
+        next = j;
       }
-    }
+    });
     if (next == i) return at;  // a local minimum cannot happen in a Dijkstra field but be safe
     i = next;
   }

@@ -8,6 +8,7 @@
 /// table lookups. Knows nothing of OMPL or scenes.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -48,6 +49,24 @@ class CostToGo {
     return (static_cast<std::int64_t>(z) * n_[1] + y) * n_[0] + x;
   }
   void cellOf(const Eigen::Vector3d& p, int c[3]) const;
+  void coords(std::int64_t i, int c[3]) const;  // cell index -> x, y, z
+  /// f(j, length [m]) for the 8 (2D) or 26 (3D) neighbours j of cell i inside the grid.
+  template <class F>
+  void forNeighbours(std::int64_t i, F&& f) const {
+    int c[3];
+    coords(i, c);
+    const int zr = dim_ == 3 ? 1 : 0;
+    for (int dz = -zr; dz <= zr; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= n_[0] || y >= n_[1] || z >= n_[2]) continue;
+          f(index(x, y, z), h_ * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)));
+        }
+      }
+    }
+  }
   Eigen::Vector3d centre(std::int64_t i) const;
   std::int64_t nearestReached(const Eigen::Vector3d& p) const;
 
