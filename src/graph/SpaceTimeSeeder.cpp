@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "posh/homotopy/HSignature.h"
 
@@ -19,6 +20,19 @@ namespace {
 constexpr int kChecksPerLayer = 1;
 // Most cells per search layer (2D: 256 x 256): the first solve pays for the search.
 constexpr double kMaxSeedCells = 65536.0;
+// The seed's last entry is the graph's goal itself, up to a cell from where the search ended,
+// so its last step can exceed what the search allowed: steps are shortened backwards to `reach`
+// [m] until one already fits (on the tuning windows, 46 of 70 rescue chains were infeasible
+// only by the speed of their last edge).
+void fitTail(std::vector<VectorXd>& seed, double reach) {
+  for (std::size_t k = seed.size() - 1; k-- > 1;) {
+    const VectorXd step = seed[k] - seed[k + 1];
+    const double length = step.norm();
+    if (length <= reach) return;
+    seed[k] = seed[k + 1] + (reach / length) * step;
+  }
+}
+
 }  // namespace
 
 SpaceTimeSeeder::SpaceTimeSeeder(const distance::DistanceSource& source,
@@ -116,6 +130,22 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
   out.end =
       request.goal_tolerance > 0 ? VectorXd(search.guidedPath(guide).back().head(d)) : request.goal;
   if (!request.seeds) return finish();
+  if (request.guide != nullptr) {
+    if (request.guide->size() != guide.size()) {
+      throw std::invalid_argument("SpaceTimeSeeder::plan: the guide has " +
+                                  std::to_string(request.guide->size()) + " positions, not " +
+                                  std::to_string(guide.size()));
+    }
+    for (std::size_t k = 0; k < guide.size(); ++k) guide[k].head(d) = (*request.guide)[k];
+    const std::vector<Vector3d> path = search.guidedPath(guide);
+    out.seeds.assign(1, {});
+    out.seeds[0].reserve(path.size());
+    for (const auto& q : path) out.seeds[0].push_back(q.head(d));
+    out.seeds[0].front() = request.start;
+    out.seeds[0].back() = out.end;
+    fitTail(out.seeds[0], p.max_speed * settings.dt);
+    return finish();
+  }
   // One seed per chain near its ellipse; a seed in the class of an earlier one keeps the
   // ellipse, so the chains still explore distinct classes (2D).
   const int chains = settings.chains;
@@ -154,6 +184,7 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
     for (const auto& q : path) seed.push_back(q.head(d));
     seed.front() = request.start;
     seed.back() = out.end;
+    fitTail(seed, p.max_speed * settings.dt);
   }
   return finish();
 }
