@@ -332,4 +332,35 @@ void ClassKeeper::regrow(TrajectoryGraph& graph, const std::vector<Word>& words,
   stats_.classes = distinctCount(words_);
 }
 
+int ClassKeeper::rescue(TrajectoryGraph& graph,
+                        const std::vector<Eigen::VectorXd>& layer_positions) {
+  const ChainGraph& topo = graph.topology();
+  const int root_chain = topo.node(topo.root()).chain;
+  std::vector<int> nodes;
+  int alive = 0, victim = -1, victim_blocked = -1;
+  for (int c = 0; c < topo.chains(); ++c) {
+    topo.aliveChainNodes(c, nodes);
+    if (nodes.empty()) continue;
+    ++alive;
+    if (c == root_chain || graph.incumbentUses(c) || !topo.chainRemovable(c)) continue;
+    int blocked = 0;
+    for (int n : nodes) {
+      for (int e : topo.node(n).in_edges) {
+        if (topo.edge(e).alive && !graph.edgeFeasible(e)) ++blocked;
+      }
+    }
+    if (blocked >= victim_blocked) {  // ties: the newest
+      victim_blocked = blocked;
+      victim = c;
+    }
+  }
+  if (alive >= kChainCapFactor * graph.settings().chains && victim >= 0) {
+    graph.removeChain(victim);
+  }
+  const ChainGraph::Added added = graph.addChain(layer_positions, {});
+  ++stats_.grown;
+  stats_.rescued = true;
+  return added.chain;
+}
+
 }  // namespace posh::graph

@@ -93,6 +93,11 @@ std::vector<ParameterSpec> makeTable() {
                          "ellipses themselves (chains whose seed repeats another's homotopy "
                          "class keep their ellipse)")
                   .requires(kSeveralChains));
+  t.push_back(P::boolean("search_rescue", POSH_PARAM_FIELD(search_rescue),
+                         "keep_classes: when the best path collides under the prediction, grow "
+                         "a chain from the robot along the space-time search's collision-free "
+                         "trajectory nearest it, and plan along it")
+                  .requires(kSeveralChains | kKeptGraph));
   t.push_back(P::real("max_speed", POSH_PARAM_FIELD(graph.max_speed), util::kMinRobotSpeed,
                       util::kMaxSpeed,
                       "fastest the robot moves [m/s]: edges faster than this are infeasible; "

@@ -568,9 +568,9 @@ const graph::CostToGo* GraphPlanner::costToGo(const VectorXd& goal) {
   return ctx.cost_to_go.get();
 }
 
-graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettings& s,
-                                              const VectorXd& start, const VectorXd& goal,
-                                              bool seeds, bool window) {
+graph::SeedRequest GraphPlanner::seedRequest(const graph::TrajectoryGraphSettings& s,
+                                             const VectorXd& start, const VectorXd& goal,
+                                             int max_layers, bool window) {
   graph::SpaceTimeProblem& world = context_->space_time;
   world.robot_radius = s.robot_radius;
   world.max_speed = s.max_speed;
@@ -578,18 +578,8 @@ graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettin
   request.start = start;
   request.goal = goal;
   request.time = worldTime();
-  request.seeds = seeds;
   request.frozen = !s.time_aware;
-  request.max_layers = s.support_states;
-  if (params_.arrival != 0) {
-    request.slack = params_.arrival_slack;
-    // Our scene's horizon is the episode's deadline: a graph built later gets what is left.
-    if (context_->scene && params_.total_time <= 0 && params_.support_states <= 0) {
-      const double left = context_->world.horizon_duration - request.time;
-      request.max_layers = std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)),
-                                      graph::kMinArrivalLayers, s.support_states);
-    }
-  }
+  request.max_layers = max_layers;
   if (window) {
     // The window's part of the world: the box around start and window end, with room for
     // the chains' ellipses and detours.
@@ -600,12 +590,52 @@ graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettin
     request.clip_box = true;
     request.lower = a.cwiseMin(b).array() - margin;
     request.upper = a.cwiseMax(b).array() + margin;
-    // Anywhere within one planned step of the window end.
-    request.goal_tolerance = graph::kSpeedHingeFraction * s.max_speed * s.dt;
   }
-  graph::SeedPlan plan = graph::SpaceTimeSeeder(*context_->distance, world).plan(s, request);
+  return request;
+}
+
+graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettings& s,
+                                              const VectorXd& start, const VectorXd& goal,
+                                              bool seeds, bool window) {
+  graph::SeedRequest request = seedRequest(s, start, goal, s.support_states, window);
+  request.seeds = seeds;
+  if (params_.arrival != 0) {
+    request.slack = params_.arrival_slack;
+    // Our scene's horizon is the episode's deadline: a graph built later gets what is left.
+    if (context_->scene && params_.total_time <= 0 && params_.support_states <= 0) {
+      const double left = context_->world.horizon_duration - request.time;
+      request.max_layers = std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)),
+                                      graph::kMinArrivalLayers, s.support_states);
+    }
+  }
+  // Anywhere within one planned step of the window end.
+  if (window) request.goal_tolerance = graph::kSpeedHingeFraction * s.max_speed * s.dt;
+  graph::SeedPlan plan =
+      graph::SpaceTimeSeeder(*context_->distance, context_->space_time).plan(s, request);
   if (!plan.feasible) plan.layers = s.support_states;
   return plan;
+}
+
+bool GraphPlanner::rescueBestPath() {
+  const graph::TrajectoryGraph& g = *graph_;
+  const graph::GraphPath& best = g.best();
+  const graph::TrajectoryGraphSettings& s = g.settings();
+  const int layers = s.support_states - g.rootLayer();
+  if (layers < 2 || static_cast<int>(best.nodes.size()) != layers + 1) return false;
+  const int d = g.dimension();
+  std::vector<VectorXd> guide;
+  guide.reserve(best.nodes.size());
+  for (int n : best.nodes) guide.push_back(g.state(n).head(d));
+  // The graph's own ends: its root and goal nodes (a window end stays where it was built).
+  graph::SeedRequest request = seedRequest(s, guide.front(), guide.back(), layers, windowed_);
+  request.guide = &guide;
+  const graph::SeedPlan plan =
+      graph::SpaceTimeSeeder(*context_->distance, context_->space_time).plan(s, request);
+  if (!plan.feasible || plan.seeds.size() != 1 || plan.seeds[0].size() != guide.size()) {
+    return false;
+  }
+  class_keeper_.rescue(*graph_, plan.seeds[0]);
+  return true;
 }
 
 std::vector<std::vector<VectorXd>> GraphPlanner::seedChains(
@@ -901,6 +931,17 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   const graph::GraphPath* best_or_null =
       graph_->updateBestPath(online ? std::function<bool()>() : stop);
   if (!best_or_null) return ob::PlannerStatus::TIMEOUT;
+  // A best path that collides under the prediction while the prediction admits a way: that
+  // way becomes a chain and this step's plan as the search found it. Optimising it again in the
+  // same step lost it in 42 of 121 rescues on the tuning windows (the obstacle hinges trade
+  // clearance against smoothness), and on families seeds 100-139 and those windows 182 of 208
+  // episodes succeeded that way, 185 without; the next step's warm solve smooths it with the
+  // rest.
+  if (!best_or_null->feasible && params_.search_rescue && params_.graph.keep_classes &&
+      kind_.has(graph::kKeptGraph) && !ptc && rescueBestPath()) {
+    best_or_null = graph_->updateBestPath(online ? std::function<bool()>() : stop);
+    if (!best_or_null) return ob::PlannerStatus::TIMEOUT;
+  }
   const graph::GraphPath& best = *best_or_null;
   if (best.nodes.empty()) return ob::PlannerStatus::ABORT;
   afterBestPath(*graph_, !had_best_path_);

@@ -197,6 +197,57 @@ TEST(TimeModel, SeederGivesOneSeedPerClassAndSizesTheGraph) {
   EXPECT_EQ(fixed.seeds.front().size(), 61u);
 }
 
+TEST(TimeModel, SeederFollowsAGuideThroughAnObstacleOnACollisionFreeWay) {
+  // The rescue's request (ClassKeeper::rescue): a fixed number of layers and a guide, here the
+  // straight line through the pillar; the seed is the search's way nearest it.
+  const auto sc = hall(kPillar, 30);
+  const posh::scene::DynamicScene dyn(sc, 0);
+  const posh::scene::SceneDistance truth(dyn);
+  SpaceTimeProblem world = hallProblem(*sc, 0);
+  world.times.clear();
+  posh::graph::SpaceTimeSeeder seeder(truth, world);
+  posh::graph::TrajectoryGraphSettings s;
+  s.chains = 3;
+  s.dt = 0.5;
+  s.max_obstacles = 1;
+  const int layers = 40;
+  std::vector<VectorXd> guide;
+  for (int k = 0; k <= layers; ++k) {
+    guide.push_back(sc->start.head(2) +
+                    (static_cast<double>(k) / layers) * (sc->goal.head(2) - sc->start.head(2)));
+  }
+  posh::graph::SeedRequest request;
+  request.start = sc->start.head(2);
+  request.goal = sc->goal.head(2);
+  request.max_layers = layers;
+  request.guide = &guide;
+  const auto plan = seeder.plan(s, request);
+  ASSERT_TRUE(plan.feasible);
+  EXPECT_EQ(plan.layers, layers);
+  ASSERT_EQ(plan.seeds.size(), 1u);
+  const auto& seed = plan.seeds[0];
+  ASSERT_EQ(seed.size(), guide.size());
+  EXPECT_EQ(seed.front(), guide.front());
+  EXPECT_EQ(seed.back(), guide.back());
+  double detour = 0.0;
+  for (std::size_t k = 0; k < seed.size(); ++k) {
+    // Clear of the pillar by the robot radius (the search asks for the safety distance too
+    // where it can), the pillar's centre measured directly.
+    EXPECT_GE((seed[k] - Eigen::Vector2d(10, 5)).norm(), 1.5 + 0.5) << "layer " << k;
+    detour = std::max(detour, (seed[k] - guide[k]).norm());
+    // Within the graph's speed limit (1 m/s, 0.5 s), the last step into the goal too.
+    if (k > 0) {
+      EXPECT_LE((seed[k] - seed[k - 1]).norm(), 1.0 * 0.5 + 1e-9) << "layer " << k;
+    }
+  }
+  // Near the guide: around the pillar, not around the hall.
+  EXPECT_GT(detour, 2.0);
+  EXPECT_LT(detour, 4.5);
+  // A guide that does not match the layers is refused.
+  guide.pop_back();
+  EXPECT_THROW(seeder.plan(s, request), std::invalid_argument);
+}
+
 // The plan's smallest clearance against the true obstacles at its own times, every state of
 // the returned dense path and the midpoint of each pair (the planner's path is 5 states per
 // edge).
@@ -219,6 +270,41 @@ double plannedClearance(const posh::planners::GraphPlanner& planner,
     }
   }
   return worst;
+}
+
+TEST(TimeModel, SearchRescueGivesAFeasibleBestPathWhereTheGraphHadNone) {
+  // One chain on the straight line through the pillar's centre, which the optimisation cannot
+  // leave (the obstacle's pull is symmetric about it): the graph's best path collides. With
+  // search_rescue the search's way nearest it becomes a chain and the best path.
+  const auto sc = hall(kPillar, 30);
+  for (const bool rescue : {false, true}) {
+    SCOPED_TRACE(rescue ? "search_rescue=1" : "search_rescue=0");
+    auto dyn = std::make_shared<posh::scene::DynamicScene>(sc, 0);
+    const auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+    auto planner = posh::planners::allocatePlanner("POSH", si);
+    auto* graph = dynamic_cast<posh::planners::GraphPlanner*>(planner.get());
+    ASSERT_NE(graph, nullptr);
+    for (const auto& [key, value] :
+         std::vector<std::pair<std::string, std::string>>{{"prediction", "none"},
+                                                          {"chains", "1"},
+                                                          {"space_time_seeds", "0"},
+                                                          {"arrival", "fixed"},
+                                                          {"search_rescue", rescue ? "1" : "0"}}) {
+      ASSERT_EQ(graph->setParameter(key, value), "") << key;
+    }
+    planner->setProblemDefinition(posh::testing::makeProblem(si, *sc));
+    planner->setup();
+    const auto status = planner->solve(5.0);
+    const auto* g = graph->trajectoryGraph();
+    ASSERT_NE(g, nullptr);
+    EXPECT_EQ(graph->classStats().rescued, rescue);
+    EXPECT_EQ(g->best().feasible, rescue);
+    EXPECT_EQ(graph->lastCheck().collision_free, rescue);
+    EXPECT_EQ(status == ompl::base::PlannerStatus::EXACT_SOLUTION, rescue);
+    if (rescue) {
+      EXPECT_GE(plannedClearance(*graph, *dyn), 0.0);
+    }
+  }
 }
 
 TEST(TimeModel, OraclePlanAtStartIsCollisionFreeWhereTheLimitIsFeasible) {

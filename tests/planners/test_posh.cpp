@@ -2,6 +2,8 @@
 // replanning through the ProblemDefinition, any kind of validity checker, selection by name.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -126,7 +128,15 @@ TEST(POSH, SolvesTheNarrowPassageAtTimeZeroWithTheDefaultChains) {
   ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
   EXPECT_GE(minClearance(*solution(s.pdef), *s.dyn), 0.0);
   const auto& g = *s.planner->trajectoryGraph();
-  EXPECT_EQ(g.topology().chains(), chains);
+  // N_I chains alive; a search rescue (search_rescue) replaces one of them by its own.
+  EXPECT_EQ(g.topology().chains(), chains + (s.planner->classStats().rescued ? 1 : 0));
+  int alive_chains = 0;
+  std::vector<int> chain_nodes;
+  for (int c = 0; c < g.topology().chains(); ++c) {
+    g.topology().aliveChainNodes(c, chain_nodes);
+    alive_chains += chain_nodes.empty() ? 0 : 1;
+  }
+  EXPECT_EQ(alive_chains, chains);
   // Arrival at the earliest the search finds (21 m at 0.9 of the 3 m/s limit, about 8 s, times
   // the slack): fewer layers than the 15 s horizon's 30.
   const int layers = g.settings().support_states;

@@ -43,8 +43,9 @@ struct ClassStats {
   /// regrowth found room for (the distinct new signatures among its candidates, within the
   /// chain cap); equal to `surviving` when no attempt was made.
   int available = -1;
-  int grown = 0;           ///< chains grown by this update
+  int grown = 0;           ///< chains grown by this update (and a rescue after it)
   bool attempted = false;  ///< a regrowth was attempted
+  bool rescued = false;    ///< rescue() grew a chain after this update
 };
 
 class ClassKeeper {
@@ -57,7 +58,15 @@ class ClassKeeper {
   /// commit(), before the step's optimize().
   const ClassStats& update(TrajectoryGraph& graph, bool regrow);
 
-  /// The result of the last update().
+  /// The best path collides under the prediction, and a space-time search against the same
+  /// prediction found `layer_positions` (one per layer from the root to the goal, as
+  /// TrajectoryGraph::addChain takes them): grows them as a chain without cross edges (a
+  /// neighbour's priors would pull it back into the collision). When N_I chains are alive, the
+  /// one with the most infeasible edges makes room first (never the root's chain, one others
+  /// are reached through, nor the class hysteresis's incumbent). Returns the new chain.
+  int rescue(TrajectoryGraph& graph, const std::vector<Eigen::VectorXd>& layer_positions);
+
+  /// The result of the last update() (and rescue()).
   const ClassStats& stats() const { return stats_; }
 
   /// The obstacle centres (x, y) of the last update().

@@ -244,6 +244,14 @@ class GraphPlanner : public ompl::base::Planner {
   graph::SeedPlan searchSpaceTime(const graph::TrajectoryGraphSettings& s,
                                   const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
                                   bool seeds, bool window);
+  /// The request of searchSpaceTime() and rescueBestPath(): from `start` now to `goal`, at most
+  /// `max_layers` layers, the window's box when `window`.
+  graph::SeedRequest seedRequest(const graph::TrajectoryGraphSettings& s,
+                                 const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
+                                 int max_layers, bool window);
+  /// search_rescue: the best path collides under the prediction; a chain along the search's
+  /// trajectory nearest it is grown (ClassKeeper::rescue). False when the search finds none.
+  bool rescueBestPath();
   /// The receding horizon's cost-to-go to `goal`, made on first use per goal; nullptr when the
   /// world has no finite box.
   const graph::CostToGo* costToGo(const Eigen::VectorXd& goal);
