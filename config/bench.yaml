@@ -42,7 +42,7 @@ POSH:
   interconnect_noise: 100  # Q_I: GP prior noise scale of the interconnections, in [0.001, 1e6]
   ellipse_ratio: 0.4       # widest initial half-ellipse, fraction of half the start-goal distance
   keep_classes: 1          # grow chains in lost homotopy classes after each step
-  search_rescue: 1         # a colliding best path: grow the search's way nearest it (design §4.3)
+  search_regrowth: 1       # grown chains follow the space-time search's ways (design §4.3)
   switch_margin: 0.1       # class hysteresis: another homotopy class must be 10 % cheaper
 
 GPMPGraph:

@@ -30,7 +30,7 @@ POSH:
   keep_classes: 0         # the paper's POSH only prunes; it never regrows lost classes
   switch_margin: 0        # the paper's A* takes the cheapest path every step, no hysteresis
   space_time_seeds: 0     # the paper's chains start on half-ellipses
-  search_rescue: 0        # nor does it grow a chain from a space-time search
+  search_regrowth: 0      # nor does it grow chains from a space-time search
 
 # GPMP-GRAPH as the paper sets it up: the full graph at t = 0, then only its best path. It gets
 # POSH's graph, so the two differ only in what POSH keeps after t = 0.

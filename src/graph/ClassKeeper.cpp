@@ -236,6 +236,30 @@ void ClassKeeper::regrow(TrajectoryGraph& graph, const std::vector<Word>& words,
     }
   }
 
+  // The search's way nearest each candidate replaces it where that way is in the candidate's
+  // own class: the class then starts collision-free under the prediction. A way in another
+  // class leaves the candidate as it is, as at a build (§4.1): a class the prediction blocks now
+  // stays an alternative (taking every way cost the tuning forests a third of a class late in
+  // an episode).
+  if (way_finder_ && !candidates.empty()) {
+    std::vector<std::vector<Eigen::VectorXd>> guides(candidates.size()), ways;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      guides[i].reserve(candidates[i].points.size());
+      for (const auto& p : candidates[i].points) guides[i].emplace_back(Eigen::VectorXd(p));
+    }
+    if (way_finder_(guides, ways) && ways.size() == candidates.size()) {
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        if (ways[i].size() != candidates[i].points.size()) continue;
+        way_points_.clear();
+        for (const auto& q : ways[i]) way_points_.push_back(q.head<2>());
+        if (homotopy::signature(way_points_, centres_) !=
+            homotopy::signature(candidates[i].points, centres_)) {
+          continue;
+        }
+        candidates[i].points.swap(way_points_);
+      }
+    }
+  }
   // Signatures; only new classes are scored (a distance query per point).
   const distance::DistanceSource& source = graph.source();
   int distinct_new = 0;

@@ -93,10 +93,11 @@ std::vector<ParameterSpec> makeTable() {
                          "ellipses themselves (chains whose seed repeats another's homotopy "
                          "class keep their ellipse)")
                   .requires(kSeveralChains));
-  t.push_back(P::boolean("search_rescue", POSH_PARAM_FIELD(search_rescue),
-                         "keep_classes: when the best path collides under the prediction, grow "
-                         "a chain from the robot along the space-time search's collision-free "
-                         "trajectory nearest it, and plan along it")
+  t.push_back(P::boolean("search_regrowth", POSH_PARAM_FIELD(search_regrowth),
+                         "keep_classes: chains grown from the robot follow the space-time "
+                         "search's collision-free ways under the prediction: a regrowth "
+                         "candidate becomes the way nearest it in its class, and a best path "
+                         "that collides is answered by the way nearest it, planned along at once")
                   .requires(kSeveralChains | kKeptGraph));
   t.push_back(P::real("max_speed", POSH_PARAM_FIELD(graph.max_speed), util::kMinRobotSpeed,
                       util::kMaxSpeed,

@@ -130,20 +130,24 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
   out.end =
       request.goal_tolerance > 0 ? VectorXd(search.guidedPath(guide).back().head(d)) : request.goal;
   if (!request.seeds) return finish();
-  if (request.guide != nullptr) {
-    if (request.guide->size() != guide.size()) {
-      throw std::invalid_argument("SpaceTimeSeeder::plan: the guide has " +
-                                  std::to_string(request.guide->size()) + " positions, not " +
-                                  std::to_string(guide.size()));
+  if (request.guides != nullptr) {
+    out.seeds.assign(request.guides->size(), {});
+    for (std::size_t g = 0; g < request.guides->size(); ++g) {
+      const std::vector<VectorXd>& given = (*request.guides)[g];
+      if (given.size() != guide.size()) {
+        throw std::invalid_argument("SpaceTimeSeeder::plan: a guide has " +
+                                    std::to_string(given.size()) + " positions, not " +
+                                    std::to_string(guide.size()));
+      }
+      for (std::size_t k = 0; k < guide.size(); ++k) guide[k].head(d) = given[k];
+      const std::vector<Vector3d> path = search.guidedPath(guide);
+      std::vector<VectorXd>& seed = out.seeds[g];
+      seed.reserve(path.size());
+      for (const auto& q : path) seed.push_back(q.head(d));
+      seed.front() = request.start;
+      seed.back() = out.end;
+      fitTail(seed, p.max_speed * settings.dt);
     }
-    for (std::size_t k = 0; k < guide.size(); ++k) guide[k].head(d) = (*request.guide)[k];
-    const std::vector<Vector3d> path = search.guidedPath(guide);
-    out.seeds.assign(1, {});
-    out.seeds[0].reserve(path.size());
-    for (const auto& q : path) out.seeds[0].push_back(q.head(d));
-    out.seeds[0].front() = request.start;
-    out.seeds[0].back() = out.end;
-    fitTail(out.seeds[0], p.max_speed * settings.dt);
     return finish();
   }
   // One seed per chain near its ellipse; a seed in the class of an earlier one keeps the

@@ -540,6 +540,14 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   built_goal_ = goal;
   problem_changed_ = false;
   class_keeper_.reset();
+  // Class keeping grows chains along the search's ways (design.md §4.3).
+  if (params_.search_regrowth && params_.graph.keep_classes && kind_.has(graph::kKeptGraph)) {
+    class_keeper_.setWayFinder(
+        [this](const std::vector<std::vector<VectorXd>>& guides,
+               std::vector<std::vector<VectorXd>>& ways) { return findWays(guides, ways); });
+  } else {
+    class_keeper_.setWayFinder({});
+  }
   afterCommit(*graph_, class_keeper_, false);
   return true;
 }
@@ -616,6 +624,22 @@ graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettin
   return plan;
 }
 
+bool GraphPlanner::findWays(const std::vector<std::vector<VectorXd>>& guides,
+                            std::vector<std::vector<VectorXd>>& ways) {
+  const graph::TrajectoryGraph& g = *graph_;
+  const graph::TrajectoryGraphSettings& s = g.settings();
+  const int layers = s.support_states - g.rootLayer();
+  if (layers < 2 || guides.empty()) return false;
+  graph::SeedRequest request =
+      seedRequest(s, guides.front().front(), guides.front().back(), layers, windowed_);
+  request.guides = &guides;
+  graph::SeedPlan plan =
+      graph::SpaceTimeSeeder(*context_->distance, context_->space_time).plan(s, request);
+  if (!plan.feasible || plan.seeds.size() != guides.size()) return false;
+  ways = std::move(plan.seeds);
+  return true;
+}
+
 bool GraphPlanner::rescueBestPath() {
   const graph::TrajectoryGraph& g = *graph_;
   const graph::GraphPath& best = g.best();
@@ -623,18 +647,14 @@ bool GraphPlanner::rescueBestPath() {
   const int layers = s.support_states - g.rootLayer();
   if (layers < 2 || static_cast<int>(best.nodes.size()) != layers + 1) return false;
   const int d = g.dimension();
-  std::vector<VectorXd> guide;
+  std::vector<std::vector<VectorXd>> guides(1);
+  std::vector<VectorXd>& guide = guides[0];
   guide.reserve(best.nodes.size());
   for (int n : best.nodes) guide.push_back(g.state(n).head(d));
   // The graph's own ends: its root and goal nodes (a window end stays where it was built).
-  graph::SeedRequest request = seedRequest(s, guide.front(), guide.back(), layers, windowed_);
-  request.guide = &guide;
-  const graph::SeedPlan plan =
-      graph::SpaceTimeSeeder(*context_->distance, context_->space_time).plan(s, request);
-  if (!plan.feasible || plan.seeds.size() != 1 || plan.seeds[0].size() != guide.size()) {
-    return false;
-  }
-  class_keeper_.rescue(*graph_, plan.seeds[0]);
+  std::vector<std::vector<VectorXd>> ways;
+  if (!findWays(guides, ways) || ways[0].size() != guide.size()) return false;
+  class_keeper_.rescue(*graph_, ways[0]);
   return true;
 }
 
@@ -937,7 +957,7 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
   // clearance against smoothness), and on families seeds 100-139 and those windows 182 of 208
   // episodes succeeded that way, 185 without; the next step's warm solve smooths it with the
   // rest.
-  if (!best_or_null->feasible && params_.search_rescue && params_.graph.keep_classes &&
+  if (!best_or_null->feasible && params_.search_regrowth && params_.graph.keep_classes &&
       kind_.has(graph::kKeptGraph) && !ptc && rescueBestPath()) {
     best_or_null = graph_->updateBestPath(online ? std::function<bool()>() : stop);
     if (!best_or_null) return ob::PlannerStatus::TIMEOUT;

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "posh/graph/ClassKeeper.h"
+#include "posh/graph/SpaceTimeSeeder.h"
 #include "posh/graph/TrajectoryGraph.h"
 
 using posh::graph::ChainGraph;
@@ -162,6 +163,66 @@ TEST(ClassKeeper, GrowsTheMissingSideBackAfterPruning) {
   const int middle = nodes[nodes.size() / 2];
   EXPECT_GT(g.state(middle).x(), 1.0);
   EXPECT_FALSE(g.updateBestPath().nodes.empty());
+}
+
+TEST(ClassKeeper, GrowsTheMissingSideAlongTheSearchsWay) {
+  // The same pruning, with the space-time search as the way finder (bound as GraphPlanner binds
+  // it): the grown chain starts on the search's way in the missing class, clear of the disc.
+  Disc disc;
+  TrajectoryGraphSettings s = settings(2, true);
+  s.max_speed = 3.0;
+  TrajectoryGraph g(s, 2, &disc);
+  buildLeftAndCommit(g);
+  posh::graph::SpaceTimeProblem world;
+  world.lower = Eigen::Vector3d(-5, -1, 0);
+  world.upper = Eigen::Vector3d(5, 11, 0);
+  world.robot_radius = s.robot_radius;
+  world.max_speed = s.max_speed;
+  world.static_obstacles = {1};
+  std::vector<std::vector<Eigen::VectorXd>> found;
+  int calls = 0;
+  ClassKeeper keeper;
+  keeper.setWayFinder([&](const std::vector<std::vector<Eigen::VectorXd>>& guides,
+                          std::vector<std::vector<Eigen::VectorXd>>& ways) {
+    ++calls;
+    posh::graph::SeedRequest request;
+    request.start = guides.front().front();
+    request.goal = guides.front().back();
+    request.time = g.time();
+    request.max_layers = s.support_states - g.rootLayer();
+    request.guides = &guides;
+    posh::graph::SeedPlan plan = posh::graph::SpaceTimeSeeder(disc, world).plan(s, request);
+    if (!plan.feasible) return false;
+    ways = plan.seeds;
+    found = plan.seeds;
+    return true;
+  });
+  const auto& stats = keeper.update(g, true);
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(stats.grown, 1);
+  EXPECT_EQ(stats.classes, 2);
+  std::vector<int> chains;
+  const auto w = words(g, &chains);
+  ASSERT_EQ(w.size(), 2u);
+  EXPECT_EQ(w.back(), "e");
+  // Its initial nodes are one of the found ways, layer by layer, each clear of the disc.
+  std::vector<int> nodes;
+  g.topology().aliveChainNodes(chains.back(), nodes);
+  ASSERT_FALSE(nodes.empty());
+  bool on_a_way = false;
+  for (const auto& way : found) {
+    if (way.size() != nodes.size() + 2) continue;  // the root, the chain's nodes, the goal
+    bool same = true;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      same = same && (g.state(nodes[i]).head<2>() - way[i + 1]).norm() < 1e-12;
+    }
+    on_a_way = on_a_way || same;
+  }
+  EXPECT_TRUE(on_a_way);
+  for (int n : nodes) {
+    const Eigen::Vector3d p(g.state(n).x(), g.state(n).y(), 0.0);
+    EXPECT_GE(disc.minDistance(p, 0.0, nullptr), s.robot_radius) << "node " << n;
+  }
 }
 
 TEST(ClassKeeper, ThePaperModeDoesNotRegrow) {

@@ -211,7 +211,8 @@ TEST(TimeModel, SeederFollowsAGuideThroughAnObstacleOnACollisionFreeWay) {
   s.dt = 0.5;
   s.max_obstacles = 1;
   const int layers = 40;
-  std::vector<VectorXd> guide;
+  std::vector<std::vector<VectorXd>> guides(1);
+  std::vector<VectorXd>& guide = guides[0];
   for (int k = 0; k <= layers; ++k) {
     guide.push_back(sc->start.head(2) +
                     (static_cast<double>(k) / layers) * (sc->goal.head(2) - sc->start.head(2)));
@@ -220,7 +221,7 @@ TEST(TimeModel, SeederFollowsAGuideThroughAnObstacleOnACollisionFreeWay) {
   request.start = sc->start.head(2);
   request.goal = sc->goal.head(2);
   request.max_layers = layers;
-  request.guide = &guide;
+  request.guides = &guides;
   const auto plan = seeder.plan(s, request);
   ASSERT_TRUE(plan.feasible);
   EXPECT_EQ(plan.layers, layers);
@@ -275,21 +276,21 @@ double plannedClearance(const posh::planners::GraphPlanner& planner,
 TEST(TimeModel, SearchRescueGivesAFeasibleBestPathWhereTheGraphHadNone) {
   // One chain on the straight line through the pillar's centre, which the optimisation cannot
   // leave (the obstacle's pull is symmetric about it): the graph's best path collides. With
-  // search_rescue the search's way nearest it becomes a chain and the best path.
+  // search_regrowth the search's way nearest it becomes a chain and the best path.
   const auto sc = hall(kPillar, 30);
   for (const bool rescue : {false, true}) {
-    SCOPED_TRACE(rescue ? "search_rescue=1" : "search_rescue=0");
+    SCOPED_TRACE(rescue ? "search_regrowth=1" : "search_regrowth=0");
     auto dyn = std::make_shared<posh::scene::DynamicScene>(sc, 0);
     const auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
     auto planner = posh::planners::allocatePlanner("POSH", si);
     auto* graph = dynamic_cast<posh::planners::GraphPlanner*>(planner.get());
     ASSERT_NE(graph, nullptr);
-    for (const auto& [key, value] :
-         std::vector<std::pair<std::string, std::string>>{{"prediction", "none"},
-                                                          {"chains", "1"},
-                                                          {"space_time_seeds", "0"},
-                                                          {"arrival", "fixed"},
-                                                          {"search_rescue", rescue ? "1" : "0"}}) {
+    for (const auto& [key, value] : std::vector<std::pair<std::string, std::string>>{
+             {"prediction", "none"},
+             {"chains", "1"},
+             {"space_time_seeds", "0"},
+             {"arrival", "fixed"},
+             {"search_regrowth", rescue ? "1" : "0"}}) {
       ASSERT_EQ(graph->setParameter(key, value), "") << key;
     }
     planner->setProblemDefinition(posh::testing::makeProblem(si, *sc));

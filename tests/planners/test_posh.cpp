@@ -128,7 +128,7 @@ TEST(POSH, SolvesTheNarrowPassageAtTimeZeroWithTheDefaultChains) {
   ASSERT_EQ(s.planner->solve(5.0), ob::PlannerStatus::EXACT_SOLUTION);
   EXPECT_GE(minClearance(*solution(s.pdef), *s.dyn), 0.0);
   const auto& g = *s.planner->trajectoryGraph();
-  // N_I chains alive; a search rescue (search_rescue) replaces one of them by its own.
+  // N_I chains alive; a search rescue (search_regrowth) replaces one of them by its own.
   EXPECT_EQ(g.topology().chains(), chains + (s.planner->classStats().rescued ? 1 : 0));
   int alive_chains = 0;
   std::vector<int> chain_nodes;

@@ -25,6 +25,8 @@
 /// solver's structure once. Not thread-safe, like the graph.
 
 #include <Eigen/Core>
+#include <functional>
+#include <utility>
 #include <vector>
 
 #include "posh/distance/DistanceSource.h"
@@ -50,6 +52,15 @@ struct ClassStats {
 
 class ClassKeeper {
  public:
+  /// For each guide (one position per layer from the root to the goal), the way nearest it that
+  /// a space-time search against the graph's prediction finds (the same count and sizes); false
+  /// when the prediction admits none (GraphPlanner binds it to graph::SpaceTimeSeeder).
+  using WayFinder = std::function<bool(const std::vector<std::vector<Eigen::VectorXd>>& guides,
+                                       std::vector<std::vector<Eigen::VectorXd>>& ways)>;
+  /// With a way finder, each regrowth candidate is replaced by the way nearest it when that way
+  /// is in the candidate's class (an empty function: the candidates as they are).
+  void setWayFinder(WayFinder finder) { way_finder_ = std::move(finder); }
+
   /// Forgets the history (call for a new graph).
   void reset();
 
@@ -93,8 +104,10 @@ class ClassKeeper {
   int steps_since_attempt_ = 0;  // updates since the last regrowth attempt
   std::vector<distance::ObstacleDisc> discs_;
   std::vector<Eigen::Vector2d> centres_;
+  std::vector<Eigen::Vector2d> way_points_;  // scratch of regrow()
   std::vector<homotopy::Word> words_;
   std::vector<int> chains_;
+  WayFinder way_finder_;
 };
 
 }  // namespace posh::graph

@@ -44,12 +44,12 @@ struct PlannerSettings {
   /// arrived 1.22-1.32 times the limit's earliest (fixed: 1.76-1.95).
   double arrival_slack = 1.1;
   bool space_time_seeds = true;  ///< chains seeded from that search (PlannerSettings::arrival)
-  /// POSH with keep_classes: a best path that collides under the prediction is answered, in the
-  /// same solve, by a chain grown from the root along the space-time search's trajectory nearest
-  /// it, whenever the prediction admits one (ClassKeeper::rescue, docs/design.md §4.3). On
-  /// families seeds 100-139 and the 88 tuning windows: 185 of 208 episodes succeeded (182
-  /// without).
-  bool search_rescue = true;
+  /// POSH with keep_classes: chains grown from the robot follow the space-time search's ways
+  /// under the prediction (docs/design.md §4.3): a regrowth candidate becomes the way nearest
+  /// it when that way is in its class, and a best path that collides is answered, in the same
+  /// solve, by a chain along the way nearest it (ClassKeeper::rescue). On families seeds
+  /// 100-179 and the 88 tuning windows (328 episodes): 296 successes, 292 without.
+  bool search_regrowth = true;
   /// Receding horizon [s] (docs/design.md §4.2): with arrival = earliest, a goal further than
   /// the robot covers in this long is planned to a window end on the static cost-to-go instead,
   /// and the graph is rebuilt ahead when half of it is behind; 0 = the whole horizon. 10 s:

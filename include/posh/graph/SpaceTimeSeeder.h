@@ -39,10 +39,11 @@ struct SeedRequest {
   /// shortest path that a moving obstacle may cover: the search ends anywhere near it.
   double goal_tolerance = 0.0;
   Eigen::Vector3d lower = Eigen::Vector3d::Zero(), upper = Eigen::Vector3d::Zero();
-  /// Given (max_layers + 1 positions, slack 0): one seed, the trajectory of the search nearest
-  /// this guide layer by layer, instead of one per chain. A graph's path that the prediction
-  /// says collides is replaced by the nearest one that does not (ClassKeeper::rescue).
-  const std::vector<Eigen::VectorXd>* guide = nullptr;
+  /// Given (each max_layers + 1 positions, slack 0): one seed per guide, the trajectory of the
+  /// search nearest it layer by layer, instead of one per chain. A graph's path that the
+  /// prediction says collides is replaced by the nearest one that does not
+  /// (ClassKeeper::rescue), and class keeping's candidates by the ways nearest them.
+  const std::vector<std::vector<Eigen::VectorXd>>* guides = nullptr;
 };
 
 struct SeedPlan {

@@ -249,9 +249,12 @@ class GraphPlanner : public ompl::base::Planner {
   graph::SeedRequest seedRequest(const graph::TrajectoryGraphSettings& s,
                                  const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
                                  int max_layers, bool window);
-  /// search_rescue: the best path collides under the prediction; a chain along the search's
+  /// search_regrowth: the best path collides under the prediction; a chain along the search's
   /// trajectory nearest it is grown (ClassKeeper::rescue). False when the search finds none.
   bool rescueBestPath();
+  /// ClassKeeper::WayFinder over the graph's remaining layers, root to goal node.
+  bool findWays(const std::vector<std::vector<Eigen::VectorXd>>& guides,
+                std::vector<std::vector<Eigen::VectorXd>>& ways);
   /// The receding horizon's cost-to-go to `goal`, made on first use per goal; nullptr when the
   /// world has no finite box.
   const graph::CostToGo* costToGo(const Eigen::VectorXd& goal);
