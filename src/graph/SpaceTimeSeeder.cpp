@@ -103,13 +103,13 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
   try {
     // First with the clearance the obstacle cost asks for, so that seeds and the arrival leave
     // the optimisation room (against the robot radius alone, seeds hugging obstacles cost the
-    // forest family 15 points of success on seeds 100-139); then, if that finds nothing, with
-    // the radius alone.
+    // forest family 15 points of success on seeds 100-139); then, if that finds nothing and the
+    // request allows it, with the radius alone.
     const double radius = p.robot_radius;
     p.robot_radius = radius + settings.safety_distance;
     r = search.solve(p);
     p.robot_radius = radius;
-    if (!r.feasible) r = search.solve(p);
+    if (!r.feasible && !request.margin_only) r = search.solve(p);
   } catch (const std::invalid_argument&) {
     // Too large a box or too many layers for the search: plan as before it existed.
     if (request.frozen) p.static_obstacles.swap(moving_flags);

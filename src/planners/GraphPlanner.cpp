@@ -633,6 +633,7 @@ bool GraphPlanner::findWays(const std::vector<std::vector<VectorXd>>& guides,
   graph::SeedRequest request =
       seedRequest(s, guides.front().front(), guides.front().back(), layers, windowed_);
   request.guides = &guides;
+  request.margin_only = true;
   graph::SeedPlan plan =
       graph::SpaceTimeSeeder(*context_->distance, context_->space_time).plan(s, request);
   if (!plan.feasible || plan.seeds.size() != guides.size()) return false;

@@ -44,6 +44,11 @@ struct SeedRequest {
   /// prediction says collides is replaced by the nearest one that does not
   /// (ClassKeeper::rescue), and class keeping's candidates by the ways nearest them.
   const std::vector<std::vector<Eigen::VectorXd>>* guides = nullptr;
+  /// Only ways clear of the obstacles by the robot radius plus the safety distance (otherwise,
+  /// failing those, ways at the radius alone). Ways executed as found, before the optimisation
+  /// smooths them, need the margin: on the narrow passage (runs 100-119) rescues at the radius
+  /// alone collided in 3 of 20 episodes, with the margin in 1.
+  bool margin_only = false;
 };
 
 struct SeedPlan {
