@@ -318,7 +318,8 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
   a.planner = result.planners.at(planner).label;
   a.scene = scene_label;
   double intensity_collided = 0.0, intensity_all = 0.0, distance = 0.0, switches = 0.0;
-  double first = 0.0, to_goal = 0.0, clearance = 0.0, infeasible = 0.0, fallback = 0.0;
+  double first = 0.0, to_goal = 0.0, clearance = 0.0, infeasible = 0.0, fallback = 0.0,
+         rescues = 0.0;
   double steps = 0.0;
   double limit_to_goal = 0.0, ratio = 0.0, limit_ms = 0.0, episode_ms = 0.0;
   int feasible_successes = 0, ratios = 0, limits = 0, undecided = 0;
@@ -360,6 +361,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
       clearance += m.min_clearance;
       infeasible += m.infeasible_steps;
       fallback += m.fallback_steps;
+      rescues += m.rescue_steps;
       steps += m.steps;
       step_times.insert(step_times.end(), m.step_times_ms.begin(), m.step_times_ms.end());
     }
@@ -377,6 +379,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
   a.min_clearance = mean(clearance, a.runs);
   a.infeasible_steps = mean(infeasible, a.runs);
   a.fallback_steps = mean(fallback, a.runs);
+  a.rescue_steps = mean(rescues, a.runs);
   a.steps = mean(steps, a.runs);
   a.episode_ms = mean(episode_ms, a.runs);
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -24,6 +24,7 @@ std::string episodeJson(const online::EpisodeResult& r) {
   j.key("min_clearance").value(m.min_clearance);
   j.key("infeasible_steps").value(m.infeasible_steps);
   j.key("fallback_steps").value(m.fallback_steps);
+  j.key("rescue_steps").value(m.rescue_steps);
   j.key("steps").value(m.steps);
   j.key("final_goal_distance").value(m.final_goal_distance);
   j.key("trajectory").beginArray();

@@ -64,6 +64,7 @@ void jsonEntry(util::JsonWriter& j, const Aggregate& a) {
            {"min_clearance", &Aggregate::min_clearance},
            {"infeasible_steps", &Aggregate::infeasible_steps},
            {"fallback_steps", &Aggregate::fallback_steps},
+           {"rescue_steps", &Aggregate::rescue_steps},
            {"steps", &Aggregate::steps}});
   j.endObject();
   j.endObject();

@@ -50,6 +50,7 @@ const IntField kIntFields[] = {
     {"homotopy_switches", &EpisodeMetrics::homotopy_switches},
     {"infeasible_steps", &EpisodeMetrics::infeasible_steps},
     {"fallback_steps", &EpisodeMetrics::fallback_steps},
+    {"rescue_steps", &EpisodeMetrics::rescue_steps},
     {"steps", &EpisodeMetrics::steps},
 };
 const BoolField kBoolFields[] = {
@@ -68,7 +69,7 @@ struct MetricsAsTabled {
   double time_first_ms, time_step_median_ms, time_step_p95_ms;
   std::vector<double> step_times_ms;
   double time_to_goal, min_clearance;
-  int infeasible_steps, fallback_steps, steps;
+  int infeasible_steps, fallback_steps, rescue_steps, steps;
   double final_goal_distance;
 };
 static_assert(sizeof(MetricsAsTabled) == sizeof(EpisodeMetrics),

@@ -428,6 +428,8 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
       record.classes = classes.classes;
       record.classes_available = classes.available;
       record.chains_grown = classes.grown;
+      record.rescued = classes.rescued;
+      if (classes.rescued) ++m.rescue_steps;
     }
 
     steps::Motion motion;

@@ -37,6 +37,7 @@ constexpr const char* kTravelColour = "#2ca02c";
 constexpr const char* kCollisionColour = "#e00000";
 constexpr const char* kSwitchColour = "#b0179e";
 constexpr const char* kFallbackColour = "#e07b00";  // the step rule's fallback (brake / evade)
+constexpr const char* kRescueColour = "#138d90";    // a search rescue (docs/design.md §4.3)
 constexpr const char* kMovingStyle = "fill=\"#e8b06a\" stroke=\"#8a5a1c\" stroke-width=\"1\"";
 constexpr const char* kStaticStyle = "fill=\"#8c8c8c\" stroke=\"#444\" stroke-width=\"1\"";
 constexpr const char* kRobotStyle = "fill=\"#d0d0d0\" stroke=\"#222\" stroke-width=\"1.5\"";
@@ -491,6 +492,15 @@ class EpisodePainter {
              num(2 * h) + "\" height=\"" + num(2 * h) + "\" fill=\"none\" stroke=\"" +
              kFallbackColour + "\" stroke-width=\"2.5\"/>\n";
     }
+    if (st.rescued) {
+      // A diamond around the robot: this step's plan is the space-time search's way.
+      const Vector2d m = px(st.measured);
+      const double h = r_px(sc_.robot.radius) + 6;
+      out += "<path d=\"M" + num(m.x()) + ',' + num(m.y() - h) + " L" + num(m.x() + h) + ',' +
+             num(m.y()) + " L" + num(m.x()) + ',' + num(m.y() + h) + " L" + num(m.x() - h) + ',' +
+             num(m.y()) + " Z\" fill=\"none\" stroke=\"" + kRescueColour +
+             "\" stroke-width=\"2.5\"/>\n";
+    }
     if (st.homotopy_switch) {
       const Vector2d m = px(st.measured);
       out += "<circle cx=\"" + num(m.x()) + "\" cy=\"" + num(m.y()) + "\" r=\"" +
@@ -604,6 +614,7 @@ class EpisodePainter {
       if (ep_.steps[k].classes >= 0) extra += ", classes: " + std::to_string(ep_.steps[k].classes);
       if (!ep_.steps[k].plan_feasible) extra += ", plan infeasible";
       if (ep_.steps[k].fallback) extra += ", fallback";
+      if (ep_.steps[k].rescued) extra += ", search rescue";
     }
     return classMarker(k) + "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(1)) +
            "\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">" + s +
@@ -627,6 +638,7 @@ class EpisodePainter {
     if (m.collided) s += ", collided (" + fixed(m.collision_intensity, 1) + " % of samples)";
     s += ", homotopy switches: " + std::to_string(m.homotopy_switches);
     if (m.fallback_steps > 0) s += ", fallback steps: " + std::to_string(m.fallback_steps);
+    if (m.rescue_steps > 0) s += ", search rescues: " + std::to_string(m.rescue_steps);
     return "<text x=\"" + num(ws_top_left_.x()) + "\" y=\"" + num(headerY(1)) +
            "\" font-family=\"sans-serif\" font-size=\"14\" fill=\"#222\">" + escapeXml(s) +
            "</text>\n";
@@ -660,6 +672,9 @@ class EpisodePainter {
         {"fallback step", std::string("<rect x=\"5\" y=\"-6\" width=\"12\" height=\"12\" "
                                       "fill=\"none\" stroke=\"") +
                               kFallbackColour + "\" stroke-width=\"2\"/>"},
+        {"search rescue", std::string("<path d=\"M11,-7 L18,0 L11,7 L4,0 Z\" fill=\"none\" "
+                                      "stroke=\"") +
+                              kRescueColour + "\" stroke-width=\"2\"/>"},
     };
     const double left = ws_top_left_.x(), width = ws_bottom_right_.x() - left;
     const int per_row = 6;

@@ -345,6 +345,26 @@ TEST(TimeModel, OraclePlanAtStartIsCollisionFreeWhereTheLimitIsFeasible) {
   EXPECT_GE(feasible, 10);
 }
 
+TEST(TimeModel, EpisodesCountTheirSearchRescues) {
+  // The pillar episode of the test above: at least the first step's plan is a rescue, and the
+  // metric counts the recorded steps.
+  posh::online::EpisodeOptions o;
+  o.planner = "POSH";
+  o.budget = 1.0;
+  o.parameters = {{"prediction", "none"},
+                  {"chains", "1"},
+                  {"space_time_seeds", "0"},
+                  {"arrival", "fixed"}};
+  const auto episode = posh::online::runEpisode(hall(kPillar, 30), o);
+  ASSERT_FALSE(episode.steps.empty());
+  EXPECT_TRUE(episode.steps.front().rescued);
+  int recorded = 0;
+  for (const auto& st : episode.steps) recorded += st.rescued ? 1 : 0;
+  EXPECT_EQ(recorded, episode.metrics.rescue_steps);
+  EXPECT_FALSE(episode.metrics.collided);
+  EXPECT_TRUE(episode.metrics.reached_goal);
+}
+
 TEST(TimeModel, EarliestArrivalReachesTheGoalAboutAsEarlyAsTheLimit) {
   const auto sc = hall(kPillar, 40);
   const auto limit = posh::bench::computeLimit(sc, 0, 10, 0);

@@ -189,6 +189,23 @@ TEST(EpisodeAnimation, MarksFallbackSteps) {
   EXPECT_EQ(checkBalanced(svg, &elements), "");
 }
 
+TEST(EpisodeAnimation, MarksSearchRescues) {
+  online::EpisodeResult r = shortEpisode().result;
+  ASSERT_GE(r.steps.size(), 3u);
+  for (auto& s : r.steps) s.rescued = false;
+  r.steps[0].rescued = true;
+  r.steps[2].rescued = true;
+  r.metrics.rescue_steps = 2;
+  const scene::DynamicScene dyn(shortEpisode().scene, r.run);
+  const std::string svg = episodeAnimation(r, dyn);
+  // One diamond per rescue (the legend's is thinner), the legend entry and the end label.
+  EXPECT_EQ(count(svg, "stroke=\"#138d90\" stroke-width=\"2.5\""), 2u);
+  EXPECT_EQ(count(svg, ">search rescue</text>"), 1u);
+  EXPECT_EQ(count(svg, "search rescues: 2"), 1u);
+  std::map<std::string, int> elements;
+  EXPECT_EQ(checkBalanced(svg, &elements), "");
+}
+
 TEST(EpisodeAnimation, WritesOneFramePerStep) {
   const Episode& e = shortEpisode();
   const scene::DynamicScene dyn(e.scene, e.result.run);

@@ -140,6 +140,7 @@ struct Aggregate {
   double min_clearance = 0.0;            ///< mean [m]
   double infeasible_steps = 0.0;         ///< mean
   double fallback_steps = 0.0;           ///< mean steps the step rule's fallback executed
+  double rescue_steps = 0.0;             ///< mean steps planned along a search rescue
   double steps = 0.0;                    ///< mean
   // ---- the limit (NaN / 0 when it was not computed) ----
   int feasible_runs = 0;       ///< episodes the limit found feasible

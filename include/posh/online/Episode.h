@@ -53,6 +53,9 @@ struct StepRecord {
   int classes = -1;
   int classes_available = -1;  ///< what class keeping could reach this step (ClassStats)
   int chains_grown = 0;        ///< chains class keeping grew this step
+  /// POSH's search regrowth answered a colliding best path with the search's way this step
+  /// (graph::ClassStats::rescued, docs/design.md §4.3).
+  bool rescued = false;
   /// Graph planners: the graph's edges as polylines (for pictures); empty otherwise.
   std::vector<std::vector<Eigen::Vector3d>> graph_edges;
 };
@@ -72,6 +75,7 @@ struct EpisodeMetrics {
   double min_clearance = 0.0;  ///< smallest signed distance minus radius over the samples [m]
   int infeasible_steps = 0;    ///< steps whose plan was not collision-free (or missing)
   int fallback_steps = 0;      ///< steps that executed the fallback instead of the plan
+  int rescue_steps = 0;        ///< steps whose plan is a search rescue (StepRecord::rescued)
   int steps = 0;
   double final_goal_distance = 0.0;  ///< [m]
 };
