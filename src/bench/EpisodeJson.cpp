@@ -40,6 +40,8 @@ std::string episodeJson(const online::EpisodeResult& r) {
     j.key("time").value(s.time);
     j.key("compute_ms").value(s.compute_ms);
     j.key("plan_feasible").value(s.plan_feasible);
+    j.key("fallback").value(s.fallback);
+    j.key("rescued").value(s.rescued);
     j.key("signature").value(s.signature);
     j.key("homotopy_switch").value(s.homotopy_switch);
     j.key("classes").value(s.classes);
