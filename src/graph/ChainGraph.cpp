@@ -91,6 +91,59 @@ ChainGraph::Added ChainGraph::addChain(const std::vector<int>& neighbours) {
   return added;
 }
 
+ChainGraph::Extended ChainGraph::extendGoal() {
+  if (root_ == goal_) throw std::logic_error("ChainGraph::extendGoal: the root is the goal");
+  const int n_old = layers_;
+  const int inner_old = n_old - 1;
+  const int inner = n_old;
+  // The chain-node table gets one more layer per chain.
+  std::vector<int> table(static_cast<std::size_t>(chains_) * inner, -1);
+  for (int c = 0; c < chains_; ++c) {
+    for (int j = 1; j <= inner_old; ++j) {
+      table[static_cast<std::size_t>(c) * inner + (j - 1)] =
+          chain_nodes_[static_cast<std::size_t>(c) * inner_old + (j - 1)];
+    }
+  }
+  chain_nodes_.swap(table);
+  layers_ = n_old + 1;
+  nodes_[goal_].layer = layers_;
+  Extended out;
+  // Along the chains: (c, N - 1) -> goal becomes (c, N - 1) -> (c, N) -> goal.
+  std::vector<int> last(static_cast<std::size_t>(chains_), -1);  // the chain's node at N - 1
+  for (int c = 0; c < chains_; ++c) {
+    int into_goal = -1;
+    const int prev = chainNode(c, inner_old);
+    if (prev >= 0 && nodes_[prev].alive) into_goal = findEdge(prev, goal_);
+    // The root on the last inner layer belongs to its chain too.
+    if (into_goal < 0) continue;
+    edges_[into_goal].alive = false;
+    out.removed_edges.push_back(into_goal);
+    const int n = static_cast<int>(nodes_.size());
+    nodes_.push_back({inner, c, true, {}, {}});
+    chain_nodes_[static_cast<std::size_t>(c) * inner + (inner - 1)] = n;
+    out.nodes.push_back(n);
+    out.edges.push_back(addEdge(prev, n, false));
+    out.edges.push_back(addEdge(n, goal_, false));
+    last[static_cast<std::size_t>(c)] = prev;
+  }
+  // Across: where the rule puts cross edges at layer N - 1 and the two chains were joined from
+  // layer N - 2 to N - 1 (so lateral neighbours, also for grown chains).
+  if (crossLayer(inner_old)) {
+    for (int a = 0; a < chains_; ++a) {
+      const int from = last[static_cast<std::size_t>(a)];
+      if (from < 0) continue;
+      for (int b = 0; b < chains_; ++b) {
+        if (b == a || last[static_cast<std::size_t>(b)] < 0) continue;
+        const int before = inner_old - 1 >= 1 ? chainNode(a, inner_old - 1) : -1;
+        const bool joined = before >= 0 && findEdge(before, last[static_cast<std::size_t>(b)]) >= 0;
+        if (!joined) continue;
+        out.edges.push_back(addEdge(from, chainNode(b, inner), true));
+      }
+    }
+  }
+  return out;
+}
+
 std::vector<char> ChainGraph::reachableMask(int without) const {
   std::vector<char> seen(nodes_.size(), 0);
   std::vector<int> stack{root_};

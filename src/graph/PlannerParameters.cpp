@@ -87,6 +87,9 @@ std::vector<ParameterSpec> makeTable() {
                       "whole horizon")
                   .zeroIsAuto()
                   .step(5.0));
+  t.push_back(P::boolean("window_growth", POSH_PARAM_FIELD(window_growth),
+                         "window: the graph grows one layer at its far end per committed step "
+                         "(rebuilt after two windows of steps); 0 = rebuilt every half window"));
   t.push_back(P::boolean("space_time_seeds", POSH_PARAM_FIELD(space_time_seeds),
                          "seed the chains from the space-time search against the predicted "
                          "obstacles, each kept near its half-ellipse, instead of the half-"

@@ -661,6 +661,60 @@ ChainGraph::Added TrajectoryGraph::addChain(const std::vector<VectorXd>& layer_p
   return added;
 }
 
+void TrajectoryGraph::extendGoal(const VectorXd& goal, const VectorXd& goal_velocity) {
+  if (!built()) throw std::logic_error("TrajectoryGraph::extendGoal before build");
+  if (atGoal()) throw std::logic_error("TrajectoryGraph::extendGoal: the root is the goal");
+  require(goal.size() == dim_ && goal.allFinite() && goal_velocity.size() == dim_ &&
+              goal_velocity.allFinite(),
+          "extendGoal needs a finite goal and velocity of dimension D");
+  require(settings_.support_states + 1 <= util::kMaxSupportStates,
+          "extendGoal: more than " + std::to_string(util::kMaxSupportStates) + " layers");
+  const int goal_node = topology_->goal();
+  const VectorXd old_goal = problem_->value(goal_node);
+  const ChainGraph::Extended ext = topology_->extendGoal();
+  settings_.support_states = topology_->layers();
+  ChainGraph::Removed removed;
+  removed.edges = ext.removed_edges;
+  applyRemoval(removed);
+  const std::size_t nodes = topology_->nodes().size();
+  const std::size_t edges = topology_->edges().size();
+  node_factors_.resize(nodes);
+  node_obstacle_.resize(nodes);
+  edge_factors_.resize(edges);
+  edge_obstacle_.resize(edges);
+  edge_cost_.resize(edges, 0.0);
+  edge_feasible_.resize(edges, 0);
+  for (int n : ext.nodes) problem_->addVariable(n, old_goal);
+  // The goal one layer later, with its prior at the new state.
+  problem_->value(goal_node) << goal, goal_velocity;
+  if (node_factors_[goal_node].prior != solver::kInvalidFactorId) {
+    problem_->removeFactor(node_factors_[goal_node].prior);
+  }
+  VectorXd goal_state(2 * dim_);
+  goal_state << goal, goal_velocity;
+  node_factors_[goal_node].prior = problem_->addFactor(
+      std::make_shared<factors::PriorFactor>(goal_node, goal_state, settings_.goal_sigma));
+  for (int n : ext.nodes) addNodeFactors(n);
+  for (int e : ext.edges) addEdgeFactors(e);
+  refreshTimeOffsets();
+  // The class hysteresis's incumbent ran into the goal: now through its chain's new node.
+  if (incumbent_.nodes.size() >= 2 && incumbent_.nodes.back() == goal_node) {
+    const int prev = incumbent_.nodes[incumbent_.nodes.size() - 2];
+    const int chain = topology_->node(prev).chain;
+    const int added = topology_->chainNode(chain, topology_->layers() - 1);
+    const int a = topology_->findEdge(prev, added), b = topology_->findEdge(added, goal_node);
+    if (chain >= 0 && added >= 0 && a >= 0 && b >= 0) {
+      incumbent_.nodes.back() = added;
+      incumbent_.nodes.push_back(goal_node);
+      incumbent_.edges.back() = a;
+      incumbent_.edges.push_back(b);
+    } else {
+      incumbent_ = {};
+    }
+  }
+  best_ = {};
+}
+
 void TrajectoryGraph::removeChain(int chain) {
   if (!built()) throw std::logic_error("TrajectoryGraph::removeChain before build");
   applyRemoval(topology_->removeChain(chain));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -516,6 +517,10 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
     if (space_time.feasible && windowed_) target = space_time.end;  // clear of moving obstacles
   }
   if (windowed_) window_rebuild_layer_ = std::max(1, s.support_states / 2);
+  growing_ = windowed_ && params_.window_growth;
+  // A grown graph keeps its pruned nodes' slots: rebuilt after two windows of steps, so that
+  // loops over the graph's nodes do not grow with the route.
+  if (growing_) window_rebuild_layer_ = 2 * s.support_states;
   try {
     graph_ = std::make_unique<graph::TrajectoryGraph>(s, d, context_->distance.get());
   } catch (const std::invalid_argument& e) {
@@ -550,6 +555,44 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   }
   afterCommit(*graph_, class_keeper_, false);
   return true;
+}
+
+void GraphPlanner::growWindow() {
+  graph::TrajectoryGraph& g = *graph_;
+  if (g.atGoal()) return;
+  const graph::TrajectoryGraphSettings& s = g.settings();
+  const int d = context_->world.dimension;
+  // Not past the scene's horizon (the episode's deadline).
+  const double horizon = context_->world.horizon_duration;
+  if (context_->scene && horizon > 0 &&
+      worldTime() + (s.support_states + 1 - g.rootLayer()) * s.dt > horizon + 1e-9) {
+    return;
+  }
+  const graph::CostToGo* field = costToGo(built_goal_);
+  if (field == nullptr) return;
+  const double speed = graph::kSpeedHingeFraction * s.max_speed / params_.arrival_slack;
+  const double step = speed * s.dt;
+  Eigen::Vector3d from = Eigen::Vector3d::Zero();
+  from.head(d) = g.state(g.topology().goal()).head(d);
+  VectorXd end(d), velocity = VectorXd::Zero(d);
+  if (field->cost(from) <= step + 2.0 * field->cell()) {
+    // The goal is one step away: the window's end becomes it, at rest.
+    end = built_goal_;
+    windowed_ = false;
+  } else {
+    const Eigen::Vector3d next = field->along(from, step);
+    const Eigen::Vector3d beyond = field->along(from, step + 2.0 * field->cell());
+    end = next.head(d);
+    const Eigen::Vector3d heading = beyond - next;
+    if (heading.norm() > 0) velocity = (speed / heading.norm()) * heading.head(d);
+  }
+  try {
+    g.extendGoal(end, velocity);
+  } catch (const std::exception& e) {
+    OMPL_WARN("%s: the window stops growing: %s", getName().c_str(), e.what());
+    growing_ = false;
+    window_rebuild_layer_ = std::max(1, g.rootLayer() + 1);
+  }
 }
 
 const graph::CostToGo* GraphPlanner::costToGo(const VectorXd& goal) {
@@ -752,6 +795,7 @@ void GraphPlanner::commitStep(const VectorXd& measured) {
   root_position_ = state.head(d);
   stepped_ = true;
   online_ = true;
+  if (windowed_ && growing_) growWindow();
   afterCommit(*graph_, class_keeper_, true);
 }
 

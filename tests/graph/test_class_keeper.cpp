@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 #include "posh/graph/ClassKeeper.h"
 #include "posh/graph/SpaceTimeSeeder.h"
@@ -11,6 +12,7 @@
 
 using posh::graph::ChainGraph;
 using posh::graph::ClassKeeper;
+using posh::graph::GraphEdge;
 using posh::graph::TrajectoryGraph;
 using posh::graph::TrajectoryGraphSettings;
 using posh::homotopy::toString;
@@ -333,4 +335,82 @@ TEST(ChainGraphGrowth, RemoveChainPrunesWhatOnlyItReached) {
   EXPECT_TRUE(h.chainRemovable(2));
   h.removeChain(1);
   for (int j = 2; j <= 5; ++j) EXPECT_FALSE(h.node(h.chainNode(2, j)).alive);
+}
+
+TEST(ChainGraphGrowth, ExtendGoalAddsALayerBeforeTheGoal) {
+  ChainGraph g(3, 5, 1.0);
+  const int old_last = g.chainNode(1, 4);
+  const int into_goal = g.findEdge(old_last, g.goal());
+  ASSERT_GE(into_goal, 0);
+  const ChainGraph::Extended ext = g.extendGoal();
+  EXPECT_EQ(g.layers(), 6);
+  EXPECT_EQ(g.node(g.goal()).layer, 6);
+  ASSERT_EQ(ext.nodes.size(), 3u);
+  EXPECT_EQ(ext.removed_edges.size(), 3u);
+  EXPECT_FALSE(g.edge(into_goal).alive);
+  EXPECT_EQ(g.chainNode(1, 4), old_last);  // earlier layers keep their nodes
+  for (int c = 0; c < 3; ++c) {
+    const int n = g.chainNode(c, 5);
+    ASSERT_GE(n, 0);
+    EXPECT_EQ(g.node(n).layer, 5);
+    EXPECT_EQ(g.node(n).chain, c);
+    EXPECT_GE(g.findEdge(g.chainNode(c, 4), n), 0);
+    EXPECT_GE(g.findEdge(n, g.goal()), 0);
+  }
+  // R_I = 1: cross edges from layer 4 to 5 between the adjacent chains only, both ways.
+  int cross = 0;
+  for (int e : ext.edges) {
+    const GraphEdge& edge = g.edge(e);
+    EXPECT_EQ(g.node(edge.to).layer, g.node(edge.from).layer + 1);
+    if (!edge.cross) continue;
+    ++cross;
+    EXPECT_EQ(std::abs(g.node(edge.from).chain - g.node(edge.to).chain), 1);
+  }
+  EXPECT_EQ(cross, 4);
+  EXPECT_EQ(ext.edges.size(), 6u + 4u);
+  // Everything stays reachable from the root; after a step it still grows.
+  EXPECT_EQ(g.reachableFrom(g.root()).size(), g.aliveNodeCount());
+  g.advanceRoot(g.chainNode(0, 1));
+  const ChainGraph::Extended more = g.extendGoal();
+  EXPECT_EQ(more.nodes.size(), 3u);  // every chain is still reachable from chain 0's node
+  EXPECT_EQ(g.reachableFrom(g.root()).size(), g.aliveNodeCount());
+  // At the goal there is nothing to extend.
+  ChainGraph single(1, 2, 0.0);
+  single.advanceRoot(single.chainNode(0, 1));
+  single.advanceRoot(single.goal());
+  EXPECT_THROW(single.extendGoal(), std::logic_error);
+}
+
+TEST(TrajectoryGraphGrowth, ExtendGoalMovesTheGoalOneLayerLaterWithItsFactors) {
+  Disc disc;
+  TrajectoryGraphSettings s = settings(2, false);
+  TrajectoryGraph g(s, 2, &disc);
+  const std::vector<std::vector<Eigen::VectorXd>> seeds{around(-2.5), around(2.5)};
+  ASSERT_TRUE(g.build(kStart, kGoal, 0.0, &seeds));
+  g.optimize();
+  ASSERT_TRUE(g.updateBestPath().feasible);
+  g.commit(g.state(g.best().nodes[1]), 1.0);
+  const std::size_t factors_before = g.problem().numFactors();
+  const Eigen::VectorXd old_goal = g.state(g.topology().goal());
+  const Eigen::Vector2d new_goal(0.1, 11.0), velocity(0.0, 1.0);
+  g.extendGoal(new_goal, velocity);
+  EXPECT_EQ(g.settings().support_states, 11);
+  EXPECT_EQ(g.topology().node(g.topology().goal()).layer, 11);
+  EXPECT_TRUE(g.state(g.topology().goal()).head<2>().isApprox(new_goal));
+  EXPECT_TRUE(g.state(g.topology().goal()).tail<2>().isApprox(velocity));
+  // The new nodes start where the goal was; each brings its node and edge factors.
+  for (int c = 0; c < 2; ++c) {
+    const int n = g.topology().chainNode(c, 10);
+    ASSERT_GE(n, 0);
+    EXPECT_TRUE(g.state(n).isApprox(old_goal));
+  }
+  EXPECT_GT(g.problem().numFactors(), factors_before);
+  // The goal's prior is the new one: the optimum ends there, and the plan is feasible.
+  g.optimize();
+  const auto& best = g.updateBestPath();
+  ASSERT_FALSE(best.nodes.empty());
+  EXPECT_TRUE(best.feasible);
+  EXPECT_EQ(best.nodes.size(), static_cast<std::size_t>(11 - g.rootLayer() + 1));
+  EXPECT_LT((g.state(g.topology().goal()).head<2>() - new_goal).norm(), 0.05);
+  EXPECT_THROW(g.extendGoal(Eigen::Vector3d(0, 0, 0), velocity), std::invalid_argument);
 }

@@ -351,10 +351,8 @@ TEST(TimeModel, EpisodesCountTheirSearchRescues) {
   posh::online::EpisodeOptions o;
   o.planner = "POSH";
   o.budget = 1.0;
-  o.parameters = {{"prediction", "none"},
-                  {"chains", "1"},
-                  {"space_time_seeds", "0"},
-                  {"arrival", "fixed"}};
+  o.parameters = {
+      {"prediction", "none"}, {"chains", "1"}, {"space_time_seeds", "0"}, {"arrival", "fixed"}};
   const auto episode = posh::online::runEpisode(hall(kPillar, 30), o);
   ASSERT_FALSE(episode.steps.empty());
   EXPECT_TRUE(episode.steps.front().rescued);
@@ -372,11 +370,19 @@ TEST(TimeModel, EarliestArrivalReachesTheGoalAboutAsEarlyAsTheLimit) {
   posh::online::EpisodeOptions o;
   o.planner = "POSH";
   o.budget = 1.0;
-  o.parameters = {{"arrival", "earliest"}};
+  // Rebuilt windows: the arrival the search decides, within issue 22's 1.3 times the limit.
+  o.parameters = {{"arrival", "earliest"}, {"window_growth", "0"}};
   const auto early = posh::online::runEpisode(sc, o);
   EXPECT_TRUE(early.metrics.success);
   EXPECT_GT(early.metrics.time_to_goal, 0.0);
   EXPECT_LE(early.metrics.time_to_goal, 1.3 * limit.time_to_goal);
+  // A growing window (the default) paces the robot by its far end: 1.36 times here, where the
+  // robot starts below the pillar and the far end, on the static world's shortest path, goes
+  // above it (the two sides tie), so it switches once (docs/design.md §4.2).
+  o.parameters = {{"arrival", "earliest"}};
+  const auto grown = posh::online::runEpisode(sc, o);
+  EXPECT_TRUE(grown.metrics.success);
+  EXPECT_LE(grown.metrics.time_to_goal, 1.4 * limit.time_to_goal);
   // The paper's fixed arrival takes the whole horizon.
   o.parameters = {{"arrival", "fixed"}};
   const auto fixed = posh::online::runEpisode(sc, o);
@@ -425,44 +431,65 @@ TEST(TimeModel, CostToGoIsThePathLengthAroundStaticObstacles) {
 }
 
 TEST(TimeModel, RecedingHorizonKeepsTheGraphToTheWindow) {
-  const auto sc =
-      std::make_shared<const posh::scene::Scene>(posh::scene::generateFamilyScene("route", 2001));
-  auto dyn = std::make_shared<posh::scene::DynamicScene>(sc, 0);
-  const auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
-  auto planner = posh::planners::allocatePlanner("POSH", si);
-  auto* graph = dynamic_cast<posh::planners::GraphPlanner*>(planner.get());
-  ASSERT_NE(graph, nullptr);
-  ASSERT_EQ(graph->setParameter("window", "10"), "");
-  auto pdef = posh::testing::makeProblem(si, *sc);
-  planner->setProblemDefinition(pdef);
-  planner->setup();
-  const int window_layers = static_cast<int>(std::ceil(10.0 / sc->horizon.dt));
-  const int d = sc->dimension();
-  std::vector<VectorXd> window_ends;  // one per graph built
-  for (int step = 0; step < 3 * window_layers; ++step) {
-    planner->solve(5.0);
-    const auto* g = graph->trajectoryGraph();
-    ASSERT_NE(g, nullptr);
-    EXPECT_LE(g->settings().support_states, window_layers) << "step " << step;
-    // The graph ends at a window end short of the goal, until the goal is within a window.
-    const VectorXd end = g->state(g->topology().goal()).head(d);
-    EXPECT_GT((end - sc->goal.head(d)).norm(), 1.0) << "step " << step;
-    if (window_ends.empty() || (window_ends.back() - end).norm() > 1e-6) window_ends.push_back(end);
-    ASSERT_TRUE(graph->canCommitStep());
-    dyn->advance(sc->horizon.dt);
-    const VectorXd next = graph->plannedStateAt(sc->horizon.dt).head(d);
-    graph->commitStep(next);
-    posh::ompl_bridge::fromPosition(Vector3d(next.x(), next.y(), 0), d, pdef->getStartState(0));
+  // Both ways of keeping the window ahead: growing one layer per step (window_growth, the
+  // default) and rebuilding every half window.
+  for (const bool growth : {true, false}) {
+    SCOPED_TRACE(growth ? "window_growth=1" : "window_growth=0");
+    const auto sc =
+        std::make_shared<const posh::scene::Scene>(posh::scene::generateFamilyScene("route", 2001));
+    auto dyn = std::make_shared<posh::scene::DynamicScene>(sc, 0);
+    const auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+    auto planner = posh::planners::allocatePlanner("POSH", si);
+    auto* graph = dynamic_cast<posh::planners::GraphPlanner*>(planner.get());
+    ASSERT_NE(graph, nullptr);
+    ASSERT_EQ(graph->setParameter("window", "10"), "");
+    ASSERT_EQ(graph->setParameter("window_growth", growth ? "1" : "0"), "");
+    auto pdef = posh::testing::makeProblem(si, *sc);
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    const int window_layers = static_cast<int>(std::ceil(10.0 / sc->horizon.dt));
+    const int d = sc->dimension();
+    std::vector<VectorXd> window_ends;  // one per far end the graph had
+    int grown = 0;                      // steps whose graph was the last one, one layer longer
+    int last_layers = -1;
+    for (int step = 0; step < 3 * window_layers; ++step) {
+      planner->solve(5.0);
+      const auto* g = graph->trajectoryGraph();
+      ASSERT_NE(g, nullptr);
+      // The graph ahead of the robot spans at most the window.
+      EXPECT_LE(g->settings().support_states - g->rootLayer(), window_layers) << "step " << step;
+      if (g->settings().support_states == last_layers + 1) ++grown;
+      last_layers = g->settings().support_states;
+      // The graph ends at a window end short of the goal, until the goal is within a window.
+      const VectorXd end = g->state(g->topology().goal()).head(d);
+      EXPECT_GT((end - sc->goal.head(d)).norm(), 1.0) << "step " << step;
+      if (window_ends.empty() || (window_ends.back() - end).norm() > 1e-6) {
+        window_ends.push_back(end);
+      }
+      ASSERT_TRUE(graph->canCommitStep());
+      dyn->advance(sc->horizon.dt);
+      const VectorXd next = graph->plannedStateAt(sc->horizon.dt).head(d);
+      graph->commitStep(next);
+      posh::ompl_bridge::fromPosition(Vector3d(next.x(), next.y(), 0), d, pdef->getStartState(0));
+    }
+    if (growth) {
+      // A new far end every step, one layer further each time but for the rebuilds (every two
+      // windows of steps).
+      EXPECT_GE(window_ends.size(), static_cast<std::size_t>(3 * window_layers - 2));
+      EXPECT_GE(grown, 3 * window_layers - 4);
+    } else {
+      // Rebuilt ahead about every half window.
+      EXPECT_GE(window_ends.size(), 4u);
+      EXPECT_EQ(grown, 0);
+    }
+    // And the whole episode arrives.
+    posh::online::EpisodeOptions o;
+    o.planner = "POSH";
+    o.budget = 1.0;
+    o.parameters = {{"window", "10"}, {"window_growth", growth ? "1" : "0"}};
+    const auto episode = posh::online::runEpisode(sc, o);
+    EXPECT_TRUE(episode.metrics.reached_goal);
   }
-  // Rebuilt ahead about every half window.
-  EXPECT_GE(window_ends.size(), 4u);
-  // And the whole episode arrives.
-  posh::online::EpisodeOptions o;
-  o.planner = "POSH";
-  o.budget = 1.0;
-  o.parameters = {{"window", "10"}};
-  const auto episode = posh::online::runEpisode(sc, o);
-  EXPECT_TRUE(episode.metrics.reached_goal);
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ class ChainGraph {
   ChainGraph(int chains, int layers, double interconnect_ratio);
 
   int chains() const { return chains_; }
-  int layers() const { return layers_; }  ///< N, fixed at construction
+  int layers() const { return layers_; }  ///< N (extendGoal() adds one)
   int root() const { return root_; }
   int goal() const { return goal_; }
   const std::vector<GraphNode>& nodes() const { return nodes_; }
@@ -87,6 +87,21 @@ class ChainGraph {
   /// @throws std::invalid_argument if no chain node fits between the root and the goal or a
   /// neighbour is not a chain index.
   Added addChain(const std::vector<int>& neighbours);
+
+  /// What extendGoal() appended and removed.
+  struct Extended {
+    std::vector<int> nodes;          ///< the new layer's chain nodes (layer N - 1 after the call)
+    std::vector<int> edges;          ///< new edges: into and out of them
+    std::vector<int> removed_edges;  ///< the edges that led into the goal before
+  };
+
+  /// Receding horizon (docs/design.md §4.2): the graph grows at its far end by one layer. The
+  /// goal moves from layer N to N + 1; every chain whose node at layer N - 1 leads into the
+  /// goal gets a node at layer N between them (that edge is removed), with cross edges from
+  /// layer N - 1 to N where the construction's interconnect rule has them and the two chains
+  /// were joined at the layer before. layers() grows by one.
+  /// @throws std::logic_error when the root is the goal.
+  Extended extendGoal();
 
   /// Whether every alive node outside `chain` stays reachable from the root without the
   /// chain's nodes (so removeChain(chain) would remove that chain only).

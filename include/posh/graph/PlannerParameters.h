@@ -57,6 +57,12 @@ struct PlannerSettings {
   /// 105 of 120 family episodes at seeds 100-139 (109) and 18 of 20 routes at seeds 100-119
   /// (17), at about half the per-step cost (docs/benchmarks.md).
   double window = 10.0;
+  /// With a window: the graph grows one layer at its far end per committed step, the window
+  /// end moving one step down the cost-to-go (TrajectoryGraph::extendGoal), and is rebuilt only
+  /// after two windows of steps (its pruned slots); false: rebuilt every half window. On the 88
+  /// tuning windows 78 successes either way, time to goal over the earliest arrival 1.22
+  /// against 1.30 (families seeds 100-139: 107 against 108, 1.19-1.28 against 1.25-1.32).
+  bool window_growth = true;
   std::string seed_planner;  ///< "" = half-ellipses, "sampler", or an OMPL planner name
   double seed_time = 0.05;   ///< time for each seeding planner run [s]
   /// What the obstacle factors know of the future, an index into none | constant_velocity |

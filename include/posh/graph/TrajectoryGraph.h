@@ -191,6 +191,13 @@ class TrajectoryGraph {
   /// @throws std::invalid_argument for a wrong number or size of positions.
   ChainGraph::Added addChain(const std::vector<Eigen::VectorXd>& layer_positions,
                              const std::vector<int>& neighbours);
+  /// Receding horizon (docs/design.md §4.2): one more layer at the far end
+  /// (ChainGraph::extendGoal) with the factors of the originals; the new layer's nodes start at
+  /// the old goal's state, the goal moves to `goal` with `goal_velocity` (its prior too), one
+  /// layer later. Changes the problem's structure (the next optimize() rebuilds the pattern);
+  /// best() is cleared. @throws std::logic_error before build() or at the goal,
+  /// std::invalid_argument for a goal of the wrong size or more than kMaxSupportStates layers.
+  void extendGoal(const Eigen::VectorXd& goal, const Eigen::VectorXd& goal_velocity);
   /// Removes a chain (class keeping makes room with it) and what becomes unreachable, with their
   /// factors (ChainGraph::removeChain). best() is cleared.
   void removeChain(int chain);

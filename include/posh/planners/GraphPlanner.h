@@ -252,6 +252,9 @@ class GraphPlanner : public ompl::base::Planner {
   /// search_regrowth: the best path collides under the prediction; a chain along the search's
   /// trajectory nearest it is grown (ClassKeeper::rescue). False when the search finds none.
   bool rescueBestPath();
+  /// Receding horizon: after a commit, the window's far end moves one step down the
+  /// cost-to-go (TrajectoryGraph::extendGoal), to the goal itself once it is a step away.
+  void growWindow();
   /// ClassKeeper::WayFinder over the graph's remaining layers, root to goal node.
   bool findWays(const std::vector<std::vector<Eigen::VectorXd>>& guides,
                 std::vector<std::vector<Eigen::VectorXd>>& ways);
@@ -275,6 +278,7 @@ class GraphPlanner : public ompl::base::Planner {
   bool window_owed_ = false;         // whole route only because no commitStep came yet
   bool online_ = false;              // setOnline(true), or commitStep() ran
   int window_rebuild_layer_ = 0;     // windowed: the root layer from which solve() rebuilds
+  bool growing_ = false;             // windowed: the graph grows a layer per commit
   bool had_best_path_ = false;       // a best path was found since the graph was built
   bool problem_changed_ = true;      // setProblemDefinition() since the last build
   const ompl::base::Goal* sampled_goal_of_ = nullptr;  // the region goal_state_ was drawn from
