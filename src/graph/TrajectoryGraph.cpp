@@ -476,7 +476,6 @@ void TrajectoryGraph::aliveBox(Eigen::Vector3d& lo, Eigen::Vector3d& hi) const {
 }
 
 bool TrajectoryGraph::classObstacles(std::vector<distance::ObstacleDisc>& out) const {
-  if (!source().obstacleDiscs(time(), out)) return false;
   Eigen::Vector3d lo, hi;
   aliveBox(lo, hi);
   const double widen = 0.5 * (problem_->value(topology_->goal()).head<2>() -
@@ -484,14 +483,9 @@ bool TrajectoryGraph::classObstacles(std::vector<distance::ObstacleDisc>& out) c
                                  .norm();
   lo.array() -= widen;
   hi.array() += widen;
-  out.erase(std::remove_if(out.begin(), out.end(),
-                           [&](const distance::ObstacleDisc& d) {
-                             const Eigen::Vector2d c = d.centre.head<2>();
-                             return (c.array() < lo.head<2>().array()).any() ||
-                                    (c.array() > hi.head<2>().array()).any();
-                           }),
-            out.end());
-  return true;
+  // The source poses only the obstacles near the box (SceneDistance: through their reachable
+  // regions), so the cost follows the window, not the route.
+  return source().obstacleDiscsNear(time(), lo, hi, out);
 }
 
 void TrajectoryGraph::pathPlanar(const GraphPath& path, std::vector<Eigen::Vector2d>& out) const {

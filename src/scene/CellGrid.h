@@ -129,6 +129,29 @@ class CellGrid {
             items + cell_start_[static_cast<std::size_t>(k) + 1]};
   }
 
+  /// Calls visit(box) for every box listed in a cell that the box [lo, hi] overlaps: every box
+  /// that overlaps [lo, hi] at least once (a box spanning several of those cells once per cell;
+  /// the caller removes the repeats). Exact for the same reason as cell(): a point in both boxes
+  /// lies in a cell of both ranges. Visits nothing for an empty or NaN [lo, hi].
+  template <class Visit>
+  void forEachInBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Visit&& visit) const {
+    long first[3] = {0, 0, 0}, last[3] = {0, 0, 0};
+    for (int a = 0; a < dim_; ++a) {
+      if (!(lo[a] <= hi[a])) return;
+      first[a] = std::max(0L, coordinate(a, lo[a]));
+      last[a] = std::min(static_cast<long>(size_[a]) - 1, coordinate(a, hi[a]));
+      if (first[a] > last[a]) return;
+    }
+    for (long z = first[2]; z <= last[2]; ++z)
+      for (long y = first[1]; y <= last[1]; ++y)
+        for (long x = first[0]; x <= last[0]; ++x) {
+          const std::size_t k = static_cast<std::size_t>((z * size_[1] + y) * size_[0] + x);
+          for (int j = cell_start_[k]; j < cell_start_[k + 1]; ++j) {
+            visit(items_[static_cast<std::size_t>(j)]);
+          }
+        }
+  }
+
  private:
   // Cell coordinate of x along axis a (may lie outside [0, size[a])). Clamped first, so a
   // far-away, infinite or NaN point cannot overflow the conversion (NaN lands outside).

@@ -73,6 +73,10 @@ constexpr double kQueryMargin = 1.0e-6;
 // every obstacle instead). Cell sizes and budgets: CellGrid.h.
 constexpr double kGridMaxCutoff = 50.0;
 
+// Smallest cell edge of the reach index's grid over the static obstacles [m]: a receding
+// horizon's box (tens of metres) then spans tens of cells, not thousands.
+constexpr double kReachCell = 2.0;
+
 // First query radius of minDistance's growing-radius broadphase search [m]; grows x4.
 constexpr double kMinDistanceInitialRadius = 2.0;
 
@@ -227,7 +231,7 @@ struct SceneDistance::Impl {
     double scene_time = std::numeric_limits<double>::quiet_NaN();  // predicted: made at
     double cutoff = -1.0;       // the grids were built for cut-offs up to this [m]; < 0: none
     std::vector<double> times;  // sorted, distinct
-    std::vector<Eigen::Vector3d> centers;  // times x bodies, time-major
+    std::vector<Eigen::Vector3d> centers;  // times x included bodies, time-major
     std::vector<char> absent;              // the same: outside the presence interval
     std::vector<int> group;                // per time: index into grids
     std::vector<detail::CellGrid> grids;   // only the first `groups` are current
@@ -237,15 +241,32 @@ struct SceneDistance::Impl {
     int shift = 64;
     // Scratch of prepareTimes.
     std::vector<double> request;
-    std::vector<Eigen::Vector3d> lo, hi, now_p, now_v;
-    std::vector<char> linear;  // predicted: extrapolated from the current kinematics
+    std::vector<Eigen::Vector3d> lo, hi, now_p, now_v;  // now_*: per posed body
+    std::vector<char> linear;  // per posed body, predicted: extrapolated from the kinematics now
+    std::vector<std::size_t> posed, keep;       // the bodies posed; which of them are included
+    std::vector<Eigen::Vector3d> pose_scratch;  // times x posed
+    std::vector<char> absent_scratch;
     // prepareTimesNear: the box the queries were promised to lie in, the cut-off the bodies
-    // were chosen for, and the bodies in the grids (ascending; every body without a box).
+    // were chosen for, and the bodies in the grids and in `centers` (ascending; every body
+    // without a box).
     bool region = false;
     Eigen::Vector3d region_lo = Eigen::Vector3d::Zero(), region_hi = Eigen::Vector3d::Zero();
     double include_cutoff = 0.0;
     std::vector<std::size_t> included;
   } frames;
+
+  // Where each body's reference point can be under its true motion, at any time (buildReach):
+  // what lets prepareTimesNear, minDistance and obstacleDiscsNear leave far obstacles unposed.
+  struct Reach {
+    std::vector<Eigen::Vector3d> lo, hi;  // per body [m]
+    detail::CellGrid statics;             // the static bodies' balls; items index static_ids
+    bool statics_valid = false;           // else the static bodies are tested one by one
+    std::vector<std::size_t> static_ids;  // ascending
+    std::vector<std::size_t> moving_ids;  // ascending; also static bodies without a finite box
+    std::vector<unsigned> stamp;          // per body: the query that last listed it
+    unsigned epoch = 0;
+    std::vector<std::size_t> scratch;  // obstacleDiscsNear's bodies
+  } reach;
 
   // Predicted poses with a history window: each moving obstacle's observed motion, fitted once
   // per scene time (observedMotion()).
@@ -441,10 +462,9 @@ struct SceneDistance::Impl {
     }
   }
 
-  // (Re)builds the grid of group g for cut-offs up to `cutoff`: the union, per obstacle, of its
-  // inflated bounding ball at every time of the group (an axis-aligned box).
+  // (Re)builds the grid of group g for cut-offs up to `cutoff`: the union, per included body, of
+  // its inflated bounding ball at every time of the group (an axis-aligned box).
   void buildGroupGrid(int g, double cutoff) {
-    const std::size_t n = bodies.size();
     const std::size_t m = frames.included.size();
     const double c = std::max(cutoff, 0.0) + kQueryMargin;
     frames.lo.resize(m);
@@ -456,11 +476,10 @@ struct SceneDistance::Impl {
     }
     for (std::size_t f = 0; f < frames.times.size(); ++f) {
       if (frames.group[f] != g) continue;
-      const Eigen::Vector3d* centers = frames.centers.data() + f * n;
+      const Eigen::Vector3d* centers = frames.centers.data() + f * m;
       for (std::size_t k = 0; k < m; ++k) {
-        const Eigen::Vector3d& p = centers[frames.included[k]];
-        frames.lo[k] = frames.lo[k].cwiseMin(p);
-        frames.hi[k] = frames.hi[k].cwiseMax(p);
+        frames.lo[k] = frames.lo[k].cwiseMin(centers[k]);
+        frames.hi[k] = frames.hi[k].cwiseMax(centers[k]);
       }
     }
     for (std::size_t k = 0; k < m; ++k) {
@@ -473,24 +492,169 @@ struct SceneDistance::Impl {
     frames.grids[static_cast<std::size_t>(g)].build(dim, frames.lo.data(), frames.hi.data(), m, c);
   }
 
-  // The bodies that come within `cutoff` of the region at one of the prepared times (every body
-  // without a region).
-  void chooseIncluded(double cutoff) {
+  // ---- where the obstacles can be (the reach index) ----
+
+  // Fills reach: the box of every reference point body i's true motion can take (exact bounds
+  // of DynamicScene's motions, inflated by reachMargin against rounding), and the cell grid
+  // over the static bodies' bounding balls.
+  void buildReach(const Scene& s) {
     const std::size_t n = bodies.size();
-    frames.included.clear();
-    frames.include_cutoff = std::max(cutoff, 0.0);
+    reach.lo.resize(n);
+    reach.hi.resize(n);
+    std::vector<Eigen::Vector3d> ball_lo, ball_hi;
     for (std::size_t i = 0; i < n; ++i) {
-      bool near = !frames.region;
-      const double reach = bodies[i].bound + frames.include_cutoff + kQueryMargin;
-      const Eigen::Vector3d lo = frames.region_lo.array() - reach;
-      const Eigen::Vector3d hi = frames.region_hi.array() + reach;
-      for (std::size_t f = 0; !near && f < frames.times.size(); ++f) {
-        const Eigen::Vector3d& p = frames.centers[f * n + i];
-        near = (p.head(dim).array() >= lo.head(dim).array()).all() &&
-               (p.head(dim).array() <= hi.head(dim).array()).all();
-        if (!bodies[i].moving) break;  // the same centre at every time
+      const Obstacle& o = s.obstacles[i];
+      const MotionSpec& mo = o.motion;
+      Eigen::Vector3d lo = bodies[i].center, hi = bodies[i].center;  // the pose at t = 0
+      const auto hull = [&](const Vec3& p) {
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      };
+      switch (mo.kind) {
+        case MotionKind::Static:
+          break;
+        case MotionKind::Bounce:  // each moving axis folds into [lower, upper] (or starts out)
+          for (int d = 0; d < dim; ++d) {
+            if (mo.velocity[d] == 0.0) continue;
+            lo[d] = std::min({lo[d], mo.lower[d], mo.upper[d]});
+            hi[d] = std::max({hi[d], mo.lower[d], mo.upper[d]});
+          }
+          break;
+        case MotionKind::Waypoints:  // along the legs of the closed loop
+          for (const Vec3& p : mo.points) hull(p);
+          break;
+        case MotionKind::Track:  // linear between samples, held outside them
+          lo = hi = mo.points.empty() ? Eigen::Vector3d::Zero() : Eigen::Vector3d(mo.points[0]);
+          for (const Vec3& p : mo.points) hull(p);
+          break;
+        case MotionKind::RandomAcceleration:  // reflected off the workspace bounds
+          for (int d = 0; d < dim; ++d) {
+            lo[d] = std::min({lo[d], s.workspace.lower[d], s.workspace.upper[d]});
+            hi[d] = std::max({hi[d], s.workspace.lower[d], s.workspace.upper[d]});
+          }
+          break;
       }
-      if (near) frames.included.push_back(i);
+      if (dim == 2) lo.z() = hi.z() = 0.0;
+      reach.lo[i] = lo.array() - reachMargin(lo);
+      reach.hi[i] = hi.array() + reachMargin(hi);
+      const bool bounded = reach.lo[i].allFinite() && reach.hi[i].allFinite();
+      if (bodies[i].moving || !bounded) {
+        reach.moving_ids.push_back(i);  // tested one by one (an unbounded static body too)
+      } else {
+        const Eigen::Vector3d r = Eigen::Vector3d::Constant(bodies[i].bound);
+        reach.static_ids.push_back(i);
+        ball_lo.push_back(reach.lo[i] - r);
+        ball_hi.push_back(reach.hi[i] + r);
+      }
+    }
+    reach.statics_valid =
+        reach.statics.build(dim, ball_lo.data(), ball_hi.data(), ball_lo.size(), kReachCell);
+    reach.stamp.assign(n, 0);
+  }
+
+  // Room added to a reach box around its corner x against rounding in the motions [m]: far
+  // above the few ulps their expressions can be off.
+  static Eigen::Array3d reachMargin(const Eigen::Vector3d& x) {
+    return 1e-6 + 1e-9 * x.array().abs();
+  }
+
+  // Every body whose reference point may lie, at some time in [t0, t1] (poses true or predicted),
+  // within `pad` of the box [lo, hi], plus its bound when `with_bound`; ascending and distinct,
+  // into `out`. A superset: the callers test the centres themselves. Static bodies come from
+  // the cell grid (cost: what is near the box), moving ones are tested one by one: true poses
+  // by their reach box, predicted ones by the box of their predictions at t0 and t1 (each
+  // component of a constant-velocity prediction is monotone in t, in floating point too).
+  void nearBodies(const DynamicScene& scene, bool predicted, double t0, double t1,
+                  const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double pad, bool with_bound,
+                  std::vector<std::size_t>& out) {
+    out.clear();
+    const auto overlaps = [&](std::size_t i, const Eigen::Vector3d& blo,
+                              const Eigen::Vector3d& bhi) {
+      const double r = pad + (with_bound ? bodies[i].bound : 0.0);
+      for (int a = 0; a < dim; ++a) {
+        if (!(blo[a] <= hi[a] + r) || !(bhi[a] >= lo[a] - r)) return false;
+      }
+      return true;
+    };
+    if (reach.statics_valid) {
+      if (++reach.epoch == 0) {  // wrapped: forget every stamp
+        std::fill(reach.stamp.begin(), reach.stamp.end(), 0u);
+        reach.epoch = 1;
+      }
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(pad);
+      reach.statics.forEachInBox(lo - r, hi + r, [&](std::size_t k) {
+        const std::size_t i = reach.static_ids[k];
+        if (reach.stamp[i] == reach.epoch) return;
+        reach.stamp[i] = reach.epoch;
+        if (overlaps(i, reach.lo[i], reach.hi[i])) out.push_back(i);
+      });
+    } else {
+      for (const std::size_t i : reach.static_ids) {
+        if (overlaps(i, reach.lo[i], reach.hi[i])) out.push_back(i);
+      }
+    }
+    const Scene& s = scene.scene();
+    for (const std::size_t i : reach.moving_ids) {
+      const MotionSpec& mo = s.obstacles[i].motion;
+      if (!bodies[i].moving) {  // a static body without a finite box
+        out.push_back(i);
+        continue;
+      }
+      if (predicted) {
+        if (!scene.predictedPresent(i, t0)) continue;  // absent at every time
+        Eigen::Vector3d a = predictedCentre(scene, i, t0), b = predictedCentre(scene, i, t1);
+        if (dim == 2) a.z() = b.z() = 0.0;
+        const Eigen::Vector3d blo = a.cwiseMin(b), bhi = a.cwiseMax(b);
+        const Eigen::Vector3d plo = blo.array() - reachMargin(blo);
+        const Eigen::Vector3d phi = bhi.array() + reachMargin(bhi);
+        // Non-finite predictions fail every comparison: keep the body then.
+        if (!(plo.allFinite() && phi.allFinite()) || overlaps(i, plo, phi)) out.push_back(i);
+      } else {
+        if (!(mo.present_from <= t1 && mo.present_until >= t0)) continue;  // absent throughout
+        if (overlaps(i, reach.lo[i], reach.hi[i])) out.push_back(i);
+      }
+    }
+    std::sort(out.begin(), out.end());
+  }
+
+  // Body i's reference point at time t as ensurePoses() would place it (true or predicted), and
+  // whether it is there then.
+  bool centreAt(const DynamicScene& scene, std::size_t i, double t, Eigen::Vector3d& c) {
+    const Body& b = bodies[i];
+    if (!b.moving) {
+      c = b.center;
+      return !b.absent;
+    }
+    const bool predicted = options.poses == SceneDistanceOptions::Poses::Predicted;
+    c = predicted ? predictedCentre(scene, i, t) : Eigen::Vector3d(scene.position(i, t));
+    if (dim == 2) c.z() = 0.0;
+    return predicted ? scene.predictedPresent(i, t) : scene.present(i, t);
+  }
+
+  // minDistance() with the exact narrowphase: every body in index order (ties go to the lowest
+  // index, strict < against the best so far, as in the cached-pose scan), a moving body's centre
+  // made only when its reach box (true poses) can hold one below the best, and no obstacle
+  // placed: no FCL transform, no cache invalidated, so its cost follows the moving obstacles
+  // near the query instead of all of them.
+  void nearestScan(const DynamicScene& scene, const Eigen::Vector3d& q, double t,
+                   ObstacleDistance& best) {
+    const bool predicted = options.poses == SceneDistanceOptions::Poses::Predicted;
+    ObstacleDistance od;
+    Eigen::Vector3d c;
+    for (std::size_t i = 0; i < bodies.size(); ++i) {
+      if (bodies[i].moving && !predicted) {
+        const double r = best.distance + bodies[i].bound;
+        if (!(r > 0.0)) continue;  // nothing is that deep
+        double gap2 = 0.0;         // squared distance from q to the reach box
+        for (int a = 0; a < dim; ++a) {
+          const double g = std::max({reach.lo[i][a] - q[a], q[a] - reach.hi[i][a], 0.0});
+          gap2 += g * g;
+        }
+        if (gap2 >= r * r) continue;  // every centre it can have is beyond the best
+      }
+      if (!centreAt(scene, i, t, c) || beyondAt(i, q, best.distance, c)) continue;
+      evaluateAt(i, q, c, od);
+      if (od.distance < best.distance) best = od;
     }
   }
 
@@ -519,57 +683,16 @@ struct SceneDistance::Impl {
     const bool same_region =
         region == frames.region &&
         (!region || (frames.region_lo == *region_lo && frames.region_hi == *region_hi));
-    if (same_poses && same_region && !(cutoff > frames.cutoff)) return;
+    if (same_poses && same_region && !(cutoff > frames.include_cutoff)) return;
     frames.region = region;
     if (region) {
       frames.region_lo = *region_lo;
       frames.region_hi = *region_hi;
     }
-    const std::size_t n = bodies.size();
     const std::size_t count = frames.request.size();
     if (!same_poses) {
       frames.times.swap(frames.request);
       frames.scene_time = scene_time;
-      frames.centers.resize(count * n);
-      frames.absent.assign(count * n, 0);
-      // Constant velocity: the same expression as DynamicScene::predictedPosition, from the
-      // kinematics at the scene time read once per obstacle instead of once per time.
-      if (predicted) {
-        frames.now_p.resize(n);
-        frames.now_v.resize(n);
-        frames.linear.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-          frames.linear[i] = scene.scene().obstacles[i].motion.kind != MotionKind::Track;
-          if (!bodies[i].moving || !frames.linear[i]) continue;
-          frames.now_p[i] = scene.position(i, scene.time());
-          frames.now_v[i] = scene.velocity(i, scene.time());
-        }
-      }
-      for (std::size_t f = 0; f < count; ++f) {
-        const double t = frames.times[f];
-        Eigen::Vector3d* centers = frames.centers.data() + f * n;
-        char* absent = frames.absent.data() + f * n;
-        for (std::size_t i = 0; i < n; ++i) {
-          if (!bodies[i].moving) {
-            centers[i] = bodies[i].center;  // placed once, never moved
-            absent[i] = bodies[i].absent ? 1 : 0;
-            continue;
-          }
-          absent[i] = (predicted ? scene.predictedPresent(i, t) : scene.present(i, t)) ? 0 : 1;
-          if (predicted && (!frames.linear[i] || fitted())) {
-            // A recorded track predicts from its samples, a fitted motion from its history.
-            Eigen::Vector3d c = predictedCentre(scene, i, t);
-            if (dim == 2) c.z() = 0.0;
-            centers[i] = c;
-            continue;
-          }
-          Eigen::Vector3d c =
-              predicted ? Eigen::Vector3d(frames.now_p[i] + frames.now_v[i] * (t - scene.time()))
-                        : Eigen::Vector3d(scene.position(i, t));
-          if (dim == 2) c.z() = 0.0;
-          centers[i] = c;
-        }
-      }
       // Groups of consecutive times within frame_group_span of the group's first.
       frames.group.resize(count);
       frames.groups = 0;
@@ -602,13 +725,101 @@ struct SceneDistance::Impl {
         frames.slot_time[h] = static_cast<int>(f);
       }
     }
-    chooseIncluded(cutoff);
+    poseIncluded(scene, cutoff);
     frames.cutoff = -1.0;  // no grids (few obstacles, or no finite cut-off to build them for)
     if (grid.enabled && cutoff <= kGridMaxCutoff) {
       frames.cutoff = std::max(cutoff, 0.0);
       for (int g = 0; g < frames.groups; ++g) buildGroupGrid(g, frames.cutoff);
     }
     frames.active = true;
+  }
+
+  // Chooses the included bodies and makes their centres at every prepared time. Without a
+  // region: every body. With one: the bodies that come within the cut-off of the region at one
+  // of the times, found through the reach index, so that only those (not the scene's) are posed.
+  void poseIncluded(const DynamicScene& scene, double cutoff) {
+    const bool predicted = options.poses == SceneDistanceOptions::Poses::Predicted;
+    const std::size_t count = frames.times.size();
+    frames.include_cutoff = std::max(cutoff, 0.0);
+    std::vector<std::size_t>& posed = frames.posed;
+    if (frames.region && count > 0) {
+      const double pad = frames.include_cutoff + kQueryMargin;
+      nearBodies(scene, predicted, frames.times.front(), frames.times.back(), frames.region_lo,
+                 frames.region_hi, pad, true, posed);
+    } else {
+      posed.resize(bodies.size());
+      for (std::size_t i = 0; i < posed.size(); ++i) posed[i] = i;
+    }
+    const std::size_t p = posed.size();
+    // Constant velocity: the same expression as DynamicScene::predictedPosition, from the
+    // kinematics at the scene time read once per obstacle instead of once per time.
+    if (predicted) {
+      frames.now_p.resize(p);
+      frames.now_v.resize(p);
+      frames.linear.resize(p);
+      for (std::size_t k = 0; k < p; ++k) {
+        const std::size_t i = posed[k];
+        frames.linear[k] = scene.scene().obstacles[i].motion.kind != MotionKind::Track;
+        if (!bodies[i].moving || !frames.linear[k]) continue;
+        frames.now_p[k] = scene.position(i, scene.time());
+        frames.now_v[k] = scene.velocity(i, scene.time());
+      }
+    }
+    frames.pose_scratch.resize(count * p);
+    frames.absent_scratch.assign(count * p, 0);
+    for (std::size_t f = 0; f < count; ++f) {
+      const double t = frames.times[f];
+      Eigen::Vector3d* centers = frames.pose_scratch.data() + f * p;
+      char* absent = frames.absent_scratch.data() + f * p;
+      for (std::size_t k = 0; k < p; ++k) {
+        const std::size_t i = posed[k];
+        if (!bodies[i].moving) {
+          centers[k] = bodies[i].center;  // placed once, never moved
+          absent[k] = bodies[i].absent ? 1 : 0;
+          continue;
+        }
+        absent[k] = (predicted ? scene.predictedPresent(i, t) : scene.present(i, t)) ? 0 : 1;
+        Eigen::Vector3d c;
+        if (predicted && (!frames.linear[k] || fitted())) {
+          // A recorded track predicts from its samples, a fitted motion from its history.
+          c = predictedCentre(scene, i, t);
+        } else {
+          c = predicted ? Eigen::Vector3d(frames.now_p[k] + frames.now_v[k] * (t - scene.time()))
+                        : Eigen::Vector3d(scene.position(i, t));
+        }
+        if (dim == 2) c.z() = 0.0;
+        centers[k] = c;
+      }
+    }
+    // The exact rule: a body is included when its centre lies within its bound plus the
+    // cut-off of the region at one of the times it is present (every posed body without a
+    // region). Queries outside the region or with a larger cut-off take the unprepared path.
+    frames.keep.clear();
+    for (std::size_t k = 0; k < p; ++k) {
+      const std::size_t i = posed[k];
+      bool near = !frames.region;
+      const double reach_i = bodies[i].bound + frames.include_cutoff + kQueryMargin;
+      const Eigen::Vector3d lo = frames.region_lo.array() - reach_i;
+      const Eigen::Vector3d hi = frames.region_hi.array() + reach_i;
+      for (std::size_t f = 0; !near && f < count; ++f) {
+        if (frames.absent_scratch[f * p + k]) continue;
+        const Eigen::Vector3d& c = frames.pose_scratch[f * p + k];
+        near = (c.head(dim).array() >= lo.head(dim).array()).all() &&
+               (c.head(dim).array() <= hi.head(dim).array()).all();
+      }
+      if (near) frames.keep.push_back(k);
+    }
+    const std::size_t m = frames.keep.size();
+    frames.included.resize(m);
+    for (std::size_t j = 0; j < m; ++j) frames.included[j] = posed[frames.keep[j]];
+    frames.centers.resize(count * m);
+    frames.absent.resize(count * m);
+    for (std::size_t f = 0; f < count; ++f) {
+      for (std::size_t j = 0; j < m; ++j) {
+        frames.centers[f * m + j] = frames.pose_scratch[f * p + frames.keep[j]];
+        frames.absent[f * m + j] = frames.absent_scratch[f * p + frames.keep[j]];
+      }
+    }
   }
 
   // distances() at prepared time f; false (nothing added) for a query the preparation does not
@@ -620,9 +831,9 @@ struct SceneDistance::Impl {
                           (q.head(dim).array() > frames.region_hi.head(dim).array()).any())) {
       return false;
     }
-    const std::size_t n = bodies.size();
-    const Eigen::Vector3d* centers = frames.centers.data() + static_cast<std::size_t>(f) * n;
-    const char* absent = frames.absent.data() + static_cast<std::size_t>(f) * n;
+    const std::size_t m = frames.included.size();
+    const Eigen::Vector3d* centers = frames.centers.data() + static_cast<std::size_t>(f) * m;
+    const char* absent = frames.absent.data() + static_cast<std::size_t>(f) * m;
     ObstacleDistance od;
     if (grid.enabled && cutoff <= kGridMaxCutoff) {
       if (cutoff > frames.cutoff) {  // a larger cut-off than prepared for: rebuild (rare)
@@ -633,17 +844,19 @@ struct SceneDistance::Impl {
       if (cells.valid()) {  // else no grid at this extent: scan
         const auto [first, last] = cells.cell(q);
         for (const std::size_t* it = first; it != last; ++it) {
-          const std::size_t i = frames.included[*it];
-          if (absent[i] || beyondAt(i, q, cutoff, centers[i])) continue;
-          evaluateAt(i, q, centers[i], od);
+          const std::size_t k = *it;
+          const std::size_t i = frames.included[k];
+          if (absent[k] || beyondAt(i, q, cutoff, centers[k])) continue;
+          evaluateAt(i, q, centers[k], od);
           if (od.distance < cutoff) out.push_back(od);
         }
         return true;
       }
     }
-    for (const std::size_t i : frames.included) {
-      if (absent[i] || beyondAt(i, q, cutoff, centers[i])) continue;
-      evaluateAt(i, q, centers[i], od);
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = frames.included[k];
+      if (absent[k] || beyondAt(i, q, cutoff, centers[k])) continue;
+      evaluateAt(i, q, centers[k], od);
       if (od.distance < cutoff) out.push_back(od);
     }
     return true;
@@ -873,6 +1086,7 @@ SceneDistance::SceneDistance(const DynamicScene& scene, SceneDistanceOptions opt
     if (b.moving) m.moving_objects.push_back(b.object.get());
   }
   m.candidates.reserve(n);
+  m.buildReach(s);
   m.map = s.map;
   if (m.map && m.dim != 2) throw std::invalid_argument("SceneDistance: a map needs a 2D scene");
   m.grid.enabled = m.options.use_grid &&
@@ -916,6 +1130,27 @@ bool SceneDistance::obstacleDiscs(double t, std::vector<distance::ObstacleDisc>&
   for (std::size_t i = 0; i < sc.obstacles.size(); ++i) {
     if (!scene_.present(i, t)) continue;
     out.push_back({scene_.position(i, t), sc.obstacles[i].shape.boundingRadius()});
+  }
+  return true;
+}
+
+bool SceneDistance::obstacleDiscsNear(double t, const Eigen::Vector3d& lower,
+                                      const Eigen::Vector3d& upper,
+                                      std::vector<distance::ObstacleDisc>& out) const {
+  out.clear();
+  const Scene& sc = scene_.scene();
+  if (sc.map) return false;
+  Impl& m = *impl_;
+  // True positions, as obstacleDiscs() gives them; only the bodies whose reach box meets the box.
+  m.nearBodies(scene_, false, t, t, lower, upper, 0.0, false, m.reach.scratch);
+  for (const std::size_t i : m.reach.scratch) {
+    if (!scene_.present(i, t)) continue;
+    const Vec3 c = scene_.position(i, t);
+    if ((c.head(m.dim).array() < lower.head(m.dim).array()).any() ||
+        (c.head(m.dim).array() > upper.head(m.dim).array()).any()) {
+      continue;
+    }
+    out.push_back({c, sc.obstacles[i].shape.boundingRadius()});
   }
   return true;
 }
@@ -987,15 +1222,8 @@ double SceneDistance::minDistance(const Eigen::Vector3d& p, double t,
     if (nearest) *nearest = best;
     return best.distance;
   }
-  if (const int f = m.findFrame(scene_, t); f >= 0) {
-    const std::size_t n = m.bodies.size();
-    const Eigen::Vector3d* centers = m.frames.centers.data() + static_cast<std::size_t>(f) * n;
-    const char* absent = m.frames.absent.data() + static_cast<std::size_t>(f) * n;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (absent[i] || m.beyondAt(i, q, best.distance, centers[i])) continue;
-      m.evaluateAt(i, q, centers[i], od);
-      if (od.distance < best.distance) best = od;
-    }
+  if (m.options.narrowphase == SceneDistanceOptions::Narrowphase::Exact) {
+    m.nearestScan(scene_, q, t, best);
     if (nearest) *nearest = best;
     return best.distance;
   }

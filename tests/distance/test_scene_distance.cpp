@@ -551,6 +551,194 @@ TEST(PreparedTimes, NearABoxEqualUnpreparedQueriesInsideAndOutsideIt) {
   checkPreparedTimes(3, 40, Options::Poses::Predicted, 28, true);
 }
 
+// ---- a long route: the reach index behind prepareTimesNear, minDistance, obstacleDiscsNear ----
+
+// A strip `length` m long with static obstacles all along it and moving ones of every motion
+// kind (bounce, some starting outside their range; waypoint loops; random acceleration; recorded
+// tracks that appear late), so that a receding horizon's box sees only a few of them and the
+// others must be left out without changing any answer.
+World routeWorld(int dim, double length, std::mt19937_64& rng) {
+  Scene s = testing::emptyScene(dim);
+  s.workspace.lower = Vec3(0.0, 0.0, 0.0);
+  s.workspace.upper = Vec3(length, 30.0, dim == 3 ? 10.0 : 0.0);
+  s.horizon.duration = 200.0;
+  s.horizon.dt = 0.5;
+  const std::vector<ShapeKind> kinds =
+      dim == 2 ? std::vector<ShapeKind>{ShapeKind::Circle, ShapeKind::Box2D, ShapeKind::Polygon}
+               : std::vector<ShapeKind>{ShapeKind::Sphere, ShapeKind::Box3D, ShapeKind::Cylinder,
+                                        ShapeKind::Capsule};
+  std::uniform_real_distribution<double> along(0.0, length), across(0.0, 30.0), up(0.0, 10.0),
+      u01(0.0, 1.0), vel(-1.5, 1.5), leg(-20.0, 20.0);
+  const auto place = [&]() { return Vec3(along(rng), across(rng), dim == 3 ? up(rng) : 0.0); };
+  const int count = static_cast<int>(length / 2.0);
+  for (int i = 0; i < count; ++i) {
+    Obstacle o = randomObstacle(kinds[static_cast<std::size_t>(i) % kinds.size()], rng);
+    o.center = place();  // shapes (polygon vertices too) are relative to the centre
+    o.name = "o" + std::to_string(i);
+    const int kind = i % 10;  // 0-4 static, then the moving kinds
+    const Vec3 axes(1.0, 1.0, dim == 3 ? 1.0 : 0.0);
+    if (kind == 5) {
+      o.motion.kind = MotionKind::Bounce;
+      o.motion.velocity = Vec3(vel(rng), vel(rng), dim == 3 ? vel(rng) : 0.0);
+      // Every third range lies beside the start: the body travels into it first.
+      const Vec3 shift = i % 3 == 0 ? Vec3(12.0 * axes) : Vec3::Zero();
+      o.motion.lower = o.center + shift - 8.0 * axes;
+      o.motion.upper = o.center + shift + 8.0 * axes;
+    } else if (kind == 6 || kind == 7) {
+      o.motion.kind = MotionKind::Waypoints;
+      for (int k = 0; k < 2 + i % 2; ++k) {
+        o.motion.points.push_back(o.center +
+                                  Vec3(leg(rng), 0.5 * leg(rng), dim == 3 ? 0.2 * leg(rng) : 0.0));
+      }
+      o.motion.speed = 0.5 + 1.5 * u01(rng);
+    } else if (kind == 8) {
+      o.motion.kind = MotionKind::RandomAcceleration;
+      o.motion.initial_velocity = Vec3(vel(rng), vel(rng), dim == 3 ? vel(rng) : 0.0);
+      o.motion.max_acceleration = 1.0;
+      o.motion.max_speed = 1.5;
+    } else if (kind == 9) {
+      o.motion.kind = MotionKind::Track;
+      Vec3 p = o.center;
+      const double first = 10.0 * u01(rng);  // absent before its first sample
+      for (int k = 0; k <= 100; ++k) {
+        o.motion.times.push_back(first + 2.0 * k);
+        o.motion.points.push_back(p);
+        p += 2.0 * Vec3(vel(rng), vel(rng), dim == 3 ? vel(rng) : 0.0);
+      }
+      o.motion.present_from = o.motion.times.front();
+      o.motion.present_until = o.motion.times.back();
+    }
+    s.obstacles.push_back(std::move(o));
+  }
+  World w;
+  w.scene = std::make_shared<const Scene>(std::move(s));
+  w.dynamic = std::make_unique<DynamicScene>(w.scene);
+  return w;
+}
+
+// A robot's box sliding along the route with the scene time, its window's times prepared near
+// it: every distances() query (inside the box, outside it, above the prepared cut-off, at an
+// unprepared time), every minDistance() and every obstacleDiscsNear() must equal an unprepared
+// source's answer to the bit. The queries are drawn near the moving obstacles that are in the
+// box at the query time, and the test insists that some of those were far from the box at the
+// window's first time: a filter that looked at the first time only, or a reachable region that
+// missed part of a motion, drops them and fails here.
+void checkRoute(int dim, Options::Poses poses, double history_window, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  World w = routeWorld(dim, 240.0, rng);
+  Options options;
+  options.poses = poses;
+  options.history_window = history_window;
+  const SceneDistance prepared(*w.dynamic, options), plain(*w.dynamic, options);
+  const bool predicted = poses == Options::Poses::Predicted;
+  const auto centre = [&](std::size_t i, double t) {
+    Vec3 c = predicted ? w.dynamic->predictedPosition(i, t) : w.dynamic->position(i, t);
+    if (dim == 2) c.z() = 0.0;
+    return c;
+  };
+  const double prepared_cutoff = 3.0;
+  std::uniform_real_distribution<double> u01(0.0, 1.0), jitter(-1.5, 1.5);
+  std::vector<ObstacleDistance> a, b;
+  std::vector<distance::ObstacleDisc> near_discs, all_discs;
+  int entered = 0, reported = 0, moving_discs = 0;
+  for (int step = 0; step < 40; ++step) {
+    const double now = w.dynamic->time();
+    const double x = 5.0 + 1.2 * now;  // the robot's progress
+    const Vec3 lo(x - 3.0, 0.0, 0.0), hi(x + 15.0, 30.0, dim == 3 ? 10.0 : 0.0);
+    std::vector<double> times;
+    for (int k = 0; k <= 80; ++k) times.push_back(now + 0.125 * k);
+    prepared.prepareTimesNear(times, prepared_cutoff, lo, hi);
+    // Moving obstacles inside the box at each time, to draw queries near.
+    for (int j = 0; j < 200; ++j) {
+      const bool unprepared = j % 11 == 0;
+      const double t =
+          unprepared ? now + 0.3 + 1e-3 * j : times[static_cast<std::size_t>(j * 7) % times.size()];
+      std::vector<std::size_t> inside;
+      for (std::size_t i = 0; i < w.scene->obstacles.size(); ++i) {
+        if (!w.scene->obstacles[i].isMoving()) continue;
+        const Vec3 c = centre(i, t);
+        if ((c.head(dim).array() >= lo.head(dim).array()).all() &&
+            (c.head(dim).array() <= hi.head(dim).array()).all()) {
+          inside.push_back(i);
+        }
+      }
+      Vec3 p;
+      if (j % 8 == 7) {  // outside the promised box: the exact slow path
+        p = Vec3(x + 40.0 + 100.0 * u01(rng), 30.0 * u01(rng), dim == 3 ? 10.0 * u01(rng) : 0.0);
+      } else if (!inside.empty() && j % 2 == 0) {
+        p = centre(inside[static_cast<std::size_t>(j) % inside.size()], t) +
+            Vec3(jitter(rng), jitter(rng), dim == 3 ? jitter(rng) : 0.0);
+        p = p.cwiseMax(lo).cwiseMin(hi);
+      } else {
+        p = lo + (hi - lo).cwiseProduct(Vec3(u01(rng), u01(rng), u01(rng)));
+      }
+      if (dim == 2) p.z() = 0.0;
+      const double cutoff = j % 9 == 0 ? 5.0 : prepared_cutoff * u01(rng);
+      prepared.distances(p, cutoff, t, a);
+      plain.distances(p, cutoff, t, b);
+      ASSERT_EQ(a.size(), b.size()) << "step " << step << " t " << t << " p " << p.transpose();
+      for (std::size_t k = 0; k < a.size(); ++k) {
+        ASSERT_EQ(a[k].obstacle, b[k].obstacle);
+        ASSERT_EQ(a[k].distance, b[k].distance);
+        ASSERT_EQ(a[k].gradient, b[k].gradient);
+        // Far from the box when the window starts, in it by now.
+        const std::size_t i = b[k].obstacle;
+        const Vec3 c0 = centre(i, times.front());
+        const double room = prepared_cutoff + w.scene->obstacles[i].shape.boundingRadius();
+        if (w.scene->obstacles[i].isMoving() &&
+            ((c0.head(dim).array() < lo.head(dim).array() - room).any() ||
+             (c0.head(dim).array() > hi.head(dim).array() + room).any())) {
+          ++entered;
+        }
+      }
+      reported += static_cast<int>(b.size());
+      ObstacleDistance na, nb;
+      ASSERT_EQ(prepared.minDistance(p, t, &na), plain.minDistance(p, t, &nb)) << "t " << t;
+      ASSERT_EQ(na.obstacle, nb.obstacle);
+      ASSERT_EQ(na.gradient, nb.gradient);
+    }
+    // The class bookkeeping's discs near a box, against all of them filtered by hand.
+    const Vec3 dlo = lo - Vec3(10.0, 10.0, 0.0), dhi = hi + Vec3(10.0, 10.0, 0.0);
+    ASSERT_TRUE(prepared.obstacleDiscsNear(now, dlo, dhi, near_discs));
+    ASSERT_TRUE(plain.obstacleDiscs(now, all_discs));
+    std::size_t k = 0;
+    for (const distance::ObstacleDisc& d : all_discs) {
+      if ((d.centre.head(dim).array() < dlo.head(dim).array()).any() ||
+          (d.centre.head(dim).array() > dhi.head(dim).array()).any()) {
+        continue;
+      }
+      ASSERT_LT(k, near_discs.size());
+      ASSERT_EQ(near_discs[k].centre, d.centre);
+      ASSERT_EQ(near_discs[k].radius, d.radius);
+      ++k;
+    }
+    ASSERT_EQ(k, near_discs.size());
+    for (std::size_t i = 0; i < w.scene->obstacles.size(); ++i) {
+      const Vec3 c = w.dynamic->position(i, now);
+      if (w.scene->obstacles[i].isMoving() && w.dynamic->present(i, now) &&
+          (c.head(dim).array() >= dlo.head(dim).array()).all() &&
+          (c.head(dim).array() <= dhi.head(dim).array()).all()) {
+        ++moving_discs;
+      }
+    }
+    w.dynamic->advance(3.0);
+  }
+  EXPECT_GT(reported, 1000);    // not vacuous
+  EXPECT_GT(entered, 10);       // obstacles that came into the box during a window
+  EXPECT_GT(moving_discs, 40);  // moving obstacles among the discs near the box
+}
+
+TEST(ReachIndex, PreparedNearASlidingBoxOnALongRouteEqualsUnprepared2D) {
+  checkRoute(2, Options::Poses::True, 0.0, 41);
+  checkRoute(2, Options::Poses::Predicted, 0.0, 42);
+  checkRoute(2, Options::Poses::Predicted, 1.0, 43);  // fitted velocities
+}
+
+TEST(ReachIndex, PreparedNearASlidingBoxOnALongRouteEqualsUnprepared3D) {
+  checkRoute(3, Options::Poses::True, 0.0, 44);
+  checkRoute(3, Options::Poses::Predicted, 0.0, 45);
+}
+
 TEST(PreparedTimes, QueriesDoNotAllocate) {
   std::mt19937_64 rng(12);
   World w = makeWorld(2, randomScene(2, 60, 0.7, rng));

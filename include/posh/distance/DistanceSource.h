@@ -68,6 +68,26 @@ class DistanceSource {
     out.clear();
     return false;
   }
+  /// The same, only the discs whose reference point lies in the box [lower, upper] [m] (on the
+  /// first dimension() axes), still in index order: what class bookkeeping near a receding
+  /// horizon's graph needs, at a cost a source may make follow the box instead of the scene.
+  /// Default: obstacleDiscs(), then the box filter.
+  virtual bool obstacleDiscsNear(double t, const Eigen::Vector3d& lower,
+                                 const Eigen::Vector3d& upper,
+                                 std::vector<ObstacleDisc>& out) const {
+    if (!obstacleDiscs(t, out)) return false;
+    const int d = dimension();
+    std::size_t kept = 0;
+    for (const ObstacleDisc& disc : out) {
+      if ((disc.centre.head(d).array() < lower.head(d).array()).any() ||
+          (disc.centre.head(d).array() > upper.head(d).array()).any()) {
+        continue;
+      }
+      out[kept++] = disc;
+    }
+    out.resize(kept);
+    return true;
+  }
 
   /// Workspace dimension, 2 or 3.
   virtual int dimension() const = 0;

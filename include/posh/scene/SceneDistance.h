@@ -104,6 +104,9 @@ class SceneDistance final : public DistanceSource {
 
   void distances(const Eigen::Vector3d& p, double cutoff, double t,
                  std::vector<ObstacleDistance>& out) const override;
+  /// With the exact narrowphase a scan in index order that makes a moving obstacle's pose at t
+  /// only when its reachable region (true poses) could hold a nearer point, and moves no cached
+  /// pose; with FCL's, the cached poses of time t.
   double minDistance(const Eigen::Vector3d& p, double t,
                      ObstacleDistance* nearest = nullptr) const override;
   int dimension() const override;
@@ -111,6 +114,11 @@ class SceneDistance final : public DistanceSource {
   /// time the prediction is the same) with their shapes' bounding radii; false for a scene with
   /// an occupancy map, whose walls have no centre.
   bool obstacleDiscs(double t, std::vector<distance::ObstacleDisc>& out) const override;
+  /// The same near a box: only the obstacles whose reachable region (SceneDistance builds one
+  /// per obstacle from its motion, over all time) meets the box have their positions made, so
+  /// the cost follows the obstacles near the box, not the scene's.
+  bool obstacleDiscsNear(double t, const Eigen::Vector3d& lower, const Eigen::Vector3d& upper,
+                         std::vector<distance::ObstacleDisc>& out) const override;
   /// Poses every obstacle at each of `times` (true or predicted, as the options say) and builds
   /// one broadphase grid per group of nearby times (SceneDistanceOptions::frame_group_span) over
   /// the obstacles swept through the group. Queries at exactly one of these times then cost what
@@ -119,7 +127,10 @@ class SceneDistance final : public DistanceSource {
   /// bit-identical either way. Calling it again with the same times (and scene time) is free.
   void prepareTimes(const std::vector<double>& times, double cutoff) const override;
   /// Only the obstacles that come within the cut-off of the box at one of the times enter the
-  /// prepared grids; the poses are still made for all (minDistance() reads them).
+  /// prepared grids, and only they are posed: the candidates come from each obstacle's
+  /// reachable region (static obstacles through a cell grid, moving ones by the box of their
+  /// motion, or of their constant-velocity prediction over the times), so the cost follows the
+  /// obstacles near the box, not the scene's.
   void prepareTimesNear(const std::vector<double>& times, double cutoff,
                         const Eigen::Vector3d& lower, const Eigen::Vector3d& upper) const override;
 
