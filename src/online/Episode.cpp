@@ -89,30 +89,49 @@ std::vector<std::vector<Vector3d>> graphEdges(const graph::TrajectoryGraph& g, i
 // respect to the obstacles as they are now: this step's full path and the previous step's are
 // both read against this instant's obstacle centres, so an obstacle merely moving past does not
 // count as a switch.
+//
+// Both paths share the executed prefix up to the previous step's position, and words are
+// reduced words of a free group: w(P X) == w(P Y) exactly when w(X) == w(Y). So the switch test
+// reads only the two tails from that position (the previous plan, and the last executed
+// segment with this plan), a cost that does not grow with the distance travelled; the full
+// word, O(travelled x obstacles), is made only for a recorded step's signature.
 class HomotopyTracker {
  public:
   explicit HomotopyTracker(std::size_t obstacles) : centres_(obstacles) {}
 
-  // Sets record.signature and record.homotopy_switch; true on a switch.
+  // Sets record.homotopy_switch, and record.signature when `full_signature`; true on a switch.
   bool update(const scene::DynamicScene& dyn, double t, const std::vector<Vector3d>& travelled,
               const std::vector<Vector3d>& plan, const Vector3d& goal, bool first,
-              StepRecord& record) {
+              bool full_signature, StepRecord& record) {
     for (std::size_t i = 0; i < centres_.size(); ++i) centres_[i] = dyn.position(i, t).head<2>();
-    std::vector<Eigen::Vector2d> full;
-    for (const auto& p : travelled) full.push_back(p.head<2>());
-    for (const auto& p : plan) full.push_back(p.head<2>());
-    full.push_back(goal.head<2>());
-    const homotopy::Word word = homotopy::signature(full, centres_);
-    record.signature = homotopy::toString(word);
-    const bool switched = !first && word != homotopy::signature(previous_, centres_);
+    // This step's tail: from the previous step's position (the common prefix's end) on.
+    tail_.clear();
+    if (!first && travelled.size() >= 2) tail_.push_back(travelled[travelled.size() - 2].head<2>());
+    tail_.push_back(travelled.back().head<2>());
+    for (const auto& p : plan) tail_.push_back(p.head<2>());
+    tail_.push_back(goal.head<2>());
+    const bool switched =
+        !first && homotopy::signature(tail_, centres_) != homotopy::signature(previous_, centres_);
     record.homotopy_switch = switched;
-    previous_ = std::move(full);
+    if (full_signature) {
+      std::vector<Eigen::Vector2d> full;
+      for (const auto& p : travelled) full.push_back(p.head<2>());
+      for (const auto& p : plan) full.push_back(p.head<2>());
+      full.push_back(goal.head<2>());
+      record.signature = homotopy::toString(homotopy::signature(full, centres_));
+    }
+    // The previous tail for the next step: from this step's position on.
+    previous_.clear();
+    previous_.push_back(travelled.back().head<2>());
+    for (const auto& p : plan) previous_.push_back(p.head<2>());
+    previous_.push_back(goal.head<2>());
     return switched;
   }
 
  private:
   std::vector<Eigen::Vector2d> centres_;
-  std::vector<Eigen::Vector2d> previous_;  // last step's executed prefix + plan
+  std::vector<Eigen::Vector2d> tail_;      // this step's path from the previous position
+  std::vector<Eigen::Vector2d> previous_;  // last step's path from its position
 };
 
 }  // namespace
@@ -472,7 +491,8 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
       tally.add(p, t + s * dt, steps::checkSample(truth, *sc, p, t + s * dt), result);
     }
 
-    if (d == 2 && homotopy.update(*dyn, t, travelled, motion.plan, sc->goal, step == 0, record)) {
+    if (d == 2 && homotopy.update(*dyn, t, travelled, motion.plan, sc->goal, step == 0,
+                                  options.record, record)) {
       ++m.homotopy_switches;
     }
     if (options.record) {

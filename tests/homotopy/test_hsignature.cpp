@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "posh/homotopy/HSignature.h"
 
@@ -75,4 +76,43 @@ TEST(HSignature, TouchingARayWithoutCrossingAddsNothing) {
   EXPECT_TRUE(signature({{0, 5}, {5, 5}, {0, 6}}, {{5, 0}}).empty());
   // Ending exactly on the line counts as the right side, consistently.
   EXPECT_EQ(signature({{0, 5}, {5, 5}, {6, 5}}, {{5, 0}}), (Word{{0, 1}}));
+}
+
+// The episode's switch test (online/Episode.cpp, HomotopyTracker) compares two paths that share
+// an executed prefix by their tails alone: words are reduced words of a free group, so
+// w(P X) == w(P Y) exactly when w(X) == w(Y), X and Y the polylines from the prefix's last
+// point. Checked against the full words on random wandering prefixes (which cross many rays
+// and leave letters that the tails can cancel) and tails that are often equal in class.
+TEST(HSignature, PathsWithACommonPrefixCompareByTheirTails) {
+  std::mt19937_64 rng(61);
+  std::uniform_real_distribution<double> u(-10.0, 10.0), step(-3.0, 3.0);
+  int equal = 0, different = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<Vector2d> centres;
+    for (int k = 0; k < 12; ++k) centres.emplace_back(u(rng), u(rng));
+    std::vector<Vector2d> prefix{Vector2d(u(rng), u(rng))};
+    for (int k = 0; k < 30; ++k) prefix.push_back(prefix.back() + Vector2d(step(rng), step(rng)));
+    const Vector2d goal(u(rng), u(rng));
+    // Two tails from the prefix's end to the goal; every other trial the second is the first
+    // nudged, so that equal classes are common.
+    const auto tail = [&](int points) {
+      std::vector<Vector2d> t{prefix.back()};
+      for (int k = 0; k < points; ++k) t.push_back(t.back() + Vector2d(step(rng), step(rng)));
+      t.push_back(goal);
+      return t;
+    };
+    const std::vector<Vector2d> x = tail(6);
+    std::vector<Vector2d> y = trial % 2 == 0 ? x : tail(6);
+    if (trial % 2 == 0) {
+      for (std::size_t k = 1; k + 1 < y.size(); ++k) y[k] += Vector2d(0.05 * step(rng), 0.0);
+    }
+    std::vector<Vector2d> px = prefix, py = prefix;
+    px.insert(px.end(), x.begin() + 1, x.end());
+    py.insert(py.end(), y.begin() + 1, y.end());
+    const bool full_equal = signature(px, centres) == signature(py, centres);
+    EXPECT_EQ(full_equal, signature(x, centres) == signature(y, centres)) << "trial " << trial;
+    (full_equal ? equal : different) += 1;
+  }
+  EXPECT_GT(equal, 50);  // both outcomes occur
+  EXPECT_GT(different, 50);
 }
