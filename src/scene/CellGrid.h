@@ -26,7 +26,9 @@ class CellGrid {
   static constexpr std::size_t kMaxItems = std::size_t{1} << 20;
 
   /// Builds the grid over boxes [lo[i], hi[i]], i < n, in `dim` (2 or 3) axes (z ignored in 2D),
-  /// with cells of at least `min_edge` [m]: the finest cells within both budgets. Reuses its
+  /// with cells of at least `min_edge` [m]: the finest cells within both budgets (at most
+  /// `max_cells` cells, capped at kMaxCells: a grid rebuilt often over few boxes spread far
+  /// apart asks for fewer, so that its cost follows the boxes, not their extent). Reuses its
   /// buffers, so rebuilding a grid of the same size does not allocate. Returns false, and
   /// leaves the grid invalid (valid() false: the caller scans instead), when the boxes' extent
   /// is not finite in double precision, e.g. a scene built in code with obstacles near +-1e308
@@ -34,7 +36,9 @@ class CellGrid {
   /// computed in double and compared before any conversion, so it never overflows an int, and
   /// the coarsening loop is bounded.
   bool build(int dim, const Eigen::Vector3d* lo, const Eigen::Vector3d* hi, std::size_t n,
-             double min_edge) {
+             double min_edge, std::size_t max_cells = kMaxCells) {
+    const double cell_budget =
+        static_cast<double>(std::max<std::size_t>(1, std::min(max_cells, kMaxCells)));
     dim_ = dim;
     valid_ = false;
     Eigen::Vector3d all_lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -66,7 +70,7 @@ class CellGrid {
       inv_cell_ = 1.0 / edge;
       double count = 1.0;
       for (int a = 0; a < dim; ++a) count *= std::floor((all_hi[a] - all_lo[a]) / edge) + 1.0;
-      if (!(count <= static_cast<double>(kMaxCells))) continue;
+      if (!(count <= cell_budget)) continue;
       cells = 1;
       for (int a = 0; a < dim; ++a) {
         size_[a] = static_cast<int>(std::floor((all_hi[a] - all_lo[a]) / edge)) + 1;

@@ -38,6 +38,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "CellGrid.h"
@@ -211,16 +212,26 @@ struct SceneDistance::Impl {
   bool tree_stale = false;  // moving objects' AABBs changed since the last tree refit
   int queries_since_move = 0;
 
-  // Uniform cell grid over the obstacles at the cached poses: cell k lists (ascending) every
-  // obstacle whose bounding ball, inflated by `cutoff`, overlaps the cell.
+  // Uniform cell grids for the unprepared distances(): cell k lists (ascending) every obstacle
+  // whose bounding ball, inflated by `cutoff`, overlaps the cell. The static obstacles' grid is
+  // built once per cut-off (they never move); the moving ones' at the cached poses, with a cell
+  // budget that follows their count, so that a new query time costs what the moving obstacles
+  // cost, not the scene's extent (a long route's static obstacles made the one grid over all of
+  // them 2^16 cells wide, rebuilt at every time). Items index reach.static_ids / moving_ids.
   struct Grid {
     bool enabled = false;  // options and obstacle count allow it
     bool valid = false;    // built for the current poses
     int queries_since_move = 0;
     double cutoff = 0.0;  // built for query cut-offs up to this [m]
+    bool broken = false;  // no grid at the moving obstacles' extent: they are scanned
     detail::CellGrid cells;
-    std::vector<Eigen::Vector3d> lo, hi;  // the inflated balls' boxes (scratch of buildGrid)
+    std::vector<Eigen::Vector3d> lo, hi;  // the inflated balls' boxes (scratch of buildCells)
   } grid;
+  struct StaticGrid {
+    bool valid = false;
+    double cutoff = 0.0;  // built for query cut-offs up to this [m]
+    detail::CellGrid cells;
+  } static_grid;
 
   // Prepared query times (prepareTimes): every obstacle's centre at each time (rotations never
   // change with time), and one grid per group of consecutive times over the obstacles' inflated
@@ -263,6 +274,7 @@ struct SceneDistance::Impl {
     bool statics_valid = false;           // else the static bodies are tested one by one
     std::vector<std::size_t> static_ids;  // ascending
     std::vector<std::size_t> moving_ids;  // ascending; also static bodies without a finite box
+    std::vector<std::size_t> moving_seq;  // 0, 1, ... moving_ids.size() - 1
     std::vector<unsigned> stamp;          // per body: the query that last listed it
     unsigned epoch = 0;
     std::vector<std::size_t> scratch;  // obstacleDiscsNear's bodies
@@ -550,6 +562,8 @@ struct SceneDistance::Impl {
     reach.statics_valid =
         reach.statics.build(dim, ball_lo.data(), ball_hi.data(), ball_lo.size(), kReachCell);
     reach.stamp.assign(n, 0);
+    reach.moving_seq.resize(reach.moving_ids.size());
+    for (std::size_t k = 0; k < reach.moving_seq.size(); ++k) reach.moving_seq[k] = k;
   }
 
   // Room added to a reach box around its corner x against rounding in the motions [m]: far
@@ -902,36 +916,57 @@ struct SceneDistance::Impl {
     grid.queries_since_move = 0;
   }
 
-  // Builds the cell grid for queries up to `cutoff`; false (grid left invalid) when the
-  // obstacles' extent is not finite in double precision (CellGrid::build).
-  bool buildGrid(double cutoff) {
+  // Builds `cells` over the bodies `ids` (at their cached poses) for queries up to `cutoff`,
+  // with at most max_cells cells; false when their extent is not finite in double precision
+  // (CellGrid::build).
+  bool buildCells(detail::CellGrid& cells, const std::vector<std::size_t>& ids, double cutoff,
+                  std::size_t max_cells) {
     const double c = std::max(cutoff, 0.0) + kQueryMargin;
-    const std::size_t n = bodies.size();
+    const std::size_t n = ids.size();
     grid.lo.resize(n);
     grid.hi.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const Eigen::Vector3d r = Eigen::Vector3d::Constant(bodies[i].bound + c);
-      grid.lo[i] = bodies[i].center - r;
-      grid.hi[i] = bodies[i].center + r;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Body& b = bodies[ids[k]];
+      const Eigen::Vector3d r = Eigen::Vector3d::Constant(b.bound + c);
+      grid.lo[k] = b.center - r;
+      grid.hi[k] = b.center + r;
     }
-    if (!grid.cells.build(dim, grid.lo.data(), grid.hi.data(), n, c)) return false;
-    grid.cutoff = cutoff;
-    grid.valid = true;
+    return cells.build(dim, grid.lo.data(), grid.hi.data(), n, c, max_cells);
+  }
+
+  // Whether a query with this cut-off may use the grids (the static obstacles' is built or
+  // widened here); false when the grids are off or cannot be built (then the tree or the scan
+  // answers every query).
+  bool useGrid(double cutoff) {
+    if (!grid.enabled || !(cutoff <= kGridMaxCutoff)) return false;
+    if (static_grid.valid && cutoff <= static_grid.cutoff) return true;
+    const double c = static_grid.valid ? std::max(cutoff, static_grid.cutoff) : cutoff;
+    if (!buildCells(static_grid.cells, reach.static_ids, c, detail::CellGrid::kMaxCells)) {
+      grid.enabled = false;
+      static_grid.valid = false;
+      return false;
+    }
+    static_grid.cutoff = c;
+    static_grid.valid = true;
     return true;
   }
 
-  // Whether a query with this cut-off may use the grid; (re)builds it once enough queries were
-  // made at the current poses, or when the cut-off grew.
-  bool useGrid(double cutoff) {
-    if (!grid.enabled || !(cutoff <= kGridMaxCutoff)) return false;
+  // Whether the moving obstacles' grid answers this query (else they are scanned); (re)builds
+  // it once enough queries were made at the current poses, or when the cut-off grew.
+  bool useMovingGrid(double cutoff) {
+    if (grid.broken) return false;
     if (grid.valid && cutoff <= grid.cutoff) return true;
     if (!grid.valid && grid.queries_since_move++ < options.broadphase_refresh_after) return false;
-    if (!buildGrid(grid.valid ? std::max(cutoff, grid.cutoff) : cutoff)) {
-      // No grid at this extent: the tree or the scan answers every query instead.
-      grid.enabled = false;
+    const double c = grid.valid ? std::max(cutoff, grid.cutoff) : cutoff;
+    const std::size_t budget = std::max<std::size_t>(64, 16 * reach.moving_ids.size());
+    if (!buildCells(grid.cells, reach.moving_ids, c,
+                    std::min(budget, detail::CellGrid::kMaxCells))) {
+      grid.broken = true;
       grid.valid = false;
       return false;
     }
+    grid.cutoff = c;
+    grid.valid = true;
     return true;
   }
 
@@ -1091,7 +1126,7 @@ SceneDistance::SceneDistance(const DynamicScene& scene, SceneDistanceOptions opt
   if (m.map && m.dim != 2) throw std::invalid_argument("SceneDistance: a map needs a 2D scene");
   m.grid.enabled = m.options.use_grid &&
                    n >= static_cast<std::size_t>(std::max(0, m.options.grid_min_obstacles));
-  if (m.grid.enabled) {  // buildGrid's scratch, so that a query never allocates it
+  if (m.grid.enabled) {  // buildCells' scratch, so that a query never allocates it
     m.grid.lo.resize(n);
     m.grid.hi.resize(n);
   }
@@ -1180,10 +1215,20 @@ void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
   }
   m.ensurePoses(scene_, t);
   if (m.useGrid(cutoff)) {
-    const auto [first, last] = m.grid.cells.cell(q);
-    for (const std::size_t* it = first; it != last; ++it) {
-      if (m.beyond(*it, q, cutoff)) continue;
-      m.evaluate(*it, q, od);
+    // The static obstacles' cell and the moving ones' (their cell, or all of them), merged in
+    // index order.
+    auto [s, s_end] = m.static_grid.cells.cell(q);
+    const std::size_t* v = m.reach.moving_seq.data();
+    const std::size_t* v_end = v + m.reach.moving_seq.size();
+    if (m.useMovingGrid(cutoff)) std::tie(v, v_end) = m.grid.cells.cell(q);
+    constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
+    while (s != s_end || v != v_end) {
+      const std::size_t a = s != s_end ? m.reach.static_ids[*s] : kNone;
+      const std::size_t b = v != v_end ? m.reach.moving_ids[*v] : kNone;
+      const std::size_t i = a < b ? a : b;
+      (a < b ? s : v)++;
+      if (m.beyond(i, q, cutoff)) continue;
+      m.evaluate(i, q, od);
       if (od.distance < cutoff) out.push_back(od);
     }
   } else if (m.useTree()) {
