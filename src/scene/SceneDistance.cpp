@@ -33,6 +33,7 @@
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/narrowphase/distance.h>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -73,6 +74,12 @@ constexpr double kQueryMargin = 1.0e-6;
 // The largest cut-off the cell grids are built for [m] (a larger cut-off, e.g. infinity, scans
 // every obstacle instead). Cell sizes and budgets: CellGrid.h.
 constexpr double kGridMaxCutoff = 50.0;
+
+// The unprepared path's grids over the static obstacles: one per cut-off class, the first for
+// cut-offs up to kStaticGridFirstCutoff [m], each next for twice that (the last up to
+// kGridMaxCutoff).
+constexpr int kStaticGridLevels = 8;
+constexpr double kStaticGridFirstCutoff = 0.5;
 
 // Smallest cell edge of the reach index's grid over the static obstacles [m]: a receding
 // horizon's box (tens of metres) then spans tens of cells, not thousands.
@@ -227,11 +234,13 @@ struct SceneDistance::Impl {
     detail::CellGrid cells;
     std::vector<Eigen::Vector3d> lo, hi;  // the inflated balls' boxes (scratch of buildCells)
   } grid;
+  // One static grid per cut-off class (kStaticGridCutoffs), so that the few wide queries of a
+  // space-time search's large blocks do not leave the narrow ones scanning long cell lists.
   struct StaticGrid {
     bool valid = false;
-    double cutoff = 0.0;  // built for query cut-offs up to this [m]
     detail::CellGrid cells;
-  } static_grid;
+  };
+  std::array<StaticGrid, kStaticGridLevels> static_grids;
 
   // Prepared query times (prepareTimes): every obstacle's centre at each time (rotations never
   // change with time), and one grid per group of consecutive times over the obstacles' inflated
@@ -934,21 +943,26 @@ struct SceneDistance::Impl {
     return cells.build(dim, grid.lo.data(), grid.hi.data(), n, c, max_cells);
   }
 
-  // Whether a query with this cut-off may use the grids (the static obstacles' is built or
-  // widened here); false when the grids are off or cannot be built (then the tree or the scan
-  // answers every query).
-  bool useGrid(double cutoff) {
-    if (!grid.enabled || !(cutoff <= kGridMaxCutoff)) return false;
-    if (static_grid.valid && cutoff <= static_grid.cutoff) return true;
-    const double c = static_grid.valid ? std::max(cutoff, static_grid.cutoff) : cutoff;
-    if (!buildCells(static_grid.cells, reach.static_ids, c, detail::CellGrid::kMaxCells)) {
-      grid.enabled = false;
-      static_grid.valid = false;
-      return false;
+  // The static obstacles' grid for queries with this cut-off (built here once per cut-off
+  // class); null when the grids are off or cannot be built (then the tree or the scan answers
+  // every query).
+  const detail::CellGrid* staticGrid(double cutoff) {
+    if (!grid.enabled || !(cutoff <= kGridMaxCutoff)) return nullptr;
+    int level = 0;
+    double c = kStaticGridFirstCutoff;
+    while (c < cutoff && level + 1 < kStaticGridLevels) {
+      c *= 2.0;
+      ++level;
     }
-    static_grid.cutoff = c;
-    static_grid.valid = true;
-    return true;
+    c = std::min(std::max(c, cutoff), kGridMaxCutoff);
+    StaticGrid& g = static_grids[static_cast<std::size_t>(level)];
+    if (g.valid) return &g.cells;
+    if (!buildCells(g.cells, reach.static_ids, c, detail::CellGrid::kMaxCells)) {
+      grid.enabled = false;
+      return nullptr;
+    }
+    g.valid = true;
+    return &g.cells;
   }
 
   // Whether the moving obstacles' grid answers this query (else they are scanned); (re)builds
@@ -1214,10 +1228,10 @@ void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
     return add_map();
   }
   m.ensurePoses(scene_, t);
-  if (m.useGrid(cutoff)) {
+  if (const detail::CellGrid* statics = m.staticGrid(cutoff)) {
     // The static obstacles' cell and the moving ones' (their cell, or all of them), merged in
     // index order.
-    auto [s, s_end] = m.static_grid.cells.cell(q);
+    auto [s, s_end] = statics->cell(q);
     const std::size_t* v = m.reach.moving_seq.data();
     const std::size_t* v_end = v + m.reach.moving_seq.size();
     if (m.useMovingGrid(cutoff)) std::tie(v, v_end) = m.grid.cells.cell(q);
