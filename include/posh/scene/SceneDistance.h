@@ -1,7 +1,8 @@
 #pragma once
 // Exact signed distances from a robot sphere centre to the obstacles of a DynamicScene, through
 // FCL 0.7 with its defects worked around (docs/design.md §7):
-//  - broadphase: a uniform cell grid over the obstacles' bounding balls at the cached poses
+//  - broadphase: uniform cell grids over the obstacles' bounding balls, the static ones' built
+//    once per cut-off class, the moving ones' at the cached poses
 //    (SceneDistanceOptions::use_grid, the default for finite cut-offs from 8 obstacles up), else
 //    an FCL dynamic AABB tree over the obstacles (AABBs recomputed after every transform change,
 //    as setTransform does not refresh them) with a custom callback that gathers every obstacle
@@ -28,8 +29,9 @@ using distance::DistanceSource;
 using distance::ObstacleDistance;
 
 struct SceneDistanceOptions {
-  /// Use a uniform cell grid over the obstacles' bounding balls (rebuilt lazily when the poses
-  /// change, see broadphase_refresh_after) for distances() with a finite cut-off; it takes
+  /// Use uniform cell grids over the obstacles' bounding balls (the static obstacles' once per
+  /// cut-off class, the moving ones' rebuilt lazily when the poses change, see
+  /// broadphase_refresh_after) for distances() with a finite cut-off; it takes
   /// precedence over the AABB tree. A query then tests only its cell's obstacles (exact: results
   /// are identical to the scan). The grid is the fastest of the three on the forest scenes and
   /// at 200 obstacles; measure with `build/perf_distance --benchmark_filter=distances/`.
@@ -59,9 +61,10 @@ struct SceneDistanceOptions {
   /// to rounding; the FCL path exists to cross-check and benchmark FCL.
   enum class Narrowphase { Exact, FclClosedForm } narrowphase = Narrowphase::Exact;
   /// With moving obstacles: after the query time changes, the broadphase tree is refitted (and
-  /// the grid rebuilt) only once this many queries have been made at the new time; until then
-  /// those queries test every obstacle (exact either way: results are identical). Refitting costs
-  /// about 0.5 us of CPU per moving obstacle, as much as a hundred brute-force queries
+  /// the moving obstacles' grid rebuilt) only once this many queries have been made at the new
+  /// time; until then those queries test every (moving) obstacle (exact either way: results are
+  /// identical). Refitting costs about 0.5 us of CPU per moving obstacle, as much as a hundred
+  /// brute-force queries
   /// (perf_distance: distances/synthetic_forest_200/moving/broadphase_refit/exact minus
   /// .../moving/brute/exact, 114 us per refit of 200 obstacles, against 0.95 us per
   /// .../static/brute/exact query; Release build, 2 shared cores), so alternating query times
