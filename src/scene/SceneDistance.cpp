@@ -220,9 +220,9 @@ struct SceneDistance::Impl {
   int queries_since_move = 0;
 
   // Uniform cell grids for the unprepared distances(): cell k lists (ascending) every obstacle
-  // whose bounding ball, inflated by `cutoff`, overlaps the cell. The static obstacles' grid is
-  // built once per cut-off (they never move); the moving ones' at the cached poses, with a cell
-  // budget that follows their count, so that a new query time costs what the moving obstacles
+  // whose bounding ball, inflated by `cutoff`, overlaps the cell. The static obstacles' grids are
+  // built once per cut-off class (they never move); the moving ones' at the cached poses, with a
+  // cell budget that follows their count, so that a new query time costs what the moving obstacles
   // cost, not the scene's extent (a long route's static obstacles made the one grid over all of
   // them 2^16 cells wide, rebuilt at every time). Items index reach.static_ids / moving_ids.
   struct Grid {
@@ -234,7 +234,7 @@ struct SceneDistance::Impl {
     detail::CellGrid cells;
     std::vector<Eigen::Vector3d> lo, hi;  // the inflated balls' boxes (scratch of buildCells)
   } grid;
-  // One static grid per cut-off class (kStaticGridCutoffs), so that the few wide queries of a
+  // One static grid per cut-off class (kStaticGridLevels), so that the few wide queries of a
   // space-time search's large blocks do not leave the narrow ones scanning long cell lists.
   struct StaticGrid {
     bool valid = false;
