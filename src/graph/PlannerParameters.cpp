@@ -89,7 +89,9 @@ std::vector<ParameterSpec> makeTable() {
                   .step(5.0));
   t.push_back(P::boolean("window_growth", POSH_PARAM_FIELD(window_growth),
                          "window: the graph grows one layer at its far end per committed step "
-                         "(rebuilt after two windows of steps); 0 = rebuilt every half window"));
+                         "(rebuilt after two windows of steps); 0 = rebuilt every half window, "
+                         "as GPMP2 and GPMPGraph always are")
+                  .requires(kSeveralChains | kKeptGraph));
   t.push_back(P::boolean("space_time_seeds", POSH_PARAM_FIELD(space_time_seeds),
                          "seed the chains from the space-time search against the predicted "
                          "obstacles, each kept near its half-ellipse, instead of the half-"
@@ -543,6 +545,9 @@ const GraphPlannerKind& graphPlannerKind(const std::string& name) {
 PlannerSettings defaultPlannerSettings(const GraphPlannerKind& kind) {
   PlannerSettings s;
   if (!kind.has(kSeveralChains)) s.graph.chains = 1;
+  // The baselines keep the rebuilt window: growth cost GPMP2 3 and GPMPGraph 10 of the 208
+  // tuning episodes (families seeds 100-139 and the 88 tuning windows).
+  if (!kind.has(kKeptGraph)) s.window_growth = false;
   return s;
 }
 

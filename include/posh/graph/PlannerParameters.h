@@ -62,6 +62,7 @@ struct PlannerSettings {
   /// after two windows of steps (its pruned slots); false: rebuilt every half window. On the 88
   /// tuning windows 78 successes either way, time to goal over the earliest arrival 1.22
   /// against 1.30 (families seeds 100-139: 107 against 108, 1.19-1.28 against 1.25-1.32).
+  /// POSH only: GPMP2 and GPMPGraph rebuild (defaultPlannerSettings), which suits them better.
   bool window_growth = true;
   std::string seed_planner;  ///< "" = half-ellipses, "sampler", or an OMPL planner name
   double seed_time = 0.05;   ///< time for each seeding planner run [s]
