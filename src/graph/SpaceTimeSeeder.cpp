@@ -130,6 +130,15 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
   out.end =
       request.goal_tolerance > 0 ? VectorXd(search.guidedPath(guide).back().head(d)) : request.goal;
   if (!request.seeds) return finish();
+  // A walk of the search as a seed: from the start itself to the graph's end, its tail fitted
+  // to the speed limit.
+  const auto toSeed = [&](const std::vector<Vector3d>& path, std::vector<VectorXd>& seed) {
+    seed.reserve(path.size());
+    for (const auto& q : path) seed.push_back(q.head(d));
+    seed.front() = request.start;
+    seed.back() = out.end;
+    fitTail(seed, p.max_speed * settings.dt);
+  };
   if (request.guides != nullptr) {
     out.seeds.assign(request.guides->size(), {});
     for (std::size_t g = 0; g < request.guides->size(); ++g) {
@@ -140,13 +149,7 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
                                     std::to_string(guide.size()));
       }
       for (std::size_t k = 0; k < guide.size(); ++k) guide[k].head(d) = given[k];
-      const std::vector<Vector3d> path = search.guidedPath(guide);
-      std::vector<VectorXd>& seed = out.seeds[g];
-      seed.reserve(path.size());
-      for (const auto& q : path) seed.push_back(q.head(d));
-      seed.front() = request.start;
-      seed.back() = out.end;
-      fitTail(seed, p.max_speed * settings.dt);
+      toSeed(search.guidedPath(guide), out.seeds[g]);
     }
     return finish();
   }
@@ -183,12 +186,7 @@ SeedPlan SpaceTimeSeeder::plan(const TrajectoryGraphSettings& settings,
       if (std::find(words.begin(), words.end(), word) != words.end()) continue;
       words.push_back(word);
     }
-    std::vector<VectorXd>& seed = out.seeds[static_cast<std::size_t>(c)];
-    seed.reserve(path.size());
-    for (const auto& q : path) seed.push_back(q.head(d));
-    seed.front() = request.start;
-    seed.back() = out.end;
-    fitTail(seed, p.max_speed * settings.dt);
+    toSeed(path, out.seeds[static_cast<std::size_t>(c)]);
   }
   return finish();
 }

@@ -624,6 +624,17 @@ void TrajectoryGraph::collapseToBest() {
   applyRemoval(topology_->collapseTo(best_.nodes));
 }
 
+void TrajectoryGraph::growPerElementArrays() {
+  const std::size_t nodes = topology_->nodes().size();
+  const std::size_t edges = topology_->edges().size();
+  node_factors_.resize(nodes);
+  node_obstacle_.resize(nodes);
+  edge_factors_.resize(edges);
+  edge_obstacle_.resize(edges);
+  edge_cost_.resize(edges, 0.0);
+  edge_feasible_.resize(edges, 0);
+}
+
 ChainGraph::Added TrajectoryGraph::addChain(const std::vector<VectorXd>& layer_positions,
                                             const std::vector<int>& neighbours) {
   if (!built()) throw std::logic_error("TrajectoryGraph::addChain before build");
@@ -634,14 +645,7 @@ ChainGraph::Added TrajectoryGraph::addChain(const std::vector<VectorXd>& layer_p
     require(p.size() == dim_ && p.allFinite(), "addChain positions must be finite, of dimension D");
   }
   ChainGraph::Added added = topology_->addChain(neighbours);
-  const std::size_t nodes = topology_->nodes().size();
-  const std::size_t edges = topology_->edges().size();
-  node_factors_.resize(nodes);
-  node_obstacle_.resize(nodes);
-  edge_factors_.resize(edges);
-  edge_obstacle_.resize(edges);
-  edge_cost_.resize(edges, 0.0);
-  edge_feasible_.resize(edges, 0);
+  growPerElementArrays();
   VectorXd x(2 * dim_);
   for (std::size_t i = 0; i < added.nodes.size(); ++i) {
     // Entry i + 1 is the node's layer (entry 0 is the root's).
@@ -670,14 +674,7 @@ void TrajectoryGraph::extendGoal(const VectorXd& goal, const VectorXd& goal_velo
   ChainGraph::Removed removed;
   removed.edges = ext.removed_edges;
   applyRemoval(removed);
-  const std::size_t nodes = topology_->nodes().size();
-  const std::size_t edges = topology_->edges().size();
-  node_factors_.resize(nodes);
-  node_obstacle_.resize(nodes);
-  edge_factors_.resize(edges);
-  edge_obstacle_.resize(edges);
-  edge_cost_.resize(edges, 0.0);
-  edge_feasible_.resize(edges, 0);
+  growPerElementArrays();
   for (int n : ext.nodes) problem_->addVariable(n, old_goal);
   // The goal one layer later, with its prior at the new state.
   problem_->value(goal_node) << goal, goal_velocity;

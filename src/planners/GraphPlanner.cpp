@@ -478,7 +478,7 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   windowed_ = false;
   window_owed_ = false;
   window_rebuild_layer_ = 0;
-  const double window_speed = graph::kSpeedHingeFraction * s.max_speed / params_.arrival_slack;
+  const double window_speed = windowSpeed(s);
   const double reach = window_speed * params_.window;
   // The field is made only for a goal the window cannot reach in a straight line (the path
   // along the field is never shorter): short problems never pay for it. Until the planner is
@@ -494,14 +494,8 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
     if (const graph::CostToGo* field = costToGo(goal)) {
       Eigen::Vector3d from = Eigen::Vector3d::Zero();
       from.head(d) = start;
-      const double speed = window_speed;
       if (field->cost(from) > reach + 2.0 * field->cell()) {
-        const Eigen::Vector3d end = field->along(from, reach);
-        const Eigen::Vector3d beyond = field->along(from, reach + 2.0 * field->cell());
-        target = end.head(d);
-        const Eigen::Vector3d heading = beyond - end;
-        target_velocity = heading.norm() > 0 ? VectorXd((speed / heading.norm()) * heading.head(d))
-                                             : VectorXd(VectorXd::Zero(d));
+        windowEnd(*field, from, reach, window_speed, target, target_velocity);
         windowed_ = true;
       }
     }
@@ -557,6 +551,21 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   return true;
 }
 
+double GraphPlanner::windowSpeed(const graph::TrajectoryGraphSettings& s) const {
+  return graph::kSpeedHingeFraction * s.max_speed / params_.arrival_slack;
+}
+
+void GraphPlanner::windowEnd(const graph::CostToGo& field, const Eigen::Vector3d& from,
+                             double distance, double speed, VectorXd& end,
+                             VectorXd& velocity) const {
+  const int d = context_->world.dimension;
+  const Eigen::Vector3d at = field.along(from, distance);
+  const Eigen::Vector3d heading = field.along(from, distance + 2.0 * field.cell()) - at;
+  end = at.head(d);
+  velocity = heading.norm() > 0 ? VectorXd((speed / heading.norm()) * heading.head(d))
+                                : VectorXd(VectorXd::Zero(d));
+}
+
 void GraphPlanner::growWindow() {
   graph::TrajectoryGraph& g = *graph_;
   if (g.atGoal()) return;
@@ -570,21 +579,18 @@ void GraphPlanner::growWindow() {
   }
   const graph::CostToGo* field = costToGo(built_goal_);
   if (field == nullptr) return;
-  const double speed = graph::kSpeedHingeFraction * s.max_speed / params_.arrival_slack;
+  const double speed = windowSpeed(s);
   const double step = speed * s.dt;
   Eigen::Vector3d from = Eigen::Vector3d::Zero();
   from.head(d) = g.state(g.topology().goal()).head(d);
-  VectorXd end(d), velocity = VectorXd::Zero(d);
+  VectorXd end, velocity;
   if (field->cost(from) <= step + 2.0 * field->cell()) {
     // The goal is one step away: the window's end becomes it, at rest.
     end = built_goal_;
+    velocity = VectorXd::Zero(d);
     windowed_ = false;
   } else {
-    const Eigen::Vector3d next = field->along(from, step);
-    const Eigen::Vector3d beyond = field->along(from, step + 2.0 * field->cell());
-    end = next.head(d);
-    const Eigen::Vector3d heading = beyond - next;
-    if (heading.norm() > 0) velocity = (speed / heading.norm()) * heading.head(d);
+    windowEnd(*field, from, step, speed, end, velocity);
   }
   try {
     g.extendGoal(end, velocity);

@@ -148,18 +148,33 @@ TEST(TimeModel, GuidedPathFollowsTheGuideWhereItCanAndIsFeasible) {
   }
 }
 
+// The pillar hall's seeder against the true obstacles (times are set per request) and the
+// graph settings it reads: 3 chains, dt 0.5 s.
+struct PillarSeeder {
+  static SpaceTimeProblem worldOf(const posh::scene::Scene& sc) {
+    SpaceTimeProblem world = hallProblem(sc, 0);
+    world.times.clear();
+    return world;
+  }
+  std::shared_ptr<const posh::scene::Scene> sc = hall(kPillar, 30);
+  posh::scene::DynamicScene dyn{sc, 0};
+  posh::scene::SceneDistance truth{dyn};
+  posh::graph::SpaceTimeSeeder seeder{truth, worldOf(*sc)};
+  posh::graph::TrajectoryGraphSettings s = [] {
+    posh::graph::TrajectoryGraphSettings t;
+    t.chains = 3;
+    t.dt = 0.5;
+    t.max_obstacles = 1;
+    return t;
+  }();
+};
+
 TEST(TimeModel, SeederGivesOneSeedPerClassAndSizesTheGraph) {
-  const auto sc = hall(kPillar, 30);
-  const posh::scene::DynamicScene dyn(sc, 0);
-  const posh::scene::SceneDistance truth(dyn);
-  SpaceTimeProblem world = hallProblem(*sc, 0);
-  world.times.clear();
-  posh::graph::SpaceTimeSeeder seeder(truth, world);
-  posh::graph::TrajectoryGraphSettings s;
-  s.chains = 3;
-  s.dt = 0.5;
+  PillarSeeder f;
+  const auto& sc = f.sc;
+  auto& seeder = f.seeder;
+  auto& s = f.s;
   s.ellipse_ratio = 0.6;
-  s.max_obstacles = 1;
   posh::graph::SeedRequest request;
   request.start = sc->start.head(2);
   request.goal = sc->goal.head(2);
@@ -200,16 +215,10 @@ TEST(TimeModel, SeederGivesOneSeedPerClassAndSizesTheGraph) {
 TEST(TimeModel, SeederFollowsAGuideThroughAnObstacleOnACollisionFreeWay) {
   // The rescue's request (ClassKeeper::rescue): a fixed number of layers and a guide, here the
   // straight line through the pillar; the seed is the search's way nearest it.
-  const auto sc = hall(kPillar, 30);
-  const posh::scene::DynamicScene dyn(sc, 0);
-  const posh::scene::SceneDistance truth(dyn);
-  SpaceTimeProblem world = hallProblem(*sc, 0);
-  world.times.clear();
-  posh::graph::SpaceTimeSeeder seeder(truth, world);
-  posh::graph::TrajectoryGraphSettings s;
-  s.chains = 3;
-  s.dt = 0.5;
-  s.max_obstacles = 1;
+  PillarSeeder f;
+  const auto& sc = f.sc;
+  auto& seeder = f.seeder;
+  const auto& s = f.s;
   const int layers = 40;
   std::vector<std::vector<VectorXd>> guides(1);
   std::vector<VectorXd>& guide = guides[0];

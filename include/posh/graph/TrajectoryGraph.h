@@ -266,6 +266,9 @@ class TrajectoryGraph {
                      const Eigen::VectorXd& goal_velocity,
                      std::vector<Eigen::VectorXd>& values) const;
   void applyRemoval(const ChainGraph::Removed& removed);
+  /// The per-node and per-edge arrays sized to the topology after it grew (addChain,
+  /// extendGoal); new entries empty.
+  void growPerElementArrays();
   /// Hysteresis: the remainder of the committed path (incumbent_) if it is still alive, in
   /// another class than `candidate` and not beaten by switch_margin; else `candidate`.
   GraphPath holdClass(GraphPath candidate);

@@ -255,6 +255,13 @@ class GraphPlanner : public ompl::base::Planner {
   /// Receding horizon: after a commit, the window's far end moves one step down the
   /// cost-to-go (TrajectoryGraph::extendGoal), to the goal itself once it is a step away.
   void growWindow();
+  /// The speed a window plans for and passes its end at: the time model's seed speed over the
+  /// arrival slack [m/s] (docs/design.md §4.2).
+  double windowSpeed(const graph::TrajectoryGraphSettings& s) const;
+  /// A window end `distance` [m] down the cost-to-go from `from`, and the velocity at `speed`
+  /// [m/s] along the field's direction there (zero where the field ends).
+  void windowEnd(const graph::CostToGo& field, const Eigen::Vector3d& from, double distance,
+                 double speed, Eigen::VectorXd& end, Eigen::VectorXd& velocity) const;
   /// ClassKeeper::WayFinder over the graph's remaining layers, root to goal node.
   bool findWays(const std::vector<std::vector<Eigen::VectorXd>>& guides,
                 std::vector<std::vector<Eigen::VectorXd>>& ways);
