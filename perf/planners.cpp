@@ -21,7 +21,7 @@
 //   BM_PoshForest{FirstSolve,Replan}TunedLm, BM_PoshChainsTunedLm: the same with the opt-in LM
 //   damping (lm_lambda_policy gain_ratio, and for the replans lm_warm_damping 1).
 // - BM_PoshChains / BM_PoshLayers: POSH first-solve time vs chains {1, 2, 4, 8} and vs the number
-//   of layers (support states) on forest_01.
+//   of layers (support states) on forest_01; BM_PoshChainsPooled: vs chains over all 13 forests.
 //
 // Every benchmark times each solve itself, in CPU time of the benchmark thread (the planners are
 // single-threaded; on a shared machine wall time also counts time spent descheduled), and reports
@@ -446,6 +446,38 @@ void BM_PoshChainsTunedLm(benchmark::State& st) {
                    {"interconnect_ratio", "0.5"},
                    {"lm_lambda_policy", "gain_ratio"}});
 }
+// The same over all 13 forests (one first solve of each per iteration; counters are means per
+// solve): forest_01 alone is one problem, and its iteration counts are far from the pool's.
+void BM_PoshChainsPooled(benchmark::State& st) {
+  const std::map<std::string, std::string> params = {{"chains", std::to_string(st.range(0))},
+                                                     {"interconnect_ratio", "0.5"}};
+  std::vector<std::unique_ptr<Setup>> setups;
+  for (int i = 1; i <= 13; ++i)
+    setups.push_back(std::make_unique<Setup>(forestName(i), "POSH", params));
+  Samples samples;
+  LmPhases phases;
+  for (auto _ : st) {
+    double total = 0;
+    for (auto& s : setups) {
+      s->planner->clear();
+      s->resetStart();
+      const double t = s->timedSolve();
+      samples.add(t);
+      total += t;
+      phases.add(s->planner->lastSummary());
+    }
+    st.SetIterationTime(total / static_cast<double>(setups.size()));
+  }
+  samples.report(st);
+  phases.report(st);
+}
+BENCHMARK(BM_PoshChainsPooled)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Arg(8)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PoshChainsTunedLm)->Arg(1)->Arg(8)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 // Layers = support states over the scene's 30 s horizon (the default is the scene's 60).
