@@ -67,6 +67,15 @@ if(POSH_BUILD_TESTS)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime}
       OUTPUT_VARIABLE runtime_path OUTPUT_STRIP_TRAILING_WHITESPACE)
     get_filename_component(runtime_path "${runtime_path}" REALPATH)
+    # ASan intercepts __cxa_throw by looking up the real one when it starts; in a C interpreter
+    # libstdc++ arrives later, with the module, and every C++ exception then aborts. Preloaded
+    # after the runtime, it is there in time.
+    if(runtime STREQUAL "libasan.so")
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+        OUTPUT_VARIABLE stdcxx_path OUTPUT_STRIP_TRAILING_WHITESPACE)
+      get_filename_component(stdcxx_path "${stdcxx_path}" REALPATH)
+      string(APPEND runtime_path " ${stdcxx_path}")
+    endif()
     list(APPEND POSH_PYTEST_ENV "LD_PRELOAD=${runtime_path}"
       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
   endif()
