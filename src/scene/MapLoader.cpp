@@ -308,4 +308,21 @@ std::shared_ptr<const OccupancyMap> loadMapFile(const std::string& yaml_path) {
   return loader::readMap(YAML::Node(yaml_path), "", 0, anywhere);
 }
 
+std::shared_ptr<const OccupancyMap> mapWrittenFrom(const OccupancyMap& map,
+                                                   const std::string& folder) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::absolute(folder.empty() ? fs::current_path() : fs::path(folder));
+  MapSpec spec = map.spec();
+  if (!spec.reference.empty() && !spec.yaml_path.empty()) {
+    spec.reference = fs::relative(fs::absolute(spec.yaml_path), base).string();
+  } else if (spec.reference.empty() && !spec.image_path.empty()) {
+    spec.image = fs::relative(fs::absolute(spec.image_path), base).string();
+  }
+  std::vector<OccupancyMap::Cell> cells;
+  cells.reserve(static_cast<std::size_t>(map.width()) * map.height());
+  for (int j = 0; j < map.height(); ++j)
+    for (int i = 0; i < map.width(); ++i) cells.push_back(map.cell(i, j));
+  return std::make_shared<const OccupancyMap>(map.width(), map.height(), std::move(cells), spec);
+}
+
 }  // namespace posh::scene

@@ -80,18 +80,10 @@ Scene importTrackScene(const TrackSceneOptions& options, TrackReport& report) {
     }
     s.workspace.lower << lo, 0;
     s.workspace.upper << hi, 0;
-    // The scene names the map relative to where the scene is written (the field is rebuilt
-    // with that reference, as the loader would).
-    MapSpec spec = s.map->spec();
-    const fs::path base =
-        options.output.empty() ? fs::current_path() : fs::absolute(options.output).parent_path();
-    spec.reference = fs::relative(fs::absolute(options.map), base).string();
-    auto cells = std::vector<OccupancyMap::Cell>();
-    cells.reserve(static_cast<std::size_t>(s.map->width()) * s.map->height());
-    for (int j = 0; j < s.map->height(); ++j)
-      for (int i = 0; i < s.map->width(); ++i) cells.push_back(s.map->cell(i, j));
-    s.map = std::make_shared<const OccupancyMap>(s.map->width(), s.map->height(), std::move(cells),
-                                                 spec);
+    // The scene names the map relative to where the scene is written.
+    s.map = mapWrittenFrom(*s.map, options.output.empty()
+                                       ? std::string()
+                                       : fs::absolute(options.output).parent_path().string());
     for (const auto* p : {&s.start, &s.goal}) {
       const double clearance = s.map->signedDistance(p->head<2>()) - options.robot_radius;
       if (clearance < 0) {

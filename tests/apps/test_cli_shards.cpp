@@ -14,32 +14,16 @@
 #include <sstream>
 #include <string>
 
+#include "CliRun.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CliRun runCli(const std::string& arguments, const fs::path& log) {
-  const std::string cmd = std::string("cd ") + POSH_SOURCE_DIR + " && " + POSH_CLI + " " +
-                          arguments + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(log);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
-}
-
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using posh::test::CliRun;
+using posh::test::readFile;
+using posh::test::runCli;
 
 // The bench JSON without its timing fields (time_first_ms, time_step_ms, time_step_p95_ms, and
 // the limit's and the episodes' wall times limit_ms and episode_ms).
@@ -81,10 +65,10 @@ TEST_F(CliShards, MergedShardsEqualTheUnshardedRun) {
                             " --markdown " + path("merged.md"));
   ASSERT_EQ(merged.exit_code, 0) << merged.output;
   EXPECT_THAT(merged.output, HasSubstr("merged 3 shard file(s), 8 episodes"));
-  const std::string whole = read(dir_ / "whole.json");
+  const std::string whole = readFile(dir_ / "whole.json");
   EXPECT_THAT(whole, HasSubstr("\"success_rate\""));
-  EXPECT_EQ(withoutTiming(read(dir_ / "merged.json")), withoutTiming(whole));
-  EXPECT_THAT(read(dir_ / "merged.md"), HasSubstr("| Success Rate (%) |"));
+  EXPECT_EQ(withoutTiming(readFile(dir_ / "merged.json")), withoutTiming(whole));
+  EXPECT_THAT(readFile(dir_ / "merged.md"), HasSubstr("| Success Rate (%) |"));
 
   // A missing shard, a shard twice, a file that is not a shard.
   const CliRun missing =

@@ -68,6 +68,11 @@ class OccupancyMap;
 /// Throws SceneError.
 std::shared_ptr<const OccupancyMap> loadMapFile(const std::string& yaml_path);
 
+/// The same map, named as a scene written into `folder` names it: a map file's reference (or an
+/// inline map's image) relative to that folder, so that the written scene loads it from there.
+std::shared_ptr<const OccupancyMap> mapWrittenFrom(const OccupancyMap& map,
+                                                   const std::string& folder);
+
 class OccupancyMap {
  public:
   enum class Cell : std::uint8_t { Free = 0, Occupied = 1, Unknown = 2 };
