@@ -19,7 +19,7 @@ const char* kImportUsage =
     "usage: posh scene import-tracks FILE --fps F --radius R --start X Y --goal X Y\n"
     "           [--window T0 T1] [--transform SCALE ROTATION TX TY] [--map MAP.yaml]\n"
     "           [--name NAME] [--robot-radius R] [--robot-speed V] [--dt DT]\n"
-    "           [--columns LAYOUT] [--output SCENE.yaml]\n"
+    "           [--columns LAYOUT] [--copies K] [--output SCENE.yaml]\n"
     "  FILE: one observation per line, 'frame id x y' and optionally more columns, which are\n"
     "  ignored (the ETH / UCY files as distributed: frame id x y vx vy); white space or\n"
     "  commas; '#' comments. --columns names another layout, one name per column, frame, id,\n"
@@ -29,7 +29,9 @@ const char* kImportUsage =
     "  times relative to T0. --transform maps (x, y) to SCALE * R(ROTATION [rad]) (x, y) +\n"
     "  (TX, TY). --map names a map_server YAML: the workspace is the map's extent and the\n"
     "  scene refers to it relative to --output. The horizon is the window rounded down to\n"
-    "  DT (default 0.5 s). A summary of what was dropped or split goes to stderr.\n"
+    "  DT (default 0.5 s). --copies K adds K - 1 copies of the recorded people shifted in time\n"
+    "  by multiples of 1/K of the recording (wrapped around it): a K times denser crowd on the\n"
+    "  same walkways. A summary of what was dropped or split goes to stderr.\n"
     "exit codes: 0 ok, 1 runtime failure, 2 invalid input\n";
 
 struct Point2 {
@@ -42,6 +44,7 @@ int importTracksCommand(const Args& args) {
   std::string file, output, map_path, name = "tracks";
   scene::TrackReadOptions read;
   double radius = -1.0, robot_radius = 0.3, robot_speed = 1.5, dt = 0.5;
+  int copies = 1;
   bool have_window = false, have_start = false, have_goal = false, have_fps = false;
   double t0 = 0.0, t1 = 0.0;
   Point2 start, goal;
@@ -105,6 +108,11 @@ int importTracksCommand(const Args& args) {
         .option("--robot-speed",
                 [&](const std::string& v) { positive("--robot-speed", v, robot_speed, false); })
         .option("--dt", [&](const std::string& v) { positive("--dt", v, dt, false); })
+        .option("--copies",
+                [&](const std::string& v) {
+                  copies = static_cast<int>(parseCountIn(
+                      "--copies", v, 1, static_cast<std::uint64_t>(scene::kMaxTrackCopies)));
+                })
         .parse(args);
     if (file.empty()) throw UsageError("import-tracks needs a track FILE");
     if (!have_fps) throw UsageError("import-tracks needs --fps F");
@@ -129,6 +137,7 @@ int importTracksCommand(const Args& args) {
     o.robot_radius = robot_radius;
     o.robot_speed = robot_speed;
     o.dt = dt;
+    o.copies = copies;
     if (have_window) o.window = std::make_pair(t0, t1);
     o.transform = {read.scale, read.rotation, read.translation.x(), read.translation.y()};
     o.map = map_path;

@@ -300,6 +300,42 @@ std::vector<Obstacle> tracksInWindow(const std::vector<TrackSegment>& segments, 
   return out;
 }
 
+std::vector<TrackSegment> denserTracks(const std::vector<TrackSegment>& segments, int copies) {
+  if (copies < 1 || copies > kMaxTrackCopies) {
+    throw std::invalid_argument("copies must be in [1, " + std::to_string(kMaxTrackCopies) +
+                                "], got " + std::to_string(copies));
+  }
+  std::size_t samples = 0;
+  for (const auto& seg : segments) samples += seg.times.size();
+  if (samples * static_cast<std::size_t>(copies) > kMaxTrackObservations) {
+    throw std::invalid_argument("copies: more than " + std::to_string(kMaxTrackObservations) +
+                                " samples in all");
+  }
+  const auto [first, last] = trackTimeSpan(segments);
+  const double span = last - first;
+  std::vector<TrackSegment> out = segments;
+  if (!(span > 0.0)) return out;
+  for (int c = 1; c < copies; ++c) {
+    const double shift = span * c / copies;
+    for (const auto& seg : segments) {
+      TrackSegment before, after;  // before and after the wrap
+      before.id = seg.id + "_c" + std::to_string(c);
+      after.id = before.id + "w";
+      before.part = after.part = seg.part;
+      for (std::size_t k = 0; k < seg.times.size(); ++k) {
+        const double t = seg.times[k] + shift;
+        TrackSegment& piece = t <= last ? before : after;
+        piece.times.push_back(t <= last ? t : t - span);
+        piece.points.push_back(seg.points[k]);
+      }
+      for (auto* piece : {&before, &after}) {
+        if (piece->times.size() >= 2) out.push_back(std::move(*piece));
+      }
+    }
+  }
+  return out;
+}
+
 std::vector<Scene> trackWindows(const Scene& scene, double length, double step) {
   if (!std::isfinite(length) || !(length > 0.0) || !std::isfinite(step) || !(step > 0.0)) {
     throw std::invalid_argument("track windows: length and step must be finite and > 0");

@@ -51,7 +51,14 @@ Scene importTrackScene(const TrackSceneOptions& options, TrackReport& report) {
     std::tie(t0, t1) = *options.window;
     if (!(t1 > t0)) fail(file, "window needs T0 < T1");
   }
-  const auto segments = readTracks(file, read, report);
+  std::vector<TrackSegment> segments = readTracks(file, read, report);
+  if (options.copies != 1) {
+    try {
+      segments = denserTracks(segments, options.copies);
+    } catch (const std::invalid_argument& e) {
+      throw SceneError(file, 0, "copies", e.what());
+    }
+  }
   if (!options.window) std::tie(t0, t1) = trackTimeSpan(segments);
 
   Scene s;

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -187,6 +188,57 @@ TEST(TrackImport, ExtraColumnsAndOtherLayouts) {
   EXPECT_EQ(parseTrackColumns("id,frame,y,x").size(), 4u);
 }
 
+// People present at time t: segments whose sample times span t.
+int presentAt(const std::vector<TrackSegment>& segs, double t) {
+  int n = 0;
+  for (const auto& s : segs) n += s.times.front() <= t && t <= s.times.back() ? 1 : 0;
+  return n;
+}
+
+TEST(TrackImport, DenserCopiesAreTheRecordingAtOtherTimes) {
+  ScratchDir dir("denser");
+  TrackReadOptions options;
+  options.fps = 25.0;
+  TrackReport report;
+  const auto segs = readTracks(dir.write("t.txt", kTracks), options, report);
+  const auto [first, last] = trackTimeSpan(segs);  // 0 .. 16.4 s
+  const double span = last - first;
+  const int copies = 3;
+  const auto dense = denserTracks(segs, copies);
+  // Every sample is kept once per copy, inside the recording's span.
+  std::size_t samples = 0, dense_samples = 0;
+  for (const auto& s : segs) samples += s.times.size();
+  for (const auto& s : dense) {
+    dense_samples += s.times.size();
+    for (double t : s.times) {
+      EXPECT_GE(t, first - 1e-9);
+      EXPECT_LE(t, last + 1e-9);
+    }
+    for (std::size_t k = 1; k < s.times.size(); ++k) EXPECT_GT(s.times[k], s.times[k - 1]);
+  }
+  EXPECT_EQ(dense_samples, copies * samples);
+  // At any time, the crowd is the recording's at that time and at 1/3 and 2/3 of the span
+  // before it (wrapped), counted independently here by the presence intervals. A segment cut
+  // by the wrap is absent between its two pieces' samples, so times next to a piece end are
+  // left out.
+  for (double t = first + 0.05; t < last; t += 0.1) {
+    int expected = 0;
+    bool near_cut = false;
+    for (int c = 0; c < copies; ++c) {
+      double u = t - span * c / copies;
+      if (u < first) u += span;
+      expected += presentAt(segs, u);
+      near_cut = near_cut || std::abs(u - first) < 0.5 || std::abs(u - last) < 0.5;
+    }
+    if (!near_cut) {
+      EXPECT_EQ(presentAt(dense, t), expected) << "t = " << t;
+    }
+  }
+  EXPECT_EQ(denserTracks(segs, 1).size(), segs.size());
+  EXPECT_THROW(denserTracks(segs, 0), std::invalid_argument);
+  EXPECT_THROW(denserTracks(segs, kMaxTrackCopies + 1), std::invalid_argument);
+}
+
 TEST(ImportTracksCli, WritesAValidSceneWithTheMapAndReportsDrops) {
   ScratchDir dir("cli");
   const std::string tracks = dir.write("t.txt", kTracks);
@@ -221,6 +273,12 @@ TEST(ImportTracksCli, BadInputExitsTwoWithFileAndLine) {
                    err, dir),
             2);
   EXPECT_NE(err.find("bad.txt:2: expected at least 4 fields"), std::string::npos) << err;
+  const std::string recording = dir.write("recording.txt", kTracks);
+  EXPECT_EQ(runCli("scene import-tracks " + recording +
+                       " --copies 11 --fps 25 --radius 0.3 --start 0 0 --goal 1 1",
+                   err, dir),
+            2);
+  EXPECT_NE(err.find("--copies must be in [1, 10]"), std::string::npos) << err;
   // --columns: a layout the rows do not match names the line; a bad layout is a usage error.
   const std::string five = dir.write("five.txt", "0 1 1 0 1\n10 1 1 0 1 5\n");
   EXPECT_EQ(runCli("scene import-tracks " + five +

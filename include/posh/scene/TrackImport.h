@@ -76,6 +76,17 @@ std::vector<Obstacle> tracksInWindow(const std::vector<TrackSegment>& segments, 
 /// [first, last] sample time over all segments [s]; {0, 0} if there are none.
 std::pair<double, double> trackTimeSpan(const std::vector<TrackSegment>& segments);
 
+/// Most copies denserTracks() makes.
+constexpr int kMaxTrackCopies = 10;
+
+/// A denser crowd from one recording: the segments and copies - 1 more of them, copy c shifted
+/// in time by c / copies of the recording's span [first, last] and wrapped around it (a copy
+/// that passes the end goes on from the start, as a segment of its own). Copies walk where
+/// the recorded people walked, at other times; ids get "_c<c>" ("_c<c>w" for the wrapped
+/// part). Throws std::invalid_argument for copies outside [1, kMaxTrackCopies] or more than
+/// kMaxTrackObservations samples in all.
+std::vector<TrackSegment> denserTracks(const std::vector<TrackSegment>& segments, int copies);
+
 /// Benchmark family over a recording: the scene cut to the windows [k step, k step + length]
 /// [s] of its track obstacles' time span (k = 0, 1, ... while the window fits), each window's
 /// tracks shifted to start at 0 and cut as tracksInWindow() does (tracks with fewer than 2

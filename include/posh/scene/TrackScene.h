@@ -36,6 +36,9 @@ struct TrackSceneOptions {
   /// Column layout of the file (TrackReadOptions::columns, parseTrackColumns()); empty:
   /// frame id x y, further columns ignored.
   std::vector<std::string> columns;
+  /// The recording and copies - 1 time-shifted copies of its people (denserTracks()): a denser
+  /// crowd on the same walkways. 1: the recording as it is.
+  int copies = 1;
 };
 
 /// Reads the tracks and builds a validated scene. Without a map, the workspace holds every
