@@ -352,6 +352,7 @@ Aggregate aggregate(const BenchResult& result, std::size_t planner,
       }
       if (m.collided) {
         ++a.collided_runs;
+        if (m.collided_unseen) ++a.collided_unseen_runs;
         intensity_collided += m.collision_intensity;
       }
       intensity_all += m.collision_intensity;

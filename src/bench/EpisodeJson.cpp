@@ -13,6 +13,7 @@ std::string episodeJson(const online::EpisodeResult& r) {
   j.key("run").value(static_cast<std::int64_t>(r.run));
   j.key("success").value(m.success);
   j.key("collided").value(m.collided);
+  j.key("collided_unseen").value(m.collided_unseen);
   j.key("reached_goal").value(m.reached_goal);
   j.key("collision_intensity").value(m.collision_intensity);
   j.key("distance").value(m.distance);

@@ -59,6 +59,7 @@ void jsonEntry(util::JsonWriter& j, const Aggregate& a) {
            {"episode_ms", &Aggregate::episode_ms}});
   j.key("successes").value(a.successes);
   j.key("collided_runs").value(a.collided_runs);
+  j.key("collided_unseen_runs").value(a.collided_unseen_runs);
   metrics({{"collision_intensity_all_runs", &Aggregate::collision_intensity_all},
            {"time_to_goal", &Aggregate::time_to_goal},
            {"min_clearance", &Aggregate::min_clearance},
@@ -106,6 +107,12 @@ std::vector<Row> paperRows() {
        [](const Aggregate& a) { return fixed(a.collision_intensity_all, 2); }, 2},
       {"*Time to Goal (s), successes*", Best::None, nullptr,
        [](const Aggregate& a) { return fixed(a.time_to_goal, 2); }, 2},
+      {"*Collided runs (first hit unseen when planned)*", Best::None, nullptr,
+       [](const Aggregate& a) {
+         return std::to_string(a.collided_runs) + " (" + std::to_string(a.collided_unseen_runs) +
+                ")";
+       },
+       0},
       {"*Min. Clearance (m)*", Best::None, nullptr,
        [](const Aggregate& a) { return fixed(a.min_clearance, 2); }, 2},
       {"*Infeasible Steps*", Best::None, nullptr,

@@ -56,6 +56,7 @@ const IntField kIntFields[] = {
 const BoolField kBoolFields[] = {
     {"success", &EpisodeMetrics::success},
     {"collided", &EpisodeMetrics::collided},
+    {"collided_unseen", &EpisodeMetrics::collided_unseen},
     {"reached_goal", &EpisodeMetrics::reached_goal},
 };
 
@@ -63,7 +64,7 @@ const BoolField kBoolFields[] = {
 // added to EpisodeMetrics changes its size (unless it fits in padding): add it to the tables
 // (or shard files would drop it and merged aggregates would miss it), then here.
 struct MetricsAsTabled {
-  bool success, collided, reached_goal;
+  bool success, collided, collided_unseen, reached_goal;
   double collision_intensity, distance;
   int homotopy_switches;
   double time_first_ms, time_step_median_ms, time_step_p95_ms;

@@ -305,18 +305,22 @@ Vector3d motionSample(const Motion& motion, const Vector3d& position, const Vect
 }
 
 SampleCheck checkSample(const scene::SceneDistance& truth, const scene::Scene& sc,
-                        const Vector3d& p, double time) {
+                        const Vector3d& p, double time, double observed) {
   SampleCheck c;
   const bool inside = sc.workspace.contains(p);
-  const double clearance = truth.minDistance(p, time) - sc.robot.radius;
+  scene::ObstacleDistance nearest;
+  const double clearance = truth.minDistance(p, time, &nearest) - sc.robot.radius;
   c.hit = clearance < 0.0 || !inside;
   c.clearance = inside ? clearance : -1.0;
+  c.unseen = inside && clearance < 0.0 && nearest.obstacle < sc.obstacles.size() &&
+             !sc.obstacles[nearest.obstacle].motion.presentAt(observed);
   return c;
 }
 
 void SampleTally::add(const Vector3d& p, double time, const SampleCheck& check,
                       EpisodeResult& result) {
   min_clearance_ = std::min(min_clearance_, check.clearance);
+  if (check.hit && collided_ == 0) first_hit_unseen_ = check.unseen;
   collided_ += check.hit ? 1 : 0;
   ++total_;
   if (!result.executed.empty()) distance_ += (p - result.executed.back()).norm();
@@ -329,6 +333,7 @@ void SampleTally::finish(EpisodeMetrics& m) const {
   m.min_clearance = min_clearance_;
   m.distance = distance_;
   m.collided = collided_ > 0;
+  m.collided_unseen = m.collided && first_hit_unseen_;
   m.collision_intensity = 100.0 * collided_ / std::max(1, total_);
 }
 
@@ -490,7 +495,7 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
       const double s = static_cast<double>(i) / options.samples_per_step;
       const Vector3d p =
           steps::motionSample(motion, position, velocity, measured, executed_end, s, dt, max_speed);
-      tally.add(p, t + s * dt, steps::checkSample(truth, *sc, p, t + s * dt), result);
+      tally.add(p, t + s * dt, steps::checkSample(truth, *sc, p, t + s * dt, t), result);
     }
 
     if (d == 2 && homotopy.update(*dyn, t, travelled, motion.plan, sc->goal, step == 0,
@@ -516,8 +521,9 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
       m.time_to_goal = dyn->time();
     }
   }
-  // The final point, checked at the horizon like every other sample.
-  tally.add(position, dyn->time(), steps::checkSample(truth, *sc, position, dyn->time()), result);
+  // The final point, checked at the horizon like every other sample (of the last step).
+  tally.add(position, dyn->time(),
+            steps::checkSample(truth, *sc, position, dyn->time(), dyn->time() - dt), result);
   tally.finish(m);
   steps::finishMetrics(m, position, sc->goal, tolerance, std::move(step_ms));
   return result;

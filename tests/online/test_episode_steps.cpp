@@ -34,23 +34,60 @@ TEST(EpisodeSteps, SampleCheckClearanceAndWorkspace) {
   World w;
   const auto& sc = *w.scene;
   // The start is free: clearance = distance - radius, no hit.
-  const auto free = steps::checkSample(w.truth, sc, sc.start, 0.0);
+  const auto free = steps::checkSample(w.truth, sc, sc.start, 0.0, 0.0);
   EXPECT_FALSE(free.hit);
   EXPECT_NEAR(free.clearance, w.truth.minDistance(sc.start, 0.0) - sc.robot.radius, 1e-12);
   EXPECT_GE(free.clearance, 0.0);
   // Outside the workspace: a hit with clearance -1, however far the obstacles are.
   Vector3d outside = sc.workspace.upper;
   outside.x() += 100.0;
-  const auto out = steps::checkSample(w.truth, sc, outside, 0.0);
+  const auto out = steps::checkSample(w.truth, sc, outside, 0.0, 0.0);
   EXPECT_TRUE(out.hit);
   EXPECT_EQ(out.clearance, -1.0);
   // On an obstacle's centre (narrow_passage's first obstacle starts inside the workspace): a hit
   // with negative clearance.
   const Vector3d centre = w.dyn->position(0, 0.0);
   ASSERT_TRUE(sc.workspace.contains(centre)) << centre.transpose();
-  const auto in = steps::checkSample(w.truth, sc, centre, 0.0);
+  const auto in = steps::checkSample(w.truth, sc, centre, 0.0, 0.0);
   EXPECT_TRUE(in.hit);
   EXPECT_LT(in.clearance, 0.0);
+  EXPECT_FALSE(in.unseen);  // it was there when the step was planned
+  EXPECT_FALSE(out.unseen);
+}
+
+// A person who enters (a track's first sample) on the robot during a step: a hit that no
+// planner of the present could have seen; one step later the same person was there to see.
+const char* kEntering = R"(name: entering
+workspace: {dimension: 2, lower: [0, 0], upper: [20, 10]}
+robot: {radius: 0.3, max_speed: 1.5}
+start: [2, 5]
+goal: [18, 5]
+horizon: {duration: 10, dt: 0.5}
+obstacles:
+  - {name: person, shape: circle, radius: 1.5, center: [2, 5],
+     motion: {type: track, times: [0.7, 10], points: [[2, 5], [2, 5]]}}
+)";
+
+TEST(EpisodeSteps, AHitByAnObstacleThatAppearedDuringTheStepIsUnseen) {
+  const auto sc = std::make_shared<const posh::scene::Scene>(
+      posh::scene::parseScene(kEntering, "entering.yaml"));
+  const auto dyn = std::make_shared<posh::scene::DynamicScene>(sc, 0);
+  const posh::scene::SceneDistance truth(*dyn);
+  const Vector3d at(2.5, 5, 0);
+  EXPECT_FALSE(steps::checkSample(truth, *sc, at, 0.6, 0.5).hit);  // not there yet
+  const auto entered = steps::checkSample(truth, *sc, at, 0.8, 0.5);
+  EXPECT_TRUE(entered.hit);
+  EXPECT_TRUE(entered.unseen);
+  const auto seen = steps::checkSample(truth, *sc, at, 1.2, 1.0);
+  EXPECT_TRUE(seen.hit);
+  EXPECT_FALSE(seen.unseen);
+  // A whole episode: the robot cannot be 1.8 m away 0.7 s after starting from rest at 1.5 m/s.
+  posh::online::EpisodeOptions o;
+  o.planner = "GPMP2";
+  o.budget = 0.2;
+  const auto result = posh::online::runEpisode(sc, o);
+  EXPECT_TRUE(result.metrics.collided);
+  EXPECT_TRUE(result.metrics.collided_unseen);
 }
 
 TEST(EpisodeSteps, TallyCountsEverySampleOnce) {
@@ -70,6 +107,20 @@ TEST(EpisodeSteps, TallyCountsEverySampleOnce) {
   ASSERT_EQ(result.executed.size(), 4u);
   EXPECT_EQ(result.executed_in_collision, (std::vector<char>{0, 1, 1, 0}));
   EXPECT_EQ(result.executed_times[3], 0.3);
+}
+
+TEST(EpisodeSteps, TallyJudgesTheFirstHitOnly) {
+  for (const bool first_unseen : {false, true}) {
+    posh::online::EpisodeResult result;
+    steps::SampleTally tally;
+    tally.add(Vector3d(0, 0, 0), 0.0, {1.0, false, false}, result);
+    tally.add(Vector3d(1, 0, 0), 0.1, {-0.2, true, first_unseen}, result);
+    tally.add(Vector3d(2, 0, 0), 0.2, {-0.2, true, !first_unseen}, result);
+    posh::online::EpisodeMetrics m;
+    tally.finish(m);
+    EXPECT_TRUE(m.collided);
+    EXPECT_EQ(m.collided_unseen, first_unseen);
+  }
 }
 
 TEST(EpisodeSteps, FinishMetrics) {

@@ -135,6 +135,9 @@ struct Aggregate {
   // ---- beyond the paper ----
   int successes = 0;
   int collided_runs = 0;
+  /// Runs whose first collision was with an obstacle not there when the step was planned
+  /// (online::EpisodeMetrics::collided_unseen).
+  int collided_unseen_runs = 0;
   double collision_intensity_all = 0.0;  ///< mean over all runs [%]
   double time_to_goal = 0.0;             ///< mean over the successes [s]; NaN if none
   double min_clearance = 0.0;            ///< mean [m]

@@ -63,6 +63,10 @@ struct StepRecord {
 struct EpisodeMetrics {
   bool success = false;  ///< reached the goal within tolerance at the horizon, never collided
   bool collided = false;
+  /// The first collision was with an obstacle that was not there when that step was planned
+  /// (steps::SampleCheck::unseen): it appeared on or next to the robot, as people entering a
+  /// recording's field of view do. The limit, which knows when they appear, may avoid it.
+  bool collided_unseen = false;
   bool reached_goal = false;
   double collision_intensity = 0.0;  ///< % of executed samples in collision
   double distance = 0.0;             ///< path length actually travelled [m]

@@ -110,21 +110,27 @@ Eigen::Vector3d motionSample(const Motion& motion, const Eigen::Vector3d& positi
 struct SampleCheck {
   double clearance = 0.0;
   bool hit = false;  ///< clearance < 0 or outside the workspace
+  /// A hit by an obstacle that was not there at `observed` (the time the step was planned): it
+  /// appeared during the step (a person entering a recording's field of view), so no planner
+  /// that knows the present only could have seen it.
+  bool unseen = false;
 };
+/// The sample at `p`, `time` against the true world; `observed` is when the step was planned.
 SampleCheck checkSample(const scene::SceneDistance& truth, const scene::Scene& scene,
-                        const Eigen::Vector3d& p, double time);
+                        const Eigen::Vector3d& p, double time, double observed);
 
 /// The sample-based metrics of an episode, accumulated as the robot moves.
 class SampleTally {
  public:
   /// Records one executed sample (and its distance from the previous one) in `result`.
   void add(const Eigen::Vector3d& p, double time, const SampleCheck& check, EpisodeResult& result);
-  /// Writes collided, collision_intensity, min_clearance and distance into `m`.
+  /// Writes collided, collided_unseen, collision_intensity, min_clearance and distance into `m`.
   void finish(EpisodeMetrics& m) const;
   int samples() const { return total_; }
 
  private:
   int collided_ = 0;
+  bool first_hit_unseen_ = false;
   int total_ = 0;
   double distance_ = 0.0;
   double min_clearance_ = std::numeric_limits<double>::infinity();
