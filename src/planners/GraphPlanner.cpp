@@ -1087,12 +1087,18 @@ ob::PlannerStatus GraphPlanner::optimizeAndReport(const ob::PlannerTerminationCo
                     getParameter("prediction") + ") and crosses where obstacles are now on purpose";
     }
     // One-shot plans explain themselves; a step of an episode would say it every step.
-    if (!online && last_check_.planned_against_prediction) {
+    if (!online && last_check_.planned_against_prediction && !all_valid) {
       OMPL_WARN(
           "%s: APPROXIMATE: %s (t = %.3g s after now). Against a world that does not "
           "move, use prediction=none; against moving obstacles, check the plan at its "
           "times (posh::ompl_bridge::TimedValidityChecker, SceneMotionValidator)",
           getName().c_str(), last_check_.reason.c_str(), last_check_.failed_at);
+    } else if (!online && all_valid && windowed_) {
+      // Valid but short of the goal: the receding horizon ends the plan at the window's end.
+      OMPL_WARN(
+          "%s: APPROXIMATE: %s: it ends at the receding horizon's window end (window = "
+          "%s s; window=0 plans to the goal)",
+          getName().c_str(), last_check_.reason.c_str(), getParameter("window").c_str());
     }
   }
   const ob::OptimizationObjectivePtr obj = objective();
