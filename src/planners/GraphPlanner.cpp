@@ -508,6 +508,9 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   if (!fixed_arrival || search_seeds) {
     space_time = searchSpaceTime(s, start, target, search_seeds, windowed_);
     if (space_time.feasible && !fixed_arrival) s.support_states = space_time.layers;
+    // No way under the prediction: the graph still arrives by the deadline, not after it (a
+    // whole horizon's layers from a late build crept back to the goal too slowly to make it).
+    if (!space_time.feasible && !fixed_arrival) s.support_states = deadlineLayers(s);
     if (space_time.feasible && windowed_) target = space_time.end;  // clear of moving obstacles
   }
   if (windowed_) window_rebuild_layer_ = std::max(1, s.support_states / 2);
@@ -549,6 +552,16 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   }
   afterCommit(*graph_, class_keeper_, false);
   return true;
+}
+
+int GraphPlanner::deadlineLayers(const graph::TrajectoryGraphSettings& s) const {
+  // Our scene's horizon is the episode's deadline: a graph built later gets what is left.
+  if (!context_->scene || params_.total_time > 0 || params_.support_states > 0) {
+    return s.support_states;
+  }
+  const double left = context_->world.horizon_duration - worldTime();
+  return std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)), graph::kMinArrivalLayers,
+                    s.support_states);
 }
 
 double GraphPlanner::windowSpeed(const graph::TrajectoryGraphSettings& s) const {
@@ -658,12 +671,7 @@ graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettin
   request.seeds = seeds;
   if (params_.arrival != 0) {
     request.slack = params_.arrival_slack;
-    // Our scene's horizon is the episode's deadline: a graph built later gets what is left.
-    if (context_->scene && params_.total_time <= 0 && params_.support_states <= 0) {
-      const double left = context_->world.horizon_duration - request.time;
-      request.max_layers = std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)),
-                                      graph::kMinArrivalLayers, s.support_states);
-    }
+    request.max_layers = deadlineLayers(s);
   }
   // Anywhere within one planned step of the window end.
   if (window) request.goal_tolerance = graph::kSpeedHingeFraction * s.max_speed * s.dt;

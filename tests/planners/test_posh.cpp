@@ -15,6 +15,7 @@
 
 #include "PlannerTestUtil.h"
 #include "TestTime.h"
+#include "posh/graph/SpaceTimeSeeder.h"
 #include "posh/planners/GraphPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
 
@@ -473,5 +474,70 @@ TEST(Prediction, TheFormerTimeAwareParameterIsRejectedWithAPointer) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("none | constant_velocity | oracle"), std::string::npos)
         << e.what();
+  }
+}
+
+namespace {
+
+// A 20 x 20 square, start (2, 10), goal (10, 10), horizon 20 s at dt 0.5. A disc of radius 3
+// creeps -x at 0.1 m/s (a track): at t = 12 s its edge is 0.05 m beyond the robot's reach of
+// the goal, and from half a second later it covers the goal for the rest of the horizon.
+std::shared_ptr<const Scene> goalCoveredLateScene() {
+  Scene s;
+  s.name = "covered_goal";
+  s.workspace.dimension = 2;
+  s.workspace.lower = Vec3(0, 0, 0);
+  s.workspace.upper = Vec3(20, 20, 0);
+  s.start = Vec3(2, 10, 0);
+  s.goal = Vec3(10, 10, 0);
+  s.robot.radius = 0.3;
+  s.robot.max_speed = 1.5;
+  s.horizon.duration = 20.0;
+  s.horizon.dt = 0.5;
+  posh::scene::Obstacle o;
+  o.name = "creeper";
+  o.shape.kind = posh::scene::ShapeKind::Circle;
+  o.shape.radius = 3.0;
+  o.center = Vec3(14.55, 10, 0);
+  o.motion.kind = posh::scene::MotionKind::Track;
+  // Sampled every 0.5 s, as a tracker would: a track is predicted from the samples shown.
+  for (int k = 0; k <= 80; ++k) {
+    o.motion.times.push_back(0.5 * k);
+    o.motion.points.push_back(Vec3(14.55 - 0.05 * k, 10, 0));
+  }
+  s.obstacles.push_back(o);
+  posh::scene::validateScene(s);
+  return std::make_shared<const Scene>(s);
+}
+
+}  // namespace
+
+// The time model's search finds no way to a goal the prediction covers; a graph built at
+// t = 12 s must still arrive by the scene's horizon (the episode's deadline, 8 s = 16 layers
+// later), not a whole horizon later: before, it kept the horizon's 40 layers and a robot
+// pushed off its goal late crept back too slowly to make it (docs/design.md §4.1).
+TEST(TimeModel, AGraphWithNoWayArrivesByTheDeadline) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  for (const std::string name : {"POSH", "GPMP2"}) {
+    auto dyn = std::make_shared<DynamicScene>(goalCoveredLateScene());
+    dyn->advance(12.0);
+    auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+    auto pdef = makeProblem(si, dyn->scene());
+    auto planner =
+        std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner(name, si));
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    planner->setOnline(true);
+    ASSERT_NE(planner->solve(1.0), ob::PlannerStatus::CRASH) << name;
+    const auto* graph = planner->trajectoryGraph();
+    ASSERT_NE(graph, nullptr) << name;
+    // The search's own answer: covered from t = 12.5 s on, so the robot, 8 m away, cannot be
+    // at the goal at any layer.
+    EXPECT_FALSE(planner->lastPathFeasible()) << name;
+    const int left = static_cast<int>(std::lround((20.0 - 12.0) / 0.5));
+    EXPECT_LE(graph->settings().support_states, left) << name;
+    EXPECT_GE(graph->settings().support_states, posh::graph::kMinArrivalLayers) << name;
+    ASSERT_FALSE(planner->lastPathTimes().empty()) << name;
+    EXPECT_LE(planner->lastPathTimes().back(), 8.0 + 1e-9) << name;
   }
 }

@@ -255,6 +255,10 @@ class GraphPlanner : public ompl::base::Planner {
   /// Receding horizon: after a commit, the window's far end moves one step down the
   /// cost-to-go (TrajectoryGraph::extendGoal), to the goal itself once it is a step away.
   void growWindow();
+  /// The layers left to our scene's deadline (its horizon) from now, at least
+  /// graph::kMinArrivalLayers and at most s.support_states; s.support_states for other worlds
+  /// or when the graph's duration is set explicitly.
+  int deadlineLayers(const graph::TrajectoryGraphSettings& s) const;
   /// The speed a window plans for and passes its end at: the time model's seed speed over the
   /// arrival slack [m/s] (docs/design.md §4.2).
   double windowSpeed(const graph::TrajectoryGraphSettings& s) const;
