@@ -560,7 +560,8 @@ int GraphPlanner::deadlineLayers(const graph::TrajectoryGraphSettings& s) const 
     return s.support_states;
   }
   const double left = context_->world.horizon_duration - worldTime();
-  return std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)), graph::kMinArrivalLayers,
+  // In the last steps the graph ends at the deadline (graph::kMinDeadlineLayers).
+  return std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)), graph::kMinDeadlineLayers,
                     s.support_states);
 }
 

@@ -541,3 +541,64 @@ TEST(TimeModel, AGraphWithNoWayArrivesByTheDeadline) {
     EXPECT_LE(planner->lastPathTimes().back(), 8.0 + 1e-9) << name;
   }
 }
+
+namespace {
+
+// The robot holds its goal (10, 10) of a 20 s horizon; a disc of radius 0.5 runs +x along
+// y = 10 at 2 m/s and crosses the goal at t = 21 s, after the horizon (at t = 20 s it is 2 m
+// short of the goal, 1.2 m clear of the robot there).
+std::shared_ptr<const Scene> crossedAfterTheDeadlineScene() {
+  Scene s;
+  s.name = "crossed_late";
+  s.workspace.dimension = 2;
+  s.workspace.lower = Vec3(0, 0, 0);
+  s.workspace.upper = Vec3(20, 20, 0);
+  s.start = Vec3(10, 10, 0);
+  s.goal = Vec3(10, 10, 0);
+  s.robot.radius = 0.3;
+  s.robot.max_speed = 1.5;
+  s.horizon.duration = 20.0;
+  s.horizon.dt = 0.5;
+  posh::scene::Obstacle o;
+  o.name = "runner";
+  o.shape.kind = posh::scene::ShapeKind::Circle;
+  o.shape.radius = 0.5;
+  o.center = Vec3(-32, 10, 0);
+  o.motion.kind = posh::scene::MotionKind::Track;
+  for (int k = 0; k <= 60; ++k) {
+    o.motion.times.push_back(0.5 * k);
+    o.motion.points.push_back(Vec3(-32 + 1.0 * k, 10, 0));
+  }
+  s.obstacles.push_back(o);
+  posh::scene::validateScene(s);
+  return std::make_shared<const Scene>(s);
+}
+
+}  // namespace
+
+// A robot at its goal one second before the deadline plans to the deadline only: what the
+// prediction says of the time after it cannot make it leave the goal it must be at then.
+// With the graph's usual kMinArrivalLayers (2 s) the disc's crossing at 21 s bent the hold away
+// from the goal, and the robot ended the episode off it (docs/design.md §4.1).
+TEST(TimeModel, AHoldNearTheDeadlineIsNotBentByWhatComesAfterIt) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  for (const std::string name : {"POSH", "GPMP2"}) {
+    auto dyn = std::make_shared<DynamicScene>(crossedAfterTheDeadlineScene());
+    dyn->advance(19.0);
+    auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+    auto pdef = makeProblem(si, dyn->scene());
+    auto planner =
+        std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner(name, si));
+    planner->setProblemDefinition(pdef);
+    planner->setup();
+    planner->setOnline(true);
+    ASSERT_NE(planner->solve(1.0), ob::PlannerStatus::CRASH) << name;
+    const auto* graph = planner->trajectoryGraph();
+    ASSERT_NE(graph, nullptr) << name;
+    EXPECT_LE(graph->settings().support_states, posh::graph::kMinDeadlineLayers) << name;
+    for (double t = 0.0; t <= 1.0 + 1e-9; t += 0.25) {
+      const Eigen::VectorXd x = planner->plannedStateAt(t);
+      EXPECT_LT((x.head(2) - Eigen::Vector2d(10, 10)).norm(), 0.05) << name << " at " << t;
+    }
+  }
+}

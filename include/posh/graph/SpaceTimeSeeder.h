@@ -21,6 +21,11 @@ namespace posh::graph {
 /// graph of this many steps, which the optimisation can bend away from an obstacle that is
 /// predicted to cross the goal.
 inline constexpr int kMinArrivalLayers = 4;
+/// Fewest layers of a graph cut short by its world's deadline (a scene's horizon): in the last
+/// kMinArrivalLayers steps the graph ends at the deadline, not after it, so that what the
+/// prediction says of the time after the episode cannot push the robot off the goal it must be
+/// at then (2 of the 174 tuning windows ended off the goal so). Two: the search's fewest.
+inline constexpr int kMinDeadlineLayers = 2;
 
 struct SeedRequest {
   Eigen::VectorXd start;  ///< position now (D entries) [m]

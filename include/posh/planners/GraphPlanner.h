@@ -256,7 +256,7 @@ class GraphPlanner : public ompl::base::Planner {
   /// cost-to-go (TrajectoryGraph::extendGoal), to the goal itself once it is a step away.
   void growWindow();
   /// The layers left to our scene's deadline (its horizon) from now, at least
-  /// graph::kMinArrivalLayers and at most s.support_states; s.support_states for other worlds
+  /// graph::kMinDeadlineLayers and at most s.support_states; s.support_states for other worlds
   /// or when the graph's duration is set explicitly.
   int deadlineLayers(const graph::TrajectoryGraphSettings& s) const;
   /// The speed a window plans for and passes its end at: the time model's seed speed over the
