@@ -430,8 +430,13 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
   const bool window_spent =
       graph_ && graph_->built() &&
       ((windowed_ && graph_->rootLayer() >= window_rebuild_layer_) || (window_owed_ && online_));
-  const bool may_keep =
-      graph_ && graph_->built() && !graph_->atGoal() && !problem_changed_ && !window_spent;
+  // A graph whose search found no way (its arrival is the deadline's, not a decision) searches
+  // again at the next step: the prediction changes, and a way may open (design.md §4.1). A
+  // window keeps its own rebuild rule.
+  const bool search_again =
+      graph_ && graph_->built() && no_way_ && !windowed_ && graph_->rootLayer() >= 1;
+  const bool may_keep = graph_ && graph_->built() && !graph_->atGoal() && !problem_changed_ &&
+                        !window_spent && !search_again;
   if (!readStartAndGoal(start, goal, status, may_keep && stepped_)) return status;
   // Polled from here on before every step that can take long (seeding, factor construction,
   // pattern, linearisation, analysis, each LM iteration, the refinement).
@@ -453,6 +458,7 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   graph_.reset();
   stepped_ = false;
   had_best_path_ = false;
+  no_way_ = false;
   // `prediction` changed after setup(), or an isValid-only checker's world may have moved since
   // the last build: the distance source follows before the graph uses it.
   const bool stale_prediction = context_->prediction != prediction() ||
@@ -511,6 +517,7 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
     // No way under the prediction: the graph still arrives by the deadline, not after it (a
     // whole horizon's layers from a late build crept back to the goal too slowly to make it).
     if (!space_time.feasible && !fixed_arrival) s.support_states = deadlineLayers(s);
+    no_way_ = !space_time.feasible && !fixed_arrival;
     if (space_time.feasible && windowed_) target = space_time.end;  // clear of moving obstacles
   }
   if (windowed_) window_rebuild_layer_ = std::max(1, s.support_states / 2);

@@ -602,3 +602,50 @@ TEST(TimeModel, AHoldNearTheDeadlineIsNotBentByWhatComesAfterIt) {
     }
   }
 }
+
+namespace {
+
+// goalCoveredLateScene's disc, but it turns at t = 12 s and leaves +x at 3 m/s; the robot
+// starts 3 m from the goal.
+std::shared_ptr<const Scene> goalUncoveredScene() {
+  Scene s = *goalCoveredLateScene();
+  s.name = "uncovered_goal";
+  s.start = Vec3(7, 10, 0);
+  auto& m = s.obstacles.front().motion;
+  for (std::size_t k = 0; k < m.times.size(); ++k) {
+    const double t = m.times[k];
+    m.points[k].x() = t <= 12.0 ? 14.55 - 0.1 * t : 14.55 - 1.2 + 3.0 * (t - 12.0);
+  }
+  posh::scene::validateScene(s);
+  return std::make_shared<const Scene>(s);
+}
+
+}  // namespace
+
+// At t = 12 s the disc is still seen creeping over the goal: no way, the graph arrives at the
+// deadline (8 s later). Half a second on it is seen leaving; the next solve searches again
+// instead of keeping the deadline's arrival, and plans to arrive about when the robot can.
+TEST(TimeModel, AGraphWithNoWaySearchesAgainAtTheNextStep) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  for (const std::string name : {"POSH", "GPMP2"}) {
+    PlannerFixture s;
+    s.dyn = std::make_shared<DynamicScene>(goalUncoveredScene());
+    s.dyn->advance(12.0);
+    s.si = posh::ompl_bridge::makeSpaceInformation(s.dyn);
+    s.pdef = makeProblem(s.si, s.dyn->scene());
+    s.planner =
+        std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner(name, s.si));
+    s.planner->setProblemDefinition(s.pdef);
+    s.planner->setup();
+    s.planner->setOnline(true);
+    ASSERT_NE(s.planner->solve(1.0), ob::PlannerStatus::CRASH) << name;
+    ASSERT_FALSE(s.planner->lastPathTimes().empty()) << name;
+    EXPECT_NEAR(s.planner->lastPathTimes().back(), 8.0, 1e-9) << name;
+    executeOneStep(s);
+    ASSERT_NE(s.planner->solve(1.0), ob::PlannerStatus::CRASH) << name;
+    // 3 m at 0.9 of 1.5 m/s with the arrival slack 1.1: about 2.5 s; kept, it would be 7.5 s.
+    ASSERT_FALSE(s.planner->lastPathTimes().empty()) << name;
+    EXPECT_LT(s.planner->lastPathTimes().back(), 4.0) << name;
+    EXPECT_TRUE(s.planner->lastPathFeasible()) << name;
+  }
+}

@@ -290,6 +290,7 @@ class GraphPlanner : public ompl::base::Planner {
   bool online_ = false;              // setOnline(true), or commitStep() ran
   int window_rebuild_layer_ = 0;     // windowed: the root layer from which solve() rebuilds
   bool growing_ = false;             // windowed: the graph grows a layer per commit
+  bool no_way_ = false;              // the time model's search found no way at the build
   bool had_best_path_ = false;       // a best path was found since the graph was built
   bool problem_changed_ = true;      // setProblemDefinition() since the last build
   const ompl::base::Goal* sampled_goal_of_ = nullptr;  // the region goal_state_ was drawn from
