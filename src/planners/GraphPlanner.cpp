@@ -517,7 +517,9 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
     // No way under the prediction: the graph still arrives by the deadline, not after it (a
     // whole horizon's layers from a late build crept back to the goal too slowly to make it).
     if (!space_time.feasible && !fixed_arrival) s.support_states = deadlineLayers(s);
-    no_way_ = !space_time.feasible && !fixed_arrival;
+    // Searched again at the next step (solve()); only where the deadline shrinks the next
+    // graph: rebuilt with the same N every step, an app's robot never got closer.
+    no_way_ = !space_time.feasible && !fixed_arrival && deadlineKnown();
     if (space_time.feasible && windowed_) target = space_time.end;  // clear of moving obstacles
   }
   if (windowed_) window_rebuild_layer_ = std::max(1, s.support_states / 2);
@@ -561,11 +563,14 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   return true;
 }
 
+bool GraphPlanner::deadlineKnown() const {
+  // Our scene's horizon is the episode's deadline, unless the graph's duration is set.
+  return context_->scene && params_.total_time <= 0 && params_.support_states <= 0;
+}
+
 int GraphPlanner::deadlineLayers(const graph::TrajectoryGraphSettings& s) const {
-  // Our scene's horizon is the episode's deadline: a graph built later gets what is left.
-  if (!context_->scene || params_.total_time > 0 || params_.support_states > 0) {
-    return s.support_states;
-  }
+  // A graph built later gets what is left.
+  if (!deadlineKnown()) return s.support_states;
   const double left = context_->world.horizon_duration - worldTime();
   // In the last steps the graph ends at the deadline (graph::kMinDeadlineLayers).
   return std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)), graph::kMinDeadlineLayers,

@@ -139,12 +139,31 @@ TEST(Fallback, AnInfeasiblePlanIsNotFollowedIntoTheWall) {
   EXPECT_EQ(follow.metrics.fallback_steps, 0);
   EXPECT_TRUE(follow.metrics.collided);  // the plan walks into the wall
   for (const auto* r : {&brake, &evade}) {
-    // Engaged once the plan's next step runs into the wall, and from then on.
-    EXPECT_GE(r->metrics.fallback_steps, 5);
-    int recorded = 0;
-    for (const auto& st : r->steps) recorded += st.fallback ? 1 : 0;
+    // Engaged once the plan's next step runs into the wall, and at every step from then on
+    // until the wall is on the robot (a braked robot's: then no motion out-clears the plan).
+    double contact = 1e9;
+    for (std::size_t i = 0; i < r->executed.size(); ++i) {
+      if (r->executed_in_collision[i]) {
+        contact = r->executed_times[i];
+        break;
+      }
+    }
+    int recorded = 0, first = -1;
+    for (std::size_t k = 0; k < r->steps.size(); ++k) {
+      const auto& st = r->steps[k];
+      recorded += st.fallback ? 1 : 0;
+      if (st.fallback && first < 0) first = static_cast<int>(k);
+      if (first >= 0 && st.time < contact && r == &brake) {
+        EXPECT_TRUE(st.fallback) << "brake, t = " << st.time;
+      }
+    }
+    ASSERT_GE(first, 0);
+    EXPECT_GE(r->metrics.fallback_steps, 4);
     EXPECT_EQ(recorded, r->metrics.fallback_steps);
   }
+  // Evading is engaged in most steps from its first on (the plan between them leads back up
+  // and is followed while its step is predicted clear).
+  EXPECT_GE(evade.metrics.fallback_steps, 6);
   // Evading outruns the wall (1 m/s against 0.5 m/s). Holding only waits for it: a moving
   // obstacle runs a braked robot over, which is why evade is the safer fallback.
   EXPECT_FALSE(evade.metrics.collided);

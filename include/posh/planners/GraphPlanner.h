@@ -255,6 +255,9 @@ class GraphPlanner : public ompl::base::Planner {
   /// Receding horizon: after a commit, the window's far end moves one step down the
   /// cost-to-go (TrajectoryGraph::extendGoal), to the goal itself once it is a step away.
   void growWindow();
+  /// Whether the world has a deadline: our scene's horizon, unless the graph's duration is set
+  /// explicitly (total_time, support_states).
+  bool deadlineKnown() const;
   /// The layers left to our scene's deadline (its horizon) from now, at least
   /// graph::kMinDeadlineLayers and at most s.support_states; s.support_states for other worlds
   /// or when the graph's duration is set explicitly.
