@@ -430,8 +430,13 @@ ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc
   const bool window_spent =
       graph_ && graph_->built() &&
       ((windowed_ && graph_->rootLayer() >= window_rebuild_layer_) || (window_owed_ && online_));
-  const bool may_keep =
-      graph_ && graph_->built() && !graph_->atGoal() && !problem_changed_ && !window_spent;
+  // A graph whose search found no way (its arrival is the deadline's, not a decision) searches
+  // again at the next step: the prediction changes, and a way may open (design.md §4.1). A
+  // window keeps its own rebuild rule.
+  const bool search_again =
+      graph_ && graph_->built() && no_way_ && !windowed_ && graph_->rootLayer() >= 1;
+  const bool may_keep = graph_ && graph_->built() && !graph_->atGoal() && !problem_changed_ &&
+                        !window_spent && !search_again;
   if (!readStartAndGoal(start, goal, status, may_keep && stepped_)) return status;
   // Polled from here on before every step that can take long (seeding, factor construction,
   // pattern, linearisation, analysis, each LM iteration, the refinement).
@@ -453,6 +458,7 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   graph_.reset();
   stepped_ = false;
   had_best_path_ = false;
+  no_way_ = false;
   // `prediction` changed after setup(), or an isValid-only checker's world may have moved since
   // the last build: the distance source follows before the graph uses it.
   const bool stale_prediction = context_->prediction != prediction() ||
@@ -508,6 +514,12 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   if (!fixed_arrival || search_seeds) {
     space_time = searchSpaceTime(s, start, target, search_seeds, windowed_);
     if (space_time.feasible && !fixed_arrival) s.support_states = space_time.layers;
+    // No way under the prediction: the graph still arrives by the deadline, not after it (a
+    // whole horizon's layers from a late build crept back to the goal too slowly to make it).
+    if (!space_time.feasible && !fixed_arrival) s.support_states = deadlineLayers(s);
+    // Searched again at the next step (solve()); only where the deadline shrinks the next
+    // graph: rebuilt with the same N every step, an app's robot never got closer.
+    no_way_ = !space_time.feasible && !fixed_arrival && deadlineKnown();
     if (space_time.feasible && windowed_) target = space_time.end;  // clear of moving obstacles
   }
   if (windowed_) window_rebuild_layer_ = std::max(1, s.support_states / 2);
@@ -549,6 +561,20 @@ bool GraphPlanner::buildGraph(const VectorXd& start, const VectorXd& goal,
   }
   afterCommit(*graph_, class_keeper_, false);
   return true;
+}
+
+bool GraphPlanner::deadlineKnown() const {
+  // Our scene's horizon is the episode's deadline, unless the graph's duration is set.
+  return context_->scene && params_.total_time <= 0 && params_.support_states <= 0;
+}
+
+int GraphPlanner::deadlineLayers(const graph::TrajectoryGraphSettings& s) const {
+  // A graph built later gets what is left.
+  if (!deadlineKnown()) return s.support_states;
+  const double left = context_->world.horizon_duration - worldTime();
+  // In the last steps the graph ends at the deadline (graph::kMinDeadlineLayers).
+  return std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)), graph::kMinDeadlineLayers,
+                    s.support_states);
 }
 
 double GraphPlanner::windowSpeed(const graph::TrajectoryGraphSettings& s) const {
@@ -658,12 +684,7 @@ graph::SeedPlan GraphPlanner::searchSpaceTime(const graph::TrajectoryGraphSettin
   request.seeds = seeds;
   if (params_.arrival != 0) {
     request.slack = params_.arrival_slack;
-    // Our scene's horizon is the episode's deadline: a graph built later gets what is left.
-    if (context_->scene && params_.total_time <= 0 && params_.support_states <= 0) {
-      const double left = context_->world.horizon_duration - request.time;
-      request.max_layers = std::clamp(static_cast<int>(std::floor(left / s.dt + 1e-9)),
-                                      graph::kMinArrivalLayers, s.support_states);
-    }
+    request.max_layers = deadlineLayers(s);
   }
   // Anywhere within one planned step of the window end.
   if (window) request.goal_tolerance = graph::kSpeedHingeFraction * s.max_speed * s.dt;

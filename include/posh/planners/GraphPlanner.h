@@ -255,6 +255,13 @@ class GraphPlanner : public ompl::base::Planner {
   /// Receding horizon: after a commit, the window's far end moves one step down the
   /// cost-to-go (TrajectoryGraph::extendGoal), to the goal itself once it is a step away.
   void growWindow();
+  /// Whether the world has a deadline: our scene's horizon, unless the graph's duration is set
+  /// explicitly (total_time, support_states).
+  bool deadlineKnown() const;
+  /// The layers left to our scene's deadline (its horizon) from now, at least
+  /// graph::kMinDeadlineLayers and at most s.support_states; s.support_states for other worlds
+  /// or when the graph's duration is set explicitly.
+  int deadlineLayers(const graph::TrajectoryGraphSettings& s) const;
   /// The speed a window plans for and passes its end at: the time model's seed speed over the
   /// arrival slack [m/s] (docs/design.md §4.2).
   double windowSpeed(const graph::TrajectoryGraphSettings& s) const;
@@ -286,6 +293,7 @@ class GraphPlanner : public ompl::base::Planner {
   bool online_ = false;              // setOnline(true), or commitStep() ran
   int window_rebuild_layer_ = 0;     // windowed: the root layer from which solve() rebuilds
   bool growing_ = false;             // windowed: the graph grows a layer per commit
+  bool no_way_ = false;              // the time model's search found no way at the build
   bool had_best_path_ = false;       // a best path was found since the graph was built
   bool problem_changed_ = true;      // setProblemDefinition() since the last build
   const ompl::base::Goal* sampled_goal_of_ = nullptr;  // the region goal_state_ was drawn from
