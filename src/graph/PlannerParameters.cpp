@@ -181,6 +181,15 @@ std::vector<ParameterSpec> makeTable() {
                              "comes closer to the predicted obstacles than a fallback motion, "
                              "brake and hold, or evade along the predicted clearance gradient; "
                              "none = follow the plan"));
+  t.push_back(P::real("fallback_margin", POSH_PARAM_FIELD(fallback_margin), 0.0, 10.0,
+                      "online episodes: the fallback may replace an infeasible plan's step "
+                      "whose predicted clearance is below this [m]; 0 = only a step predicted "
+                      "to collide")
+                  .step(0.05));
+  t.push_back(P::integer("evade_directions", POSH_PARAM_FIELD(evade_directions), 0, 360,
+                         "online episodes, fallback=evade: stopping points in this many "
+                         "directions at half and full max_speed * dt compete with the gradient "
+                         "ascent for the most predicted clearance; 0 = the ascent alone"));
   t.push_back(P::real("sdf_resolution", POSH_PARAM_FIELD(sdf_resolution), 1e-3, 100.0,
                       "cell of the distance field sampled from an isValid-only checker [m]; "
                       "0 = 1/256 of the largest bound extent (1/64 in 3D)")

@@ -220,18 +220,19 @@ Fallback plannerFallback(const ob::Planner& planner) {
   return Fallback::None;
 }
 
-double plannerPredictionWindow(const ob::Planner& planner) {
+double plannerNumber(const ob::Planner& planner, const std::string& name) {
   std::string value;
-  if (!planner.params().hasParam("prediction_window") ||
-      !planner.params().getParam("prediction_window", value)) {
-    return 0.0;
-  }
+  if (!planner.params().hasParam(name) || !planner.params().getParam(name, value)) return 0.0;
   // The planner checked the value when it was set; a value that does not parse is 0.
   try {
     return std::max(0.0, std::stod(value));
   } catch (const std::exception&) {
     return 0.0;
   }
+}
+
+double plannerPredictionWindow(const ob::Planner& planner) {
+  return plannerNumber(planner, "prediction_window");
 }
 
 Motion brakeMotion(const Vector3d& position) {
@@ -269,6 +270,40 @@ Motion evadeMotion(const scene::SceneDistance& predicted, const scene::Scene& sc
   return m;
 }
 
+Motion evadeAmong(const scene::SceneDistance& predicted, const scene::Scene& sc,
+                  const Vector3d& position, const Vector3d& measured, const Vector3d& velocity,
+                  double time, double dt, double max_speed, int samples, int directions) {
+  Motion best = evadeMotion(predicted, sc, position, measured, time, dt, max_speed);
+  if (directions <= 0) return best;
+  const auto clearance = [&](const Motion& m) {
+    return predictedClearance(m, predicted, sc, measured, velocity, time, dt, max_speed, samples);
+  };
+  double best_clearance = clearance(best);
+  const int d = sc.dimension();
+  const double r = sc.robot.radius;
+  const auto consider = [&](const Vector3d& offset) {
+    const Vector3d x = measured + offset;
+    for (int a = 0; a < d; ++a) {
+      if (x[a] < sc.workspace.lower[a] + r || x[a] > sc.workspace.upper[a] - r) return;
+    }
+    Motion m = brakeMotion(position + offset);
+    const double c = clearance(m);
+    if (c > best_clearance) {
+      best_clearance = c;
+      best = m;
+    }
+  };
+  consider(Vector3d::Zero());  // stay
+  // In the plane (2D, and the horizontal plane in 3D).
+  for (const double reach : {0.5 * max_speed * dt, max_speed * dt}) {
+    for (int k = 0; k < directions; ++k) {
+      const double a = 2.0 * M_PI * k / directions;
+      consider(Vector3d(reach * std::cos(a), reach * std::sin(a), 0.0));
+    }
+  }
+  return best;
+}
+
 double predictedClearance(const Motion& motion, const scene::SceneDistance& predicted,
                           const scene::Scene& sc, const Vector3d& measured,
                           const Vector3d& velocity, double time, double dt, double max_speed,
@@ -286,8 +321,9 @@ double predictedClearance(const Motion& motion, const scene::SceneDistance& pred
   return clearance;
 }
 
-bool fallbackWins(bool plan_feasible, double plan_clearance, double fallback_clearance) {
-  return !plan_feasible && plan_clearance < 0.0 && fallback_clearance > plan_clearance;
+bool fallbackWins(bool plan_feasible, double plan_clearance, double fallback_clearance,
+                  double margin) {
+  return !plan_feasible && plan_clearance < margin && fallback_clearance > plan_clearance;
 }
 
 Vector3d motionSample(const Motion& motion, const Vector3d& position, const Vector3d& velocity,
@@ -399,6 +435,9 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   // What the step rule's fallback may know: the obstacles predicted from what was observed up
   // to now, as the planner's own constant-velocity prediction sees them.
   const steps::Fallback fallback = steps::plannerFallback(*planner);
+  const double fallback_margin = steps::plannerNumber(*planner, "fallback_margin");
+  const int evade_directions =
+      static_cast<int>(std::lround(steps::plannerNumber(*planner, "evade_directions")));
   scene::SceneDistanceOptions predicted_options;
   predicted_options.poses = scene::SceneDistanceOptions::Poses::Predicted;
   predicted_options.history_window = steps::plannerPredictionWindow(*planner);
@@ -472,16 +511,18 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
     }
     // Not the infeasible plan blindly: its step against the fallback's, under prediction.
     if (!planned.feasible && fallback != steps::Fallback::None) {
+      const int n = options.samples_per_step;
       steps::Motion alternative =
           fallback == steps::Fallback::Brake
               ? steps::brakeMotion(position)
-              : steps::evadeMotion(predicted, *sc, position, measured, t, dt, max_speed);
-      const int n = options.samples_per_step;
+              : steps::evadeAmong(predicted, *sc, position, measured, velocity, t, dt, max_speed, n,
+                                  evade_directions);
       const double plan_clearance = steps::predictedClearance(motion, predicted, *sc, measured,
                                                               velocity, t, dt, max_speed, n);
       const double alternative_clearance = steps::predictedClearance(
           alternative, predicted, *sc, measured, velocity, t, dt, max_speed, n);
-      if (steps::fallbackWins(planned.feasible, plan_clearance, alternative_clearance)) {
+      if (steps::fallbackWins(planned.feasible, plan_clearance, alternative_clearance,
+                              fallback_margin)) {
         alternative.plan = std::move(motion.plan);  // recorded as what the planner proposed
         motion = std::move(alternative);
         record.fallback = true;

@@ -172,3 +172,86 @@ TEST(Fallback, AnInfeasiblePlanIsNotFollowedIntoTheWall) {
 }
 
 }  // namespace
+
+namespace {
+
+// 20 m x 20 m, a robot of radius 0.3 and 2 m/s at (10, 10) between a disc coming from the left
+// (radius 0.5, centre (9, 10), +x at 0.5 m/s, its surface 0.5 m away) and a disc standing on
+// the right (radius 0.5, centre (11.1, 10), 0.6 m away): the nearest obstacle's gradient points
+// into the standing one.
+std::shared_ptr<const posh::scene::Scene> squeezeScene() {
+  posh::scene::Scene s;
+  s.name = "squeeze";
+  s.workspace.dimension = 2;
+  s.workspace.lower = Vec3(0, 0, 0);
+  s.workspace.upper = Vec3(20, 20, 0);
+  s.robot.radius = 0.3;
+  s.robot.max_speed = 2.0;
+  s.start = Vec3(10, 10, 0);
+  s.goal = Vec3(10, 17, 0);
+  s.horizon.duration = 10.0;
+  s.horizon.dt = 0.5;
+  posh::scene::Obstacle coming;
+  coming.name = "coming";
+  coming.shape.kind = posh::scene::ShapeKind::Circle;
+  coming.shape.radius = 0.5;
+  coming.center = Vec3(9, 10, 0);
+  coming.motion.kind = posh::scene::MotionKind::Bounce;
+  coming.motion.velocity = Vec3(0.5, 0, 0);
+  coming.motion.lower = Vec3(0.5, 10, 0);
+  coming.motion.upper = Vec3(19.5, 10, 0);
+  s.obstacles.push_back(coming);
+  posh::scene::Obstacle standing = coming;
+  standing.name = "standing";
+  standing.center = Vec3(11.1, 10, 0);
+  standing.motion = posh::scene::MotionSpec{};
+  s.obstacles.push_back(standing);
+  return std::make_shared<const posh::scene::Scene>(s);
+}
+
+}  // namespace
+
+// The ascent climbs away from the nearest disc into the standing one and is still caught by the
+// coming one; among the candidates a stopping point off the line clears both. The chosen motion
+// is at least as clear as every candidate, each judged independently by predictedClearance.
+TEST(Fallback, EvadingAmongCandidatesLeavesASqueezeTheAscentDoesNot) {
+  const auto scene = squeezeScene();
+  posh::scene::DynamicScene dyn(scene);
+  const auto predicted = predictedDistance(dyn);
+  const double dt = scene->horizon.dt, v = scene->robot.max_speed;
+  const Vector3d at(10, 10, 0), still = Vector3d::Zero();
+  const auto clearance = [&](const steps::Motion& m) {
+    return steps::predictedClearance(m, predicted, *scene, at, still, 0.0, dt, v, 10);
+  };
+  const steps::Motion ascent = steps::evadeMotion(predicted, *scene, at, at, 0.0, dt, v);
+  EXPECT_LT(clearance(ascent), 0.0);
+  // No directions: the ascent itself.
+  const steps::Motion alone =
+      steps::evadeAmong(predicted, *scene, at, at, still, 0.0, dt, v, 10, 0);
+  EXPECT_EQ(alone.target, ascent.target);
+  const steps::Motion chosen =
+      steps::evadeAmong(predicted, *scene, at, at, still, 0.0, dt, v, 10, 16);
+  EXPECT_GT(clearance(chosen), 0.0);
+  EXPECT_TRUE(chosen.target_velocity.isZero());
+  EXPECT_LE((chosen.target - at).norm(), v * dt + 1e-9);
+  EXPECT_GE(clearance(chosen), clearance(steps::brakeMotion(at)));
+  for (const double reach : {0.5 * v * dt, v * dt}) {
+    for (int k = 0; k < 16; ++k) {
+      const double a = 2.0 * M_PI * k / 16;
+      const steps::Motion m =
+          steps::brakeMotion(at + Vector3d(reach * std::cos(a), reach * std::sin(a), 0));
+      EXPECT_GE(clearance(chosen), clearance(m)) << reach << " " << k;
+    }
+  }
+}
+
+// fallback_margin: a step predicted to pass 5 cm from an obstacle is replaced by a clearer
+// fallback with a margin of 0.1 m, and followed without one; a feasible plan never is.
+TEST(Fallback, TheMarginLetsTheFallbackReplaceAStepThatOnlyGrazes) {
+  EXPECT_FALSE(steps::fallbackWins(false, 0.05, 0.5));
+  EXPECT_FALSE(steps::fallbackWins(false, 0.05, 0.5, 0.0));
+  EXPECT_TRUE(steps::fallbackWins(false, 0.05, 0.5, 0.1));
+  EXPECT_FALSE(steps::fallbackWins(true, 0.05, 0.5, 0.1));
+  EXPECT_FALSE(steps::fallbackWins(false, 0.05, 0.04, 0.1));  // the fallback is no clearer
+  EXPECT_FALSE(steps::fallbackWins(false, 0.15, 0.5, 0.1));
+}

@@ -81,6 +81,14 @@ struct PlannerSettings {
   /// runs 10 -> 1 of 60 on families seeds 100-119 and 9 -> 1 on seeds 120-139, with
   /// switch_margin 0.1 (docs/benchmarks.md, "Fallback and class hysteresis").
   int fallback = 2;
+  /// The step rule replaces an infeasible plan's step by the fallback when the step's predicted
+  /// clearance (online::steps::predictedClearance) is below this [m] and the fallback's is
+  /// higher; 0 = only a step predicted to collide. Read by online episodes.
+  double fallback_margin = 0.1;
+  /// evade: stopping points in this many directions at half and at full max_speed * dt are
+  /// tried besides the gradient ascent, and the motion of most predicted clearance is taken
+  /// (online::steps::evadeAmong); 0 = the ascent alone. Read by online episodes.
+  int evade_directions = 16;
 };
 
 /// What a graph planner does with its graph, so that a parameter is declared only by the

@@ -73,6 +73,9 @@ enum class Fallback { None, Brake, Evade };
 Fallback plannerFallback(const ompl::base::Planner& planner);
 /// The planner's `prediction_window` parameter [s]; 0 for planners that do not declare it.
 double plannerPredictionWindow(const ompl::base::Planner& planner);
+/// The planner's numeric parameter `name` (`fallback_margin`, `evade_directions`, ...); 0 for
+/// planners that do not declare it.
+double plannerNumber(const ompl::base::Planner& planner, const std::string& name);
 
 /// Brake and hold: a Hermite from the true state to `position` at rest (it overshoots by at
 /// most 4/27 of velocity * dt, then stops).
@@ -83,6 +86,15 @@ Motion brakeMotion(const Eigen::Vector3d& position);
 Motion evadeMotion(const scene::SceneDistance& predicted, const scene::Scene& scene,
                    const Eigen::Vector3d& position, const Eigen::Vector3d& measured, double time,
                    double dt, double max_speed);
+/// Evade among candidates (planner parameter `evade_directions` = `directions` > 0): the
+/// gradient ascent of evadeMotion(), staying, and stopping points `directions` evenly spread
+/// directions away at half and at full max_speed * dt (inside the workspace by the robot
+/// radius), the one of most predictedClearance() taken (the ascent on ties). The ascent follows
+/// the nearest obstacle only, and in a crowd it climbed into the next one.
+Motion evadeAmong(const scene::SceneDistance& predicted, const scene::Scene& scene,
+                  const Eigen::Vector3d& position, const Eigen::Vector3d& measured,
+                  const Eigen::Vector3d& velocity, double time, double dt, double max_speed,
+                  int samples, int directions);
 /// Smallest clearance (signed distance minus the robot radius) [m] to the predicted obstacles
 /// of `motion` executed from the measured state over [time, time + dt] (`samples` samples,
 /// noise-free), and of where it leads at time + 2 dt: held at the target when it ends at rest,
@@ -91,11 +103,13 @@ double predictedClearance(const Motion& motion, const scene::SceneDistance& pred
                           const scene::Scene& scene, const Eigen::Vector3d& measured,
                           const Eigen::Vector3d& velocity, double time, double dt, double max_speed,
                           int samples);
-/// Whether the fallback replaces the plan's step: the plan is infeasible, its step is predicted
-/// to collide (predictedClearance() < 0) and the fallback keeps strictly more predicted
+/// Whether the fallback replaces the plan's step: the plan is infeasible, its step's predicted
+/// clearance (predictedClearance()) is below `margin` [m] (planner parameter
+/// `fallback_margin`; 0: predicted to collide) and the fallback keeps strictly more predicted
 /// clearance. A plan that is infeasible only further ahead is followed: braking whenever some
 /// later part of the plan was infeasible kept robots from their goals (docs/benchmarks.md).
-bool fallbackWins(bool plan_feasible, double plan_clearance, double fallback_clearance);
+bool fallbackWins(bool plan_feasible, double plan_clearance, double fallback_clearance,
+                  double margin = 0.0);
 
 /// The executed position at fraction s in [0, 1] of the step: the commanded motion from the
 /// true state (position, velocity) ending at `executed_end` (the target plus execution noise).
