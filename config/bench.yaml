@@ -22,6 +22,8 @@ shared:
   obstacle_sigma: 0.1     # sigma_obs [m]: obstacle factor std dev (smoothness vs. avoidance)
   prediction: constant_velocity  # none (the paper) | constant_velocity | oracle (ceiling only)
   fallback: evade         # infeasible plan whose next step would collide: evade instead
+  fallback_margin: 0.1    # [m] an infeasible plan step keeping less predicted clearance may be replaced
+  evade_directions: 16    # evade: stopping points in 16 directions compete with the gradient ascent
   arrival: earliest       # fixed = at the horizon (the paper); earliest = as soon as safe, then hold
   arrival_slack: 1.1      # graph arrival / the earliest the planner's space-time search finds
   window: 10              # receding horizon [s]: farther goals are planned to a window end, rebuilt ahead
