@@ -403,12 +403,31 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
   const bool valid = in_bounds && si_->isValid(goal_state_);
   goal = ompl_bridge::toPosition(goal_state_, d).head(d);
   if (!valid) {
-    // Mid-episode a moving obstacle may pass over the goal: keep heading there.
-    if (stepped && in_bounds) return true;
+    // Mid-episode a moving obstacle may pass over the goal: keep heading there. So may one that
+    // is over it at the first solve, in our scene, which knows the obstacles' kinds: it may be
+    // gone when the robot arrives (a person on the goal of a 500 m route).
+    if (in_bounds && (stepped || clearOfStaticObstacles(goal))) return true;
     OMPL_ERROR("%s: the goal state is invalid (in collision or outside the bounds)",
                getName().c_str());
     status = ob::PlannerStatus::INVALID_GOAL;
     return false;
+  }
+  return true;
+}
+
+bool GraphPlanner::clearOfStaticObstacles(const VectorXd& p) const {
+  const Context& ctx = *context_;
+  const std::vector<char>& is_static = ctx.space_time.static_obstacles;
+  if (!ctx.scene || is_static.empty()) return false;  // an app's checker knows no kinds
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  q.head(p.size()) = p;
+  std::vector<distance::ObstacleDistance> near;
+  const double radius = ctx.world.robot_radius;
+  ctx.distance->distances(q, radius, worldTime(), near);
+  for (const auto& o : near) {
+    if (o.distance < radius && (o.obstacle >= is_static.size() || is_static[o.obstacle])) {
+      return false;
+    }
   }
   return true;
 }

@@ -147,6 +147,24 @@ TEST(GPMP2, ReportsInvalidStartAndGoal) {
   s = *blockedLineScene();
   s.goal = Vec3(10, 9.8, 0);
   EXPECT_EQ(runGpmp2(std::make_shared<const Scene>(s)).status, ob::PlannerStatus::INVALID_GOAL);
+  // A moving obstacle over the goal now may be gone by the arrival: the planner plans towards
+  // it instead of refusing. A static one there still makes the goal invalid.
+  s = *blockedLineScene();
+  posh::scene::Obstacle walker = s.obstacles.front();
+  walker.name = "walker";
+  walker.shape.radius = 0.5;
+  walker.center = s.goal;
+  walker.motion.kind = posh::scene::MotionKind::Bounce;
+  walker.motion.velocity = Vec3(0, 1, 0);
+  walker.motion.lower = Vec3(0, 0, 0);
+  walker.motion.upper = Vec3(20, 20, 0);
+  s.obstacles.push_back(walker);
+  validateScene(s);
+  const auto status = runGpmp2(std::make_shared<const Scene>(s)).status;
+  EXPECT_NE(status, ob::PlannerStatus::INVALID_GOAL);
+  EXPECT_TRUE(status == ob::PlannerStatus::EXACT_SOLUTION ||
+              status == ob::PlannerStatus::APPROXIMATE_SOLUTION)
+      << status.asString();
 }
 
 TEST(GPMP2, RejectsUnknownAndOutOfRangeParameters) {

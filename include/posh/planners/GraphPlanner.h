@@ -193,6 +193,9 @@ class GraphPlanner : public ompl::base::Planner {
   /// Reads the start (the last one on the problem) and the goal (a GoalState, or a sampleable
   /// region sampled once per problem and goal object). `stepped`: a step of a running episode,
   /// where an invalid start, and a goal an obstacle passes over, are accepted.
+  // Our scene's static obstacles (and map) keep the robot's disc at p clear now; false
+  // without our scene (an app's checker knows no kinds of obstacles).
+  bool clearOfStaticObstacles(const Eigen::VectorXd& p) const;
   bool readStartAndGoal(Eigen::VectorXd& start, Eigen::VectorXd& goal,
                         ompl::base::PlannerStatus& status, bool stepped);
   /// Builds the graph for start and goal; false when the condition fired first.
