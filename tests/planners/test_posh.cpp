@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <set>
 #include <string>
 
@@ -38,10 +39,13 @@ struct PlannerFixture {
   std::shared_ptr<GraphPlanner> planner;
 };
 
-PlannerFixture makeFixture(const std::string& scene, const std::string& planner_name) {
+// The planner on `scene`, set up, the scene advanced to `time` [s] first.
+PlannerFixture makeFixture(const std::shared_ptr<const Scene>& scene,
+                           const std::string& planner_name, double time = 0.0) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   PlannerFixture s;
-  s.dyn = std::make_shared<DynamicScene>(loadCommittedScene(scene));
+  s.dyn = std::make_shared<DynamicScene>(scene);
+  if (time > 0.0) s.dyn->advance(time);
   s.si = posh::ompl_bridge::makeSpaceInformation(s.dyn);
   s.pdef = makeProblem(s.si, s.dyn->scene());
   s.planner =
@@ -49,6 +53,10 @@ PlannerFixture makeFixture(const std::string& scene, const std::string& planner_
   s.planner->setProblemDefinition(s.pdef);
   s.planner->setup();
   return s;
+}
+
+PlannerFixture makeFixture(const std::string& scene, const std::string& planner_name) {
+  return makeFixture(loadCommittedScene(scene), planner_name);
 }
 
 // Executes one step of the last plan as an online app does: the scene advances by dt, the
@@ -479,35 +487,44 @@ TEST(Prediction, TheFormerTimeAwareParameterIsRejectedWithAPointer) {
 
 namespace {
 
-// A 20 x 20 square, start (2, 10), goal (10, 10), horizon 20 s at dt 0.5. A disc of radius 3
-// creeps -x at 0.1 m/s (a track): at t = 12 s its edge is 0.05 m beyond the robot's reach of
-// the goal, and from half a second later it covers the goal for the rest of the horizon.
-std::shared_ptr<const Scene> goalCoveredLateScene() {
+// A 20 x 20 square, horizon 20 s at dt 0.5, a robot of radius 0.3 at 1.5 m/s, and one disc of
+// `radius` on a track along y = 10, sampled every 0.5 s for t in [0, until] at x = x_at(t) (as
+// a tracker would: a track is predicted from the samples shown).
+std::shared_ptr<const Scene> discTrackScene(const std::string& name, const Vec3& start,
+                                            const Vec3& goal, double radius, double until,
+                                            const std::function<double(double)>& x_at) {
   Scene s;
-  s.name = "covered_goal";
+  s.name = name;
   s.workspace.dimension = 2;
   s.workspace.lower = Vec3(0, 0, 0);
   s.workspace.upper = Vec3(20, 20, 0);
-  s.start = Vec3(2, 10, 0);
-  s.goal = Vec3(10, 10, 0);
+  s.start = start;
+  s.goal = goal;
   s.robot.radius = 0.3;
   s.robot.max_speed = 1.5;
   s.horizon.duration = 20.0;
   s.horizon.dt = 0.5;
   posh::scene::Obstacle o;
-  o.name = "creeper";
+  o.name = "disc";
   o.shape.kind = posh::scene::ShapeKind::Circle;
-  o.shape.radius = 3.0;
-  o.center = Vec3(14.55, 10, 0);
+  o.shape.radius = radius;
+  o.center = Vec3(x_at(0.0), 10, 0);
   o.motion.kind = posh::scene::MotionKind::Track;
-  // Sampled every 0.5 s, as a tracker would: a track is predicted from the samples shown.
-  for (int k = 0; k <= 80; ++k) {
+  for (int k = 0; 0.5 * k <= until + 1e-9; ++k) {
     o.motion.times.push_back(0.5 * k);
-    o.motion.points.push_back(Vec3(14.55 - 0.05 * k, 10, 0));
+    o.motion.points.push_back(Vec3(x_at(0.5 * k), 10, 0));
   }
   s.obstacles.push_back(o);
   posh::scene::validateScene(s);
   return std::make_shared<const Scene>(s);
+}
+
+// Start (2, 10), goal (10, 10). A disc of radius 3 creeps -x at 0.1 m/s: at t = 12 s its edge
+// is 0.05 m beyond the robot's reach of the goal, and from half a second later it covers the
+// goal for the rest of the horizon.
+std::shared_ptr<const Scene> goalCoveredLateScene() {
+  return discTrackScene("covered_goal", Vec3(2, 10, 0), Vec3(10, 10, 0), 3.0, 40.0,
+                        [](double t) { return 14.55 - 0.1 * t; });
 }
 
 }  // namespace
@@ -519,14 +536,8 @@ std::shared_ptr<const Scene> goalCoveredLateScene() {
 TEST(TimeModel, AGraphWithNoWayArrivesByTheDeadline) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   for (const std::string name : {"POSH", "GPMP2"}) {
-    auto dyn = std::make_shared<DynamicScene>(goalCoveredLateScene());
-    dyn->advance(12.0);
-    auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
-    auto pdef = makeProblem(si, dyn->scene());
-    auto planner =
-        std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner(name, si));
-    planner->setProblemDefinition(pdef);
-    planner->setup();
+    PlannerFixture s = makeFixture(goalCoveredLateScene(), name, 12.0);
+    const auto& planner = s.planner;
     planner->setOnline(true);
     ASSERT_NE(planner->solve(1.0), ob::PlannerStatus::CRASH) << name;
     const auto* graph = planner->trajectoryGraph();
@@ -548,30 +559,8 @@ namespace {
 // y = 10 at 2 m/s and crosses the goal at t = 21 s, after the horizon (at t = 20 s it is 2 m
 // short of the goal, 1.2 m clear of the robot there).
 std::shared_ptr<const Scene> crossedAfterTheDeadlineScene() {
-  Scene s;
-  s.name = "crossed_late";
-  s.workspace.dimension = 2;
-  s.workspace.lower = Vec3(0, 0, 0);
-  s.workspace.upper = Vec3(20, 20, 0);
-  s.start = Vec3(10, 10, 0);
-  s.goal = Vec3(10, 10, 0);
-  s.robot.radius = 0.3;
-  s.robot.max_speed = 1.5;
-  s.horizon.duration = 20.0;
-  s.horizon.dt = 0.5;
-  posh::scene::Obstacle o;
-  o.name = "runner";
-  o.shape.kind = posh::scene::ShapeKind::Circle;
-  o.shape.radius = 0.5;
-  o.center = Vec3(-32, 10, 0);
-  o.motion.kind = posh::scene::MotionKind::Track;
-  for (int k = 0; k <= 60; ++k) {
-    o.motion.times.push_back(0.5 * k);
-    o.motion.points.push_back(Vec3(-32 + 1.0 * k, 10, 0));
-  }
-  s.obstacles.push_back(o);
-  posh::scene::validateScene(s);
-  return std::make_shared<const Scene>(s);
+  return discTrackScene("crossed_late", Vec3(10, 10, 0), Vec3(10, 10, 0), 0.5, 30.0,
+                        [](double t) { return -32.0 + 2.0 * t; });
 }
 
 }  // namespace
@@ -583,14 +572,8 @@ std::shared_ptr<const Scene> crossedAfterTheDeadlineScene() {
 TEST(TimeModel, AHoldNearTheDeadlineIsNotBentByWhatComesAfterIt) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   for (const std::string name : {"POSH", "GPMP2"}) {
-    auto dyn = std::make_shared<DynamicScene>(crossedAfterTheDeadlineScene());
-    dyn->advance(19.0);
-    auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
-    auto pdef = makeProblem(si, dyn->scene());
-    auto planner =
-        std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner(name, si));
-    planner->setProblemDefinition(pdef);
-    planner->setup();
+    PlannerFixture s = makeFixture(crossedAfterTheDeadlineScene(), name, 19.0);
+    const auto& planner = s.planner;
     planner->setOnline(true);
     ASSERT_NE(planner->solve(1.0), ob::PlannerStatus::CRASH) << name;
     const auto* graph = planner->trajectoryGraph();
@@ -608,16 +591,9 @@ namespace {
 // goalCoveredLateScene's disc, but it turns at t = 12 s and leaves +x at 3 m/s; the robot
 // starts 3 m from the goal.
 std::shared_ptr<const Scene> goalUncoveredScene() {
-  Scene s = *goalCoveredLateScene();
-  s.name = "uncovered_goal";
-  s.start = Vec3(7, 10, 0);
-  auto& m = s.obstacles.front().motion;
-  for (std::size_t k = 0; k < m.times.size(); ++k) {
-    const double t = m.times[k];
-    m.points[k].x() = t <= 12.0 ? 14.55 - 0.1 * t : 14.55 - 1.2 + 3.0 * (t - 12.0);
-  }
-  posh::scene::validateScene(s);
-  return std::make_shared<const Scene>(s);
+  return discTrackScene("uncovered_goal", Vec3(7, 10, 0), Vec3(10, 10, 0), 3.0, 40.0, [](double t) {
+    return t <= 12.0 ? 14.55 - 0.1 * t : 13.35 + 3.0 * (t - 12.0);
+  });
 }
 
 }  // namespace
@@ -628,15 +604,7 @@ std::shared_ptr<const Scene> goalUncoveredScene() {
 TEST(TimeModel, AGraphWithNoWaySearchesAgainAtTheNextStep) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   for (const std::string name : {"POSH", "GPMP2"}) {
-    PlannerFixture s;
-    s.dyn = std::make_shared<DynamicScene>(goalUncoveredScene());
-    s.dyn->advance(12.0);
-    s.si = posh::ompl_bridge::makeSpaceInformation(s.dyn);
-    s.pdef = makeProblem(s.si, s.dyn->scene());
-    s.planner =
-        std::dynamic_pointer_cast<GraphPlanner>(posh::planners::allocatePlanner(name, s.si));
-    s.planner->setProblemDefinition(s.pdef);
-    s.planner->setup();
+    PlannerFixture s = makeFixture(goalUncoveredScene(), name, 12.0);
     s.planner->setOnline(true);
     ASSERT_NE(s.planner->solve(1.0), ob::PlannerStatus::CRASH) << name;
     ASSERT_FALSE(s.planner->lastPathTimes().empty()) << name;
