@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <memory>
+#include <string>
 
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/online/Episode.h"
@@ -23,20 +24,26 @@ using posh::scene::Vec3;
 
 constexpr double kWallSpeed = 0.5;  // [m/s], towards the robot
 
-// 20 m x 20 m; the robot at (10, 3) wants (10, 17); a 20 m x 0.5 m wall at y = 12 moves down
-// at kWallSpeed: every path to the goal crosses it.
-std::shared_ptr<const posh::scene::Scene> wallScene() {
+// 20 m x 20 m, no obstacles yet, a robot of radius 0.3 going to (10, 17), 10 s at dt 0.5.
+posh::scene::Scene squareScene(const std::string& name, const Vec3& start, double max_speed) {
   posh::scene::Scene s;
-  s.name = "sweeping_wall";
+  s.name = name;
   s.workspace.dimension = 2;
   s.workspace.lower = Vec3(0, 0, 0);
   s.workspace.upper = Vec3(20, 20, 0);
   s.robot.radius = 0.3;
-  s.robot.max_speed = 1.0;
-  s.start = Vec3(10, 3, 0);
+  s.robot.max_speed = max_speed;
+  s.start = start;
   s.goal = Vec3(10, 17, 0);
   s.horizon.duration = 10.0;
   s.horizon.dt = 0.5;
+  return s;
+}
+
+// The robot at (10, 3) wants (10, 17); a 20 m x 0.5 m wall at y = 12 moves down at kWallSpeed:
+// every path to the goal crosses it.
+std::shared_ptr<const posh::scene::Scene> wallScene() {
+  posh::scene::Scene s = squareScene("sweeping_wall", Vec3(10, 3, 0), 1.0);
   posh::scene::Obstacle wall;
   wall.name = "wall";
   wall.shape.kind = posh::scene::ShapeKind::Box2D;
@@ -180,17 +187,7 @@ namespace {
 // the right (radius 0.5, centre (11.1, 10), 0.6 m away): the nearest obstacle's gradient points
 // into the standing one.
 std::shared_ptr<const posh::scene::Scene> squeezeScene() {
-  posh::scene::Scene s;
-  s.name = "squeeze";
-  s.workspace.dimension = 2;
-  s.workspace.lower = Vec3(0, 0, 0);
-  s.workspace.upper = Vec3(20, 20, 0);
-  s.robot.radius = 0.3;
-  s.robot.max_speed = 2.0;
-  s.start = Vec3(10, 10, 0);
-  s.goal = Vec3(10, 17, 0);
-  s.horizon.duration = 10.0;
-  s.horizon.dt = 0.5;
+  posh::scene::Scene s = squareScene("squeeze", Vec3(10, 10, 0), 2.0);
   posh::scene::Obstacle coming;
   coming.name = "coming";
   coming.shape.kind = posh::scene::ShapeKind::Circle;
