@@ -324,6 +324,16 @@ const char* const kPredictions[] = {"none", "constant_velocity", "oracle"};
 // chains grown per replan).
 // tuned_lm: the opt-in damping of docs/performance.md "Replan damping" (lm_lambda_policy
 // gain_ratio, lm_warm_damping 1).
+// POSH on forest `index` (1..13), or on all 13 for 14.
+std::vector<std::unique_ptr<Setup>> forestSetups(int index,
+                                                 const std::map<std::string, std::string>& params) {
+  std::vector<std::unique_ptr<Setup>> setups;
+  const int first = index <= 13 ? index : 1, last = index <= 13 ? index : 13;
+  for (int i = first; i <= last; ++i)
+    setups.push_back(std::make_unique<Setup>(forestName(i), "POSH", params));
+  return setups;
+}
+
 void poshForest(benchmark::State& st, bool replan, bool keep = false, bool tuned_lm = false) {
   std::map<std::string, std::string> params = kPoshParams;
   params["prediction"] = kPredictions[st.range(1)];
@@ -336,14 +346,7 @@ void poshForest(benchmark::State& st, bool replan, bool keep = false, bool tuned
     params["regrow_period"] = "1";
   }
   int grown = 0;
-  std::vector<std::unique_ptr<Setup>> setups;
-  if (st.range(0) <= 13) {
-    setups.push_back(
-        std::make_unique<Setup>(forestName(static_cast<int>(st.range(0))), "POSH", params));
-  } else {
-    for (int i = 1; i <= 13; ++i)
-      setups.push_back(std::make_unique<Setup>(forestName(i), "POSH", params));
-  }
+  const auto setups = forestSetups(static_cast<int>(st.range(0)), params);
   Samples samples;
   int exact = 0, solves = 0;
   LmPhases phases;
@@ -451,9 +454,7 @@ void BM_PoshChainsTunedLm(benchmark::State& st) {
 void BM_PoshChainsPooled(benchmark::State& st) {
   const std::map<std::string, std::string> params = {{"chains", std::to_string(st.range(0))},
                                                      {"interconnect_ratio", "0.5"}};
-  std::vector<std::unique_ptr<Setup>> setups;
-  for (int i = 1; i <= 13; ++i)
-    setups.push_back(std::make_unique<Setup>(forestName(i), "POSH", params));
+  const auto setups = forestSetups(14, params);
   Samples samples;
   LmPhases phases;
   for (auto _ : st) {
