@@ -1,7 +1,9 @@
 // Runs the posh CLI from the source folder, as a user in a checkout would, for the apps tests.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -30,5 +32,21 @@ inline CliRun runCli(const std::string& arguments, const std::filesystem::path& 
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readFile(log)};
 }
+
+/// A test with its own scratch folder (named after the test suite and the process), removed
+/// afterwards; `cli` runs posh with its output logged there.
+class CliFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string suite = ::testing::UnitTest::GetInstance()->current_test_suite()->name();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("posh_" + suite + "_" + std::to_string(static_cast<long>(getpid())));
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  CliRun cli(const std::string& arguments) { return runCli(arguments, dir_ / "log.txt"); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::filesystem::path dir_;
+};
 
 }  // namespace posh::test

@@ -32,21 +32,11 @@ std::string withoutTiming(const std::string& json) {
       json, std::regex("\"(time_(first|step|step_p95)|limit|episode)_ms\": [^,}]*"), "");
 }
 
-class CliShards : public ::testing::Test {
+class CliShards : public posh::test::CliFolderTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("posh_cli_shards_" + std::to_string(static_cast<long>(getpid())));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  CliRun cli(const std::string& arguments) { return runCli(arguments, dir_ / "log.txt"); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-
   const std::string campaign_ =
       "bench --scenes scenes/multi_obstacle.yaml scenes/narrow_passage.yaml --planners "
       "POSH,GPMP2 --runs 2 --budget 0.5 --no-config --quiet --threads 2";
-  fs::path dir_;
 };
 
 TEST_F(CliShards, MergedShardsEqualTheUnshardedRun) {

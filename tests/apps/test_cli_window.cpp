@@ -18,21 +18,8 @@ using posh::test::readFile;
 using posh::test::runCli;
 using ::testing::HasSubstr;
 
-class CliWindow : public ::testing::Test {
- protected:
-  void SetUp() override {
-    // A folder elsewhere than the recording's: its map reference must be rewritten.
-    dir_ = fs::temp_directory_path() /
-           ("posh_cli_window_" + std::to_string(static_cast<long>(getpid())));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  posh::test::CliRun cli(const std::string& arguments) {
-    return runCli(arguments, dir_ / "log.txt");
-  }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
-};
+// Its folder is elsewhere than the recording's: the map reference must be rewritten.
+using CliWindow = posh::test::CliFolderTest;
 
 // The first number after "KEY": in a JSON text.
 double jsonNumber(const std::string& json, const std::string& key) {
