@@ -15,6 +15,18 @@ namespace {
 constexpr float kInf = std::numeric_limits<float>::infinity();
 }
 
+bool clearOfStaticObstacles(const distance::DistanceSource& source, const Eigen::Vector3d& p,
+                            double radius, double t, const std::vector<char>& static_obstacles,
+                            std::vector<distance::ObstacleDistance>& scratch) {
+  source.distances(p, radius, t, scratch);
+  for (const auto& o : scratch) {
+    const bool is_static = static_obstacles.empty() || (o.obstacle < static_obstacles.size() &&
+                                                        static_obstacles[o.obstacle] != 0);
+    if (is_static && o.distance < radius) return false;
+  }
+  return true;
+}
+
 CostToGo::CostToGo(const distance::DistanceSource& source, const CostToGoProblem& p)
     : dim_(p.dimension), goal_(p.goal) {
   if (dim_ != 2 && dim_ != 3) throw std::invalid_argument("CostToGo: dimension must be 2 or 3");
@@ -43,15 +55,10 @@ CostToGo::CostToGo(const distance::DistanceSource& source, const CostToGoProblem
   std::vector<char> free(static_cast<std::size_t>(cells), 0);
   std::vector<distance::ObstacleDistance> near;
   for (std::int64_t i = 0; i < cells; ++i) {
-    source.distances(centre(i), p.robot_radius, p.time, near);
-    bool blocked = false;
-    for (const auto& o : near) {
-      const bool is_static =
-          p.static_obstacles.empty() ||
-          (o.obstacle < p.static_obstacles.size() && p.static_obstacles[o.obstacle] != 0);
-      if (is_static && o.distance < p.robot_radius) blocked = true;
-    }
-    free[static_cast<std::size_t>(i)] = blocked ? 0 : 1;
+    free[static_cast<std::size_t>(i)] =
+        clearOfStaticObstacles(source, centre(i), p.robot_radius, p.time, p.static_obstacles, near)
+            ? 1
+            : 0;
   }
   // Dijkstra from the goal's cell (free or not: the goal is where the robot must end).
   using Entry = std::pair<float, std::int64_t>;

@@ -406,7 +406,7 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
     // Mid-episode a moving obstacle may pass over the goal: keep heading there. So may one that
     // is over it at the first solve, in our scene, which knows the obstacles' kinds: it may be
     // gone when the robot arrives (a person on the goal of a 500 m route).
-    if (in_bounds && (stepped || clearOfStaticObstacles(goal))) return true;
+    if (in_bounds && (stepped || goalCoveredOnlyByMovingObstacles(goal))) return true;
     OMPL_ERROR("%s: the goal state is invalid (in collision or outside the bounds)",
                getName().c_str());
     status = ob::PlannerStatus::INVALID_GOAL;
@@ -415,21 +415,15 @@ bool GraphPlanner::readStartAndGoal(VectorXd& start, VectorXd& goal, ob::Planner
   return true;
 }
 
-bool GraphPlanner::clearOfStaticObstacles(const VectorXd& p) const {
+bool GraphPlanner::goalCoveredOnlyByMovingObstacles(const VectorXd& goal) const {
   const Context& ctx = *context_;
-  const std::vector<char>& is_static = ctx.space_time.static_obstacles;
-  if (!ctx.scene || is_static.empty()) return false;  // an app's checker knows no kinds
+  // An app's checker knows no kinds of obstacles: its invalid goal stays invalid.
+  if (!ctx.scene || ctx.space_time.static_obstacles.empty()) return false;
   Eigen::Vector3d q = Eigen::Vector3d::Zero();
-  q.head(p.size()) = p;
+  q.head(goal.size()) = goal;
   std::vector<distance::ObstacleDistance> near;
-  const double radius = ctx.world.robot_radius;
-  ctx.distance->distances(q, radius, worldTime(), near);
-  for (const auto& o : near) {
-    if (o.distance < radius && (o.obstacle >= is_static.size() || is_static[o.obstacle])) {
-      return false;
-    }
-  }
-  return true;
+  return graph::clearOfStaticObstacles(*ctx.distance, q, ctx.world.robot_radius, worldTime(),
+                                       ctx.space_time.static_obstacles, near);
 }
 
 ob::PlannerStatus GraphPlanner::solve(const ob::PlannerTerminationCondition& ptc) {

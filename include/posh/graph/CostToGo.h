@@ -30,6 +30,13 @@ struct CostToGoProblem {
   std::size_t max_cells = std::size_t{1} << 18;
 };
 
+/// No static obstacle (static_obstacles as in CostToGoProblem; empty: every obstacle) within
+/// `radius` of p at time t [s]: the disc of a robot of that radius fits there in the static
+/// world. `scratch` holds the query's obstacles (kept to avoid an allocation per call).
+bool clearOfStaticObstacles(const distance::DistanceSource& source, const Eigen::Vector3d& p,
+                            double radius, double t, const std::vector<char>& static_obstacles,
+                            std::vector<distance::ObstacleDistance>& scratch);
+
 class CostToGo {
  public:
   /// Samples the free cells (one distance query each) and runs Dijkstra from the goal's cell.

@@ -192,12 +192,13 @@ class GraphPlanner : public ompl::base::Planner {
   struct Context;  // distance source and scene access, made in setup()
   /// Reads the start (the last one on the problem) and the goal (a GoalState, or a sampleable
   /// region sampled once per problem and goal object). `stepped`: a step of a running episode,
-  /// where an invalid start, and a goal an obstacle passes over, are accepted.
-  // Our scene's static obstacles (and map) keep the robot's disc at p clear now; false
-  // without our scene (an app's checker knows no kinds of obstacles).
-  bool clearOfStaticObstacles(const Eigen::VectorXd& p) const;
+  /// where an invalid start, and a goal an obstacle passes over, are accepted; at the first
+  /// solve a goal covered only by moving obstacles of our scene is accepted too.
   bool readStartAndGoal(Eigen::VectorXd& start, Eigen::VectorXd& goal,
                         ompl::base::PlannerStatus& status, bool stepped);
+  /// An invalid goal that our scene's static obstacles and map leave clear (what covers it
+  /// moves, and may be gone when the robot arrives); false without our scene.
+  bool goalCoveredOnlyByMovingObstacles(const Eigen::VectorXd& goal) const;
   /// Builds the graph for start and goal; false when the condition fired first.
   bool buildGraph(const Eigen::VectorXd& start, const Eigen::VectorXd& goal,
                   const ompl::base::PlannerTerminationCondition& ptc,
