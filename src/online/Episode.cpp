@@ -18,6 +18,7 @@
 
 #include "posh/ompl_bridge/OmplScene.h"
 #include "posh/planners/GraphPlanner.h"
+#include "posh/planners/ORCA.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/util/Limits.h"
 #include "posh/util/Random.h"
@@ -152,7 +153,9 @@ PlanOutcome planStep(ob::Planner& planner, ob::ProblemDefinition& pdef, const Ve
   pdef.clearStartStates();
   pdef.addStartState(start);
   pdef.clearSolutionPaths();
-  if (!graph_planner) planner.clear();  // sampling planners replan from scratch
+  auto* orca = dynamic_cast<planners::ORCA*>(&planner);
+  // Sampling planners replan from scratch; ORCA keeps the velocity it moves at.
+  if (!graph_planner && !orca) planner.clear();
   const auto t0 = std::chrono::steady_clock::now();
   PlanOutcome out;
   out.status = planner.solve(ob::timedPlannerTerminationCondition(budget_s));
@@ -169,8 +172,9 @@ PlanOutcome planStep(ob::Planner& planner, ob::ProblemDefinition& pdef, const Ve
   }
   out.compute_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  out.feasible =
-      graph ? graph->lastPathFeasible() : out.status == ob::PlannerStatus::EXACT_SOLUTION;
+  out.feasible = graph  ? graph->lastPathFeasible()
+                 : orca ? orca->lastStepFeasible()
+                        : out.status == ob::PlannerStatus::EXACT_SOLUTION;
   return out;
 }
 

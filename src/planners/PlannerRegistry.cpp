@@ -15,6 +15,7 @@
 
 #include "posh/planners/GPMP2.h"
 #include "posh/planners/GPMPGraph.h"
+#include "posh/planners/ORCA.h"
 #include "posh/planners/POSH.h"
 
 namespace posh::planners {
@@ -37,7 +38,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
       {"GPMPGraph", make<GPMPGraph>()}, {"RRTXstatic", make<og::RRTXstatic>()},
       {"RRTstar", make<og::RRTstar>()}, {"RRTConnect", make<og::RRTConnect>()},
       {"BITstar", make<og::BITstar>()}, {"InformedRRTstar", make<og::InformedRRTstar>()},
-      {"PRMstar", make<og::PRMstar>()},
+      {"PRMstar", make<og::PRMstar>()}, {"ORCA", make<ORCA>()},
   };
   return r;
 }

@@ -24,7 +24,7 @@ namespace posh::online::steps {
 
 /// One planner call from `measured` (a full replan for sampling planners, which are cleared
 /// first and their path then shortcut with what is left of the budget; a committed step for
-/// the graph planners).
+/// the graph planners; ORCA's next velocity, from the one it chose at the last step).
 struct PlanOutcome {
   ompl::base::PlannerStatus status;
   double compute_ms = 0.0;  ///< wall time of the call, shortcutting included
@@ -32,6 +32,8 @@ struct PlanOutcome {
   /// a graph planner's by its own check of the whole plan (obstacles at each state's planned
   /// time as `prediction` sees them, bounds, max_speed): its OMPL status judges the path
   /// against the obstacles frozen now, which a plan against predicted motion crosses on purpose.
+  /// ORCA's when its velocity satisfied every neighbour's half-plane (its one-step path is
+  /// approximate by OMPL's measure until the goal is one step away).
   bool feasible = false;
 };
 PlanOutcome planStep(ompl::base::Planner& planner, ompl::base::ProblemDefinition& pdef,

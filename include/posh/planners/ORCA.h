@@ -1,0 +1,80 @@
+#pragma once
+/// @file
+/// ORCA (optimal reciprocal collision avoidance, van den Berg et al. 2011) as an OMPL planner:
+/// the classic reactive baseline of crowd navigation (docs/design.md §15). Each solve() picks
+/// one velocity, the one nearest the goal-directed preferred velocity that every neighbour's
+/// ORCA half-plane admits (solver::nearestVelocity), and answers a one-step path along it: an
+/// approximate solution unless that step reaches the goal. It knows the obstacles' poses and
+/// velocities now, nothing of their future, and looks at no map beyond the nearest point of
+/// each obstacle. Plans only on a POSH scene (ompl_bridge::SceneValidityChecker) in 2D.
+///
+/// Neighbours: every obstacle whose surface is within `neighbor_distance` of the robot, as the
+/// disc of its bounding radius that touches its nearest surface point (a disc obstacle is that
+/// disc itself; a wall becomes a large disc tangent to it), moving at its observed velocity.
+/// Static obstacles (and the map) give hard half-planes over `static_time_horizon`, moving ones
+/// soft half-planes over `time_horizon`, all with the robot radius plus `safety_distance`.
+/// Successive solves on one problem remember the velocity chosen last as ORCA's optimisation
+/// velocity; clear() forgets it.
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <ompl/base/Planner.h>
+
+namespace posh::scene {
+class DynamicScene;
+class SceneDistance;
+}  // namespace posh::scene
+
+namespace posh::planners {
+
+class ORCA final : public ompl::base::Planner {
+ public:
+  explicit ORCA(const ompl::base::SpaceInformationPtr& si);
+  ~ORCA() override;
+
+  using ompl::base::Planner::solve;
+  ompl::base::PlannerStatus solve(const ompl::base::PlannerTerminationCondition& ptc) override;
+  void setup() override;
+  void clear() override;
+  void getPlannerData(ompl::base::PlannerData& data) const override;
+
+  /// Whether the last solve's velocity satisfied every half-plane (no neighbour is predicted,
+  /// at constant velocities, to come within the safety distance in its horizon).
+  bool lastStepFeasible() const { return last_feasible_; }
+  /// The last solve's velocity [m/s] (2 entries).
+  const Eigen::Vector2d& lastVelocity() const { return velocity_; }
+
+  // Parameters (declared as OMPL parameters of the same names; setters throw
+  // std::invalid_argument outside the ranges in the declarations).
+  void setSafetyDistance(double metres);
+  double getSafetyDistance() const { return safety_distance_; }
+  void setTimeHorizon(double seconds);
+  double getTimeHorizon() const { return time_horizon_; }
+  void setStaticTimeHorizon(double seconds);
+  double getStaticTimeHorizon() const { return static_time_horizon_; }
+  void setNeighborDistance(double metres);
+  double getNeighborDistance() const { return neighbor_distance_; }
+  void setResponsibility(double share);
+  double getResponsibility() const { return responsibility_; }
+
+ private:
+  struct World;  // the scene, its distances and the obstacles' kinds, made in setup()
+  std::string makeWorld();
+
+  double safety_distance_ = 0.5;      // [m] beyond the robot radius
+  double time_horizon_ = 2.0;         // [s] moving obstacles
+  double static_time_horizon_ = 1.0;  // [s] static obstacles and the map
+  double neighbor_distance_ = 10.0;   // [m] obstacle surfaces nearer than this are neighbours
+  double responsibility_ = 1.0;       // share of the avoidance (1: obstacles that do not react)
+
+  std::unique_ptr<World> world_;
+  std::string setup_error_;
+  Eigen::Vector2d velocity_ = Eigen::Vector2d::Zero();  // chosen at the last solve [m/s]
+  double velocity_time_ = -1.0;  // the scene time it was chosen at [s]; < 0: none yet
+  bool last_feasible_ = false;
+};
+
+}  // namespace posh::planners

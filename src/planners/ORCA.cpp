@@ -1,0 +1,280 @@
+#include "posh/planners/ORCA.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ScopedState.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/goals/GoalState.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+
+#include "posh/ompl_bridge/OmplScene.h"
+#include "posh/scene/SceneDistance.h"
+#include "posh/scene/SpaceTimeHints.h"
+#include "posh/solver/VelocityProgram.h"
+
+namespace posh::planners {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+namespace {
+
+// A parameter's range, the one source of its check and of its OMPL range suggestion.
+struct Range {
+  const char* name;
+  double lo, hi;
+  bool lo_open;  // lo itself is outside
+  const char* suggestion;
+
+  void check(double v) const {
+    if (!std::isfinite(v) || v > hi || (lo_open ? v <= lo : v < lo)) {
+      throw std::invalid_argument(std::string("ORCA: ") + name + " must be in " +
+                                  (lo_open ? "(" : "[") + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "], not " + std::to_string(v));
+    }
+  }
+};
+
+constexpr Range kSafetyDistance{"safety_distance", 0.0, 10.0, false, "0.:0.05:10."};
+constexpr Range kTimeHorizon{"time_horizon", 0.0, 60.0, true, "0.1:0.1:60."};
+constexpr Range kStaticTimeHorizon{"static_time_horizon", 0.0, 60.0, true, "0.1:0.1:60."};
+constexpr Range kNeighborDistance{"neighbor_distance", 0.0, 1000.0, true, "0.1:0.5:1000."};
+constexpr Range kResponsibility{"responsibility", 0.0, 1.0, true, "0.05:0.05:1."};
+
+// The occupancy map's walls have no bounding disc: the disc tangent at their nearest point is
+// this large, a tangent line within the robot's reach. [m]
+constexpr double kMapDiscRadius = 1000.0;
+
+}  // namespace
+
+struct ORCA::World {
+  const scene::DynamicScene* scene = nullptr;
+  std::unique_ptr<scene::SceneDistance> distance;  // true poses, read at the scene's time only
+  std::vector<char> static_obstacles;              // per obstacle; the map (last) is static
+  double dt = 0.0, radius = 0.0, max_speed = 0.0;  // [s], [m], [m/s]
+  Vector2d lower = Vector2d::Zero(), upper = Vector2d::Zero();
+  std::vector<distance::ObstacleDistance> near;             // scratch
+  std::vector<solver::HalfPlane> hard, soft;                // scratch
+  Vector2d from = Vector2d::Zero(), to = Vector2d::Zero();  // the last step [m]
+  bool has_step = false;
+};
+
+ORCA::ORCA(const ob::SpaceInformationPtr& si) : ob::Planner(si, "ORCA") {
+  specs_.approximateSolutions = true;
+  specs_.optimizingPaths = false;
+  specs_.directed = true;
+  specs_.multithreaded = false;
+  const auto declare = [this](const Range& r, void (ORCA::*set)(double),
+                              double (ORCA::*get)() const) {
+    declareParam<double>(r.name, this, set, get, r.suggestion);
+  };
+  declare(kSafetyDistance, &ORCA::setSafetyDistance, &ORCA::getSafetyDistance);
+  declare(kTimeHorizon, &ORCA::setTimeHorizon, &ORCA::getTimeHorizon);
+  declare(kStaticTimeHorizon, &ORCA::setStaticTimeHorizon, &ORCA::getStaticTimeHorizon);
+  declare(kNeighborDistance, &ORCA::setNeighborDistance, &ORCA::getNeighborDistance);
+  declare(kResponsibility, &ORCA::setResponsibility, &ORCA::getResponsibility);
+}
+
+ORCA::~ORCA() = default;
+
+void ORCA::setSafetyDistance(double metres) {
+  kSafetyDistance.check(metres);
+  safety_distance_ = metres;
+}
+void ORCA::setTimeHorizon(double seconds) {
+  kTimeHorizon.check(seconds);
+  time_horizon_ = seconds;
+}
+void ORCA::setStaticTimeHorizon(double seconds) {
+  kStaticTimeHorizon.check(seconds);
+  static_time_horizon_ = seconds;
+}
+void ORCA::setNeighborDistance(double metres) {
+  kNeighborDistance.check(metres);
+  neighbor_distance_ = metres;
+}
+void ORCA::setResponsibility(double share) {
+  kResponsibility.check(share);
+  responsibility_ = share;
+}
+
+std::string ORCA::makeWorld() {
+  const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(si_->getStateSpace().get());
+  if (rv == nullptr || rv->getDimension() != 2) return "plans in a 2D RealVectorStateSpace only";
+  const auto* checker =
+      dynamic_cast<const ompl_bridge::SceneValidityChecker*>(si_->getStateValidityChecker().get());
+  if (checker == nullptr) {
+    return "needs a POSH scene's validity checker (ompl_bridge::makeSpaceInformation): it reads "
+           "the obstacles' shapes and velocities, which an app's checker does not give";
+  }
+  auto w = std::make_unique<World>();
+  w->scene = &checker->dynamicScene();
+  const scene::Scene& sc = w->scene->scene();
+  w->distance = std::make_unique<scene::SceneDistance>(*w->scene);
+  w->static_obstacles = scene::motionHints(sc).static_obstacles;
+  w->static_obstacles.resize(sc.obstacles.size() + 1, 1);  // the map
+  w->dt = sc.horizon.dt;
+  w->radius = sc.robot.radius;
+  w->max_speed = sc.robot.max_speed;
+  for (int a = 0; a < 2; ++a) {
+    w->lower[a] = rv->getBounds().low[a];
+    w->upper[a] = rv->getBounds().high[a];
+  }
+  world_ = std::move(w);
+  return "";
+}
+
+void ORCA::setup() {
+  ob::Planner::setup();
+  world_.reset();
+  setup_error_ = makeWorld();
+  if (!setup_error_.empty()) {
+    OMPL_ERROR("%s: %s", getName().c_str(), setup_error_.c_str());
+    setup_ = false;
+  }
+  velocity_.setZero();
+  velocity_time_ = -1.0;
+}
+
+void ORCA::clear() {
+  ob::Planner::clear();
+  velocity_.setZero();
+  velocity_time_ = -1.0;
+  last_feasible_ = false;
+  if (world_) world_->has_step = false;
+}
+
+ob::PlannerStatus ORCA::solve(const ob::PlannerTerminationCondition& ptc) {
+  checkValidity();
+  if (!world_) {
+    OMPL_ERROR("%s: setup failed: %s", getName().c_str(), setup_error_.c_str());
+    return ob::PlannerStatus::ABORT;
+  }
+  if (ptc) return ob::PlannerStatus::TIMEOUT;
+  World& w = *world_;
+  if (pdef_->getStartStateCount() == 0) {
+    OMPL_ERROR("%s: no start state", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  // The latest start: an online app replaces it every step. A start in collision is where the
+  // robot is; ORCA's overlap rule moves it out.
+  const ob::State* start = pdef_->getStartState(pdef_->getStartStateCount() - 1);
+  if (!si_->satisfiesBounds(start)) {
+    OMPL_ERROR("%s: the start state is outside the bounds", getName().c_str());
+    return ob::PlannerStatus::INVALID_START;
+  }
+  const ob::GoalPtr& goal = pdef_->getGoal();
+  ob::ScopedState<> goal_state(si_);
+  if (auto* gs = dynamic_cast<const ob::GoalState*>(goal.get())) {
+    si_->copyState(goal_state.get(), gs->getState());
+  } else if (auto* region = dynamic_cast<const ob::GoalSampleableRegion*>(goal.get());
+             region != nullptr && region->canSample()) {
+    region->sampleGoal(goal_state.get());
+  } else {
+    OMPL_ERROR("%s: the goal must be a GoalState or a sampleable goal region", getName().c_str());
+    return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;
+  }
+  const double now = w.scene->time();
+  const Vector2d p = ompl_bridge::toPosition(start, 2).head<2>();
+  const Vector2d g = ompl_bridge::toPosition(goal_state.get(), 2).head<2>();
+  if (!si_->satisfiesBounds(goal_state.get())) {
+    OMPL_ERROR("%s: the goal state is outside the bounds", getName().c_str());
+    return ob::PlannerStatus::INVALID_GOAL;
+  }
+  // A goal under a static obstacle stays unreachable; one under a moving obstacle may clear.
+  w.distance->distances(Vector3d(g.x(), g.y(), 0.0), w.radius, now, w.near);
+  for (const auto& o : w.near) {
+    const std::size_t i = std::min(o.obstacle, w.static_obstacles.size() - 1);
+    if (o.distance < w.radius && w.static_obstacles[i] != 0) {
+      OMPL_ERROR("%s: the goal state is inside a static obstacle", getName().c_str());
+      return ob::PlannerStatus::INVALID_GOAL;
+    }
+  }
+
+  // The velocity the robot moves at now: the one chosen at the previous step of this problem.
+  const Vector2d own = velocity_time_ >= 0.0 && now >= velocity_time_ ? velocity_ : Vector2d(0, 0);
+  // Preferred: straight at the goal, at full speed, arriving within one step when near.
+  const Vector2d to_goal = g - p;
+  const double goal_distance = to_goal.norm();
+  const Vector2d preferred = goal_distance > 0.0
+                                 ? Vector2d(to_goal / std::max(goal_distance / w.max_speed, w.dt))
+                                 : Vector2d(0, 0);
+
+  w.hard.clear();
+  w.soft.clear();
+  // The workspace: no step leaves it.
+  for (int a = 0; a < 2; ++a) {
+    solver::HalfPlane low, high;
+    low.normal = Vector2d::Unit(a);
+    low.point = -((p[a] - w.lower[a] - w.radius) / w.dt) * Vector2d::Unit(a);
+    high.normal = -Vector2d::Unit(a);
+    high.point = ((w.upper[a] - w.radius - p[a]) / w.dt) * Vector2d::Unit(a);
+    w.hard.push_back(low);
+    w.hard.push_back(high);
+  }
+  const scene::Scene& sc = w.scene->scene();
+  w.distance->distances(Vector3d(p.x(), p.y(), 0.0), w.radius + neighbor_distance_, now, w.near);
+  for (const auto& o : w.near) {
+    const Vector2d away = o.gradient.head<2>();
+    const double length = away.norm();
+    if (!(length > 0.0)) continue;
+    const bool is_map = o.obstacle >= sc.obstacles.size();
+    const bool is_static = is_map || w.static_obstacles[o.obstacle] != 0;
+    const double disc = is_map ? kMapDiscRadius : sc.obstacles[o.obstacle].shape.boundingRadius();
+    // The disc of the obstacle's bounding radius touching its nearest surface point.
+    const Vector2d relative = -(away / length) * (o.distance + disc);
+    const Vector2d velocity =
+        is_static ? Vector2d(0, 0)
+                  : Vector2d(scene::observedMotion(*w.scene, o.obstacle, 0.0).velocity.head<2>());
+    const double combined = w.radius + disc + safety_distance_;
+    const solver::HalfPlane h = solver::orcaHalfPlane(
+        relative, own, velocity, combined, is_static ? static_time_horizon_ : time_horizon_, w.dt,
+        is_static ? 1.0 : responsibility_);
+    (is_static ? w.hard : w.soft).push_back(h);
+  }
+  const std::size_t hard = w.hard.size();
+  w.hard.insert(w.hard.end(), w.soft.begin(), w.soft.end());
+  const solver::VelocityChoice choice =
+      solver::nearestVelocity(w.hard, hard, preferred, w.max_speed);
+  velocity_ = choice.velocity;
+  velocity_time_ = now;
+  last_feasible_ = choice.feasible;
+
+  // One step along it, inside the bounds.
+  Vector2d next = p + velocity_ * w.dt;
+  for (int a = 0; a < 2; ++a) next[a] = std::clamp(next[a], w.lower[a], w.upper[a]);
+  w.from = p;
+  w.to = next;
+  w.has_step = true;
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  path->append(start);
+  ob::ScopedState<> next_state(si_);
+  ompl_bridge::fromPosition(Vector3d(next.x(), next.y(), 0.0), 2, next_state.get());
+  path->append(next_state.get());
+  double distance_to_goal = 0.0;
+  const bool exact = goal->isSatisfied(next_state.get(), &distance_to_goal);
+  pdef_->addSolutionPath(path, !exact, exact ? 0.0 : distance_to_goal, getName());
+  return exact ? ob::PlannerStatus::EXACT_SOLUTION : ob::PlannerStatus::APPROXIMATE_SOLUTION;
+}
+
+void ORCA::getPlannerData(ob::PlannerData& data) const {
+  ob::Planner::getPlannerData(data);
+  if (!world_ || !world_->has_step) return;
+  ob::ScopedState<> from(si_), to(si_);
+  ompl_bridge::fromPosition(Vector3d(world_->from.x(), world_->from.y(), 0.0), 2, from.get());
+  ompl_bridge::fromPosition(Vector3d(world_->to.x(), world_->to.y(), 0.0), 2, to.get());
+  data.addStartVertex(ob::PlannerDataVertex(from.get()));
+  data.addEdge(ob::PlannerDataVertex(from.get()), ob::PlannerDataVertex(to.get()));
+  data.decoupleFromPlanner();  // PlannerData keeps state pointers: let it own copies
+  data.properties["feasible BOOLEAN"] = last_feasible_ ? "1" : "0";
+}
+
+}  // namespace posh::planners
