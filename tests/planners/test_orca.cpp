@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <memory>
+#include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -200,4 +203,33 @@ TEST(ORCA, RejectsParametersOutsideTheirRanges) {
   ASSERT_NE(orca, nullptr);
   EXPECT_DOUBLE_EQ(orca->getTimeHorizon(), 4.0);
   EXPECT_DOUBLE_EQ(orca->getResponsibility(), 0.5);
+}
+
+// The README names ORCA's defaults; they must be the planner's (as the graph planners' table is
+// kept equal to their parameter table).
+TEST(ORCA, TheReadmeStatesItsDefaults) {
+  std::ifstream in(std::string(POSH_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(in) << "README.md not found";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string readme = text.str();
+  const auto at = readme.find("`ORCA` declares its own:");
+  ASSERT_NE(at, std::string::npos);
+  const std::string paragraph = readme.substr(at, readme.find("\n\n", at) - at);
+  const auto sc = headOnScene();
+  auto dyn = std::make_shared<DynamicScene>(sc);
+  posh::planners::ORCA orca(posh::ompl_bridge::makeSpaceInformation(dyn));
+  const std::regex mention("`([a-z_]+)` \\(([0-9.]+)");
+  int checked = 0;
+  for (auto it = std::sregex_iterator(paragraph.begin(), paragraph.end(), mention);
+       it != std::sregex_iterator(); ++it) {
+    const std::string name = (*it)[1], value = (*it)[2];
+    std::string actual;
+    ASSERT_TRUE(orca.params().getParam(name, actual)) << name;
+    EXPECT_DOUBLE_EQ(std::stod(actual), std::stod(value)) << "README.md: " << name;
+    ++checked;
+  }
+  std::vector<std::string> names;
+  orca.params().getParamNames(names);
+  EXPECT_EQ(checked, static_cast<int>(names.size())) << "every parameter is stated";
 }
