@@ -57,15 +57,75 @@ constexpr double kMapDiscRadius = 1000.0;
 
 struct ORCA::World {
   const scene::DynamicScene* scene = nullptr;
-  std::unique_ptr<scene::SceneDistance> distance;  // true poses, read at the scene's time only
-  std::vector<char> static_obstacles;              // per obstacle; the map (last) is static
-  double dt = 0.0, radius = 0.0, max_speed = 0.0;  // [s], [m], [m/s]
-  Vector2d lower = Vector2d::Zero(), upper = Vector2d::Zero();
-  std::vector<distance::ObstacleDistance> near;             // scratch
-  std::vector<solver::HalfPlane> hard, soft;                // scratch
+  std::unique_ptr<OrcaStep> step;
+  double dt = 0.0, max_speed = 0.0;                         // [s], [m/s]
   Vector2d from = Vector2d::Zero(), to = Vector2d::Zero();  // the last step [m]
   bool has_step = false;
 };
+
+OrcaStep::OrcaStep(const scene::DynamicScene& scene, const Vector2d& lower, const Vector2d& upper)
+    : scene_(scene),
+      distance_(std::make_unique<scene::SceneDistance>(scene)),
+      static_obstacles_(scene::motionHints(scene.scene()).static_obstacles),
+      lower_(lower),
+      upper_(upper) {
+  static_obstacles_.resize(scene.scene().obstacles.size() + 1, 1);  // the map
+}
+
+OrcaStep::~OrcaStep() = default;
+
+bool OrcaStep::staticObstacleCovers(const Vector2d& p) {
+  const double radius = scene_.scene().robot.radius;
+  distance_->distances(Vector3d(p.x(), p.y(), 0.0), radius, scene_.time(), near_);
+  for (const auto& o : near_) {
+    const std::size_t i = std::min(o.obstacle, static_obstacles_.size() - 1);
+    if (o.distance < radius && static_obstacles_[i] != 0) return true;
+  }
+  return false;
+}
+
+solver::VelocityChoice OrcaStep::choose(const Vector2d& p, const Vector2d& own,
+                                        const Vector2d& preferred, const OrcaSettings& settings) {
+  const scene::Scene& sc = scene_.scene();
+  const double dt = sc.horizon.dt, radius = sc.robot.radius;
+  hard_.clear();
+  soft_.clear();
+  // The workspace: no step leaves it.
+  for (int a = 0; a < 2; ++a) {
+    solver::HalfPlane low, high;
+    low.normal = Vector2d::Unit(a);
+    low.point = -((p[a] - lower_[a] - radius) / dt) * Vector2d::Unit(a);
+    high.normal = -Vector2d::Unit(a);
+    high.point = ((upper_[a] - radius - p[a]) / dt) * Vector2d::Unit(a);
+    hard_.push_back(low);
+    hard_.push_back(high);
+  }
+  const double now = scene_.time();
+  distance_->distances(Vector3d(p.x(), p.y(), 0.0), radius + settings.neighbor_distance, now,
+                       near_);
+  for (const auto& o : near_) {
+    const Vector2d away = o.gradient.head<2>();
+    const double length = away.norm();
+    if (!(length > 0.0)) continue;
+    const bool is_map = o.obstacle >= sc.obstacles.size();
+    const bool is_static = is_map || static_obstacles_[o.obstacle] != 0;
+    const double disc = is_map ? kMapDiscRadius : sc.obstacles[o.obstacle].shape.boundingRadius();
+    // The disc of the obstacle's bounding radius touching its nearest surface point.
+    const Vector2d relative = -(away / length) * (o.distance + disc);
+    const Vector2d velocity =
+        is_static ? Vector2d(0, 0)
+                  : Vector2d(scene::observedMotion(scene_, o.obstacle, 0.0).velocity.head<2>());
+    const double combined = radius + disc + settings.safety_distance;
+    const solver::HalfPlane h =
+        solver::orcaHalfPlane(relative, own, velocity, combined,
+                              is_static ? settings.static_time_horizon : settings.time_horizon, dt,
+                              is_static ? 1.0 : settings.responsibility);
+    (is_static ? hard_ : soft_).push_back(h);
+  }
+  const std::size_t hard = hard_.size();
+  hard_.insert(hard_.end(), soft_.begin(), soft_.end());
+  return solver::nearestVelocity(hard_, hard, preferred, sc.robot.max_speed);
+}
 
 ORCA::ORCA(const ob::SpaceInformationPtr& si) : ob::Planner(si, "ORCA") {
   specs_.approximateSolutions = true;
@@ -87,23 +147,23 @@ ORCA::~ORCA() = default;
 
 void ORCA::setSafetyDistance(double metres) {
   kSafetyDistance.check(metres);
-  safety_distance_ = metres;
+  settings_.safety_distance = metres;
 }
 void ORCA::setTimeHorizon(double seconds) {
   kTimeHorizon.check(seconds);
-  time_horizon_ = seconds;
+  settings_.time_horizon = seconds;
 }
 void ORCA::setStaticTimeHorizon(double seconds) {
   kStaticTimeHorizon.check(seconds);
-  static_time_horizon_ = seconds;
+  settings_.static_time_horizon = seconds;
 }
 void ORCA::setNeighborDistance(double metres) {
   kNeighborDistance.check(metres);
-  neighbor_distance_ = metres;
+  settings_.neighbor_distance = metres;
 }
 void ORCA::setResponsibility(double share) {
   kResponsibility.check(share);
-  responsibility_ = share;
+  settings_.responsibility = share;
 }
 
 std::string ORCA::makeWorld() {
@@ -118,16 +178,11 @@ std::string ORCA::makeWorld() {
   auto w = std::make_unique<World>();
   w->scene = &checker->dynamicScene();
   const scene::Scene& sc = w->scene->scene();
-  w->distance = std::make_unique<scene::SceneDistance>(*w->scene);
-  w->static_obstacles = scene::motionHints(sc).static_obstacles;
-  w->static_obstacles.resize(sc.obstacles.size() + 1, 1);  // the map
+  const Vector2d lower(rv->getBounds().low[0], rv->getBounds().low[1]);
+  const Vector2d upper(rv->getBounds().high[0], rv->getBounds().high[1]);
+  w->step = std::make_unique<OrcaStep>(*w->scene, lower, upper);
   w->dt = sc.horizon.dt;
-  w->radius = sc.robot.radius;
   w->max_speed = sc.robot.max_speed;
-  for (int a = 0; a < 2; ++a) {
-    w->lower[a] = rv->getBounds().low[a];
-    w->upper[a] = rv->getBounds().high[a];
-  }
   world_ = std::move(w);
   return "";
 }
@@ -190,13 +245,9 @@ ob::PlannerStatus ORCA::solve(const ob::PlannerTerminationCondition& ptc) {
     return ob::PlannerStatus::INVALID_GOAL;
   }
   // A goal under a static obstacle stays unreachable; one under a moving obstacle may clear.
-  w.distance->distances(Vector3d(g.x(), g.y(), 0.0), w.radius, now, w.near);
-  for (const auto& o : w.near) {
-    const std::size_t i = std::min(o.obstacle, w.static_obstacles.size() - 1);
-    if (o.distance < w.radius && w.static_obstacles[i] != 0) {
-      OMPL_ERROR("%s: the goal state is inside a static obstacle", getName().c_str());
-      return ob::PlannerStatus::INVALID_GOAL;
-    }
+  if (w.step->staticObstacleCovers(g)) {
+    OMPL_ERROR("%s: the goal state is inside a static obstacle", getName().c_str());
+    return ob::PlannerStatus::INVALID_GOAL;
   }
 
   // The velocity the robot moves at now: the one chosen at the previous step of this problem.
@@ -208,49 +259,15 @@ ob::PlannerStatus ORCA::solve(const ob::PlannerTerminationCondition& ptc) {
                                  ? Vector2d(to_goal / std::max(goal_distance / w.max_speed, w.dt))
                                  : Vector2d(0, 0);
 
-  w.hard.clear();
-  w.soft.clear();
-  // The workspace: no step leaves it.
-  for (int a = 0; a < 2; ++a) {
-    solver::HalfPlane low, high;
-    low.normal = Vector2d::Unit(a);
-    low.point = -((p[a] - w.lower[a] - w.radius) / w.dt) * Vector2d::Unit(a);
-    high.normal = -Vector2d::Unit(a);
-    high.point = ((w.upper[a] - w.radius - p[a]) / w.dt) * Vector2d::Unit(a);
-    w.hard.push_back(low);
-    w.hard.push_back(high);
-  }
-  const scene::Scene& sc = w.scene->scene();
-  w.distance->distances(Vector3d(p.x(), p.y(), 0.0), w.radius + neighbor_distance_, now, w.near);
-  for (const auto& o : w.near) {
-    const Vector2d away = o.gradient.head<2>();
-    const double length = away.norm();
-    if (!(length > 0.0)) continue;
-    const bool is_map = o.obstacle >= sc.obstacles.size();
-    const bool is_static = is_map || w.static_obstacles[o.obstacle] != 0;
-    const double disc = is_map ? kMapDiscRadius : sc.obstacles[o.obstacle].shape.boundingRadius();
-    // The disc of the obstacle's bounding radius touching its nearest surface point.
-    const Vector2d relative = -(away / length) * (o.distance + disc);
-    const Vector2d velocity =
-        is_static ? Vector2d(0, 0)
-                  : Vector2d(scene::observedMotion(*w.scene, o.obstacle, 0.0).velocity.head<2>());
-    const double combined = w.radius + disc + safety_distance_;
-    const solver::HalfPlane h = solver::orcaHalfPlane(
-        relative, own, velocity, combined, is_static ? static_time_horizon_ : time_horizon_, w.dt,
-        is_static ? 1.0 : responsibility_);
-    (is_static ? w.hard : w.soft).push_back(h);
-  }
-  const std::size_t hard = w.hard.size();
-  w.hard.insert(w.hard.end(), w.soft.begin(), w.soft.end());
-  const solver::VelocityChoice choice =
-      solver::nearestVelocity(w.hard, hard, preferred, w.max_speed);
+  const solver::VelocityChoice choice = w.step->choose(p, own, preferred, settings_);
   velocity_ = choice.velocity;
   velocity_time_ = now;
   last_feasible_ = choice.feasible;
 
   // One step along it, inside the bounds.
   Vector2d next = p + velocity_ * w.dt;
-  for (int a = 0; a < 2; ++a) next[a] = std::clamp(next[a], w.lower[a], w.upper[a]);
+  const auto& bounds = si_->getStateSpace()->as<ob::RealVectorStateSpace>()->getBounds();
+  for (int a = 0; a < 2; ++a) next[a] = std::clamp(next[a], bounds.low[a], bounds.high[a]);
   w.from = p;
   w.to = next;
   w.has_step = true;

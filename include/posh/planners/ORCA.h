@@ -23,12 +23,50 @@
 
 #include <ompl/base/Planner.h>
 
+#include "posh/distance/DistanceSource.h"
+#include "posh/solver/VelocityProgram.h"
+
 namespace posh::scene {
 class DynamicScene;
 class SceneDistance;
 }  // namespace posh::scene
 
 namespace posh::planners {
+
+/// ORCA's settings (the planner's parameters of the same names).
+struct OrcaSettings {
+  double safety_distance = 0.5;      ///< [m] beyond the robot radius
+  double time_horizon = 2.0;         ///< [s] moving obstacles
+  double static_time_horizon = 1.0;  ///< [s] static obstacles, the map, the workspace bounds
+  double neighbor_distance = 10.0;   ///< [m] obstacle surfaces nearer than this are neighbours
+  double responsibility = 1.0;       ///< share of the avoidance (1: obstacles that do not react)
+};
+
+/// One ORCA velocity choice on a POSH scene at its current time: the neighbours as the
+/// planner's header says, their half-planes, and the velocity program. Shared by the ORCA
+/// planner and the online step rule's `fallback = orca`. 2D.
+class OrcaStep {
+ public:
+  /// `scene` outlives this object; `lower`/`upper` the workspace box the robot's centre keeps
+  /// within (minus its radius) [m].
+  OrcaStep(const scene::DynamicScene& scene, const Eigen::Vector2d& lower,
+           const Eigen::Vector2d& upper);
+  ~OrcaStep();
+  /// The velocity for a robot at `position` moving at `own` that prefers `preferred`, for a
+  /// step of the scene's dt, with the scene's robot radius and max_speed.
+  solver::VelocityChoice choose(const Eigen::Vector2d& position, const Eigen::Vector2d& own,
+                                const Eigen::Vector2d& preferred, const OrcaSettings& settings);
+  /// Whether a static obstacle (or the map) covers a robot centred at p.
+  bool staticObstacleCovers(const Eigen::Vector2d& p);
+
+ private:
+  const scene::DynamicScene& scene_;
+  std::unique_ptr<scene::SceneDistance> distance_;  // true poses, read at the scene's time only
+  std::vector<char> static_obstacles_;              // per obstacle; the map (last) is static
+  Eigen::Vector2d lower_, upper_;
+  std::vector<distance::ObstacleDistance> near_;  // scratch
+  std::vector<solver::HalfPlane> hard_, soft_;    // scratch
+};
 
 class ORCA final : public ompl::base::Planner {
  public:
@@ -50,25 +88,22 @@ class ORCA final : public ompl::base::Planner {
   // Parameters (declared as OMPL parameters of the same names; setters throw
   // std::invalid_argument outside the ranges in the declarations).
   void setSafetyDistance(double metres);
-  double getSafetyDistance() const { return safety_distance_; }
+  double getSafetyDistance() const { return settings_.safety_distance; }
   void setTimeHorizon(double seconds);
-  double getTimeHorizon() const { return time_horizon_; }
+  double getTimeHorizon() const { return settings_.time_horizon; }
   void setStaticTimeHorizon(double seconds);
-  double getStaticTimeHorizon() const { return static_time_horizon_; }
+  double getStaticTimeHorizon() const { return settings_.static_time_horizon; }
   void setNeighborDistance(double metres);
-  double getNeighborDistance() const { return neighbor_distance_; }
+  double getNeighborDistance() const { return settings_.neighbor_distance; }
   void setResponsibility(double share);
-  double getResponsibility() const { return responsibility_; }
+  double getResponsibility() const { return settings_.responsibility; }
+  const OrcaSettings& settings() const { return settings_; }
 
  private:
   struct World;  // the scene, its distances and the obstacles' kinds, made in setup()
   std::string makeWorld();
 
-  double safety_distance_ = 0.5;      // [m] beyond the robot radius
-  double time_horizon_ = 2.0;         // [s] moving obstacles
-  double static_time_horizon_ = 1.0;  // [s] static obstacles and the map
-  double neighbor_distance_ = 10.0;   // [m] obstacle surfaces nearer than this are neighbours
-  double responsibility_ = 1.0;       // share of the avoidance (1: obstacles that do not react)
+  OrcaSettings settings_;
 
   std::unique_ptr<World> world_;
   std::string setup_error_;
