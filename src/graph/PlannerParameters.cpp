@@ -176,11 +176,13 @@ std::vector<ParameterSpec> makeTable() {
                       "feasible where it is not); 0 = always the cheapest")
                   .requires(kSeveralChains | kKeptGraph)  // one path has no class to switch to
                   .step(0.05));
-  t.push_back(P::enumeration("fallback", {"none", "brake", "evade"}, POSH_PARAM_FIELD(fallback),
+  t.push_back(P::enumeration("fallback", {"none", "brake", "evade", "orca"},
+                             POSH_PARAM_FIELD(fallback),
                              "online episodes: when the plan is infeasible and its next step "
                              "comes closer to the predicted obstacles than a fallback motion, "
-                             "brake and hold, or evade along the predicted clearance gradient; "
-                             "none = follow the plan"));
+                             "brake and hold, evade along the predicted clearance gradient, or "
+                             "take ORCA's velocity nearest the plan's step (the ORCA planner's "
+                             "defaults, the planner's safety_distance); none = follow the plan"));
   t.push_back(P::real("fallback_margin", POSH_PARAM_FIELD(fallback_margin), 0.0, 10.0,
                       "online episodes: the fallback may replace an infeasible plan's step "
                       "whose predicted clearance is below this [m]; 0 = only a step predicted "

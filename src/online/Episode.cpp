@@ -221,6 +221,7 @@ Fallback plannerFallback(const ob::Planner& planner) {
   }
   if (value == "brake") return Fallback::Brake;
   if (value == "evade") return Fallback::Evade;
+  if (value == "orca") return Fallback::Orca;
   return Fallback::None;
 }
 
@@ -446,6 +447,14 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
   predicted_options.poses = scene::SceneDistanceOptions::Poses::Predicted;
   predicted_options.history_window = steps::plannerPredictionWindow(*planner);
   const scene::SceneDistance predicted(*dyn, predicted_options);
+  // fallback = orca: ORCA's choice at the scene's time, with the planner's safety distance.
+  std::unique_ptr<planners::OrcaStep> orca_fallback;
+  planners::OrcaSettings orca_settings;
+  if (fallback == steps::Fallback::Orca && d == 2) {
+    orca_fallback = std::make_unique<planners::OrcaStep>(*dyn, sc->workspace.lower.head<2>(),
+                                                         sc->workspace.upper.head<2>());
+    orca_settings.safety_distance = steps::plannerNumber(*planner, "safety_distance");
+  }
 
   EpisodeResult result;
   result.scene = sc->name;
@@ -516,11 +525,21 @@ EpisodeResult runEpisode(std::shared_ptr<const scene::Scene> sc, const EpisodeOp
     // Not the infeasible plan blindly: its step against the fallback's, under prediction.
     if (!planned.feasible && fallback != steps::Fallback::None) {
       const int n = options.samples_per_step;
-      steps::Motion alternative =
-          fallback == steps::Fallback::Brake
-              ? steps::brakeMotion(position)
-              : steps::evadeAmong(predicted, *sc, position, measured, velocity, t, dt, max_speed, n,
-                                  evade_directions);
+      steps::Motion alternative;
+      if (fallback == steps::Fallback::Brake) {
+        alternative = steps::brakeMotion(position);
+      } else if (fallback == steps::Fallback::Orca && orca_fallback) {
+        // The plan's step as the preferred velocity: ORCA keeps the plan's way where it can.
+        const Vector3d preferred = (motion.target - position) / dt;
+        const solver::VelocityChoice choice = orca_fallback->choose(
+            measured.head<2>(), velocity.head<2>(), preferred.head<2>(), orca_settings);
+        alternative = steps::brakeMotion(position);
+        alternative.target.head<2>() += choice.velocity * dt;
+        alternative.target_velocity.head<2>() = choice.velocity;
+      } else {
+        alternative = steps::evadeAmong(predicted, *sc, position, measured, velocity, t, dt,
+                                        max_speed, n, evade_directions);
+      }
       const double plan_clearance = steps::predictedClearance(motion, predicted, *sc, measured,
                                                               velocity, t, dt, max_speed, n);
       const double alternative_clearance = steps::predictedClearance(

@@ -118,7 +118,8 @@ TEST(Fallback, PlannersReportTheirFallbackParameter) {
   for (const auto& [value, expected] :
        std::vector<std::pair<std::string, steps::Fallback>>{{"none", steps::Fallback::None},
                                                             {"brake", steps::Fallback::Brake},
-                                                            {"evade", steps::Fallback::Evade}}) {
+                                                            {"evade", steps::Fallback::Evade},
+                                                            {"orca", steps::Fallback::Orca}}) {
     o.parameters["fallback"] = value;
     const auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
     auto planner = posh::planners::allocatePlanner("GPMP2", si);
@@ -176,6 +177,20 @@ TEST(Fallback, AnInfeasiblePlanIsNotFollowedIntoTheWall) {
   EXPECT_FALSE(evade.metrics.collided);
   EXPECT_LT(evade.executed.back().y(), brake.executed.back().y() - 2.0);
   EXPECT_TRUE(brake.metrics.collided);
+}
+
+// ORCA's velocity nearest the plan's step: the plan heads up into the wall, the only velocities
+// that keep its half-plane lead away from it, so the robot retreats as it comes and is not run
+// over; every fallback step is recorded.
+TEST(Fallback, OrcaRetreatsFromTheSweepingWall) {
+  const auto orca = wallEpisode("orca");
+  const auto brake = wallEpisode("brake");
+  EXPECT_GE(orca.metrics.fallback_steps, 4);
+  int recorded = 0;
+  for (const auto& st : orca.steps) recorded += st.fallback ? 1 : 0;
+  EXPECT_EQ(recorded, orca.metrics.fallback_steps);
+  EXPECT_FALSE(orca.metrics.collided);
+  EXPECT_LT(orca.executed.back().y(), brake.executed.back().y() - 2.0);
 }
 
 }  // namespace

@@ -76,7 +76,8 @@ struct PlannerSettings {
   /// constant_velocity: the window of observed positions the velocity is fitted over [s]
   /// (scene::SceneDistanceOptions::history_window); 0 = the velocity observed now.
   double prediction_window = 0.0;
-  /// The online step rule's fallback for an infeasible plan, an index into none | brake | evade
+  /// The online step rule's fallback for an infeasible plan, an index into none | brake | evade |
+  /// orca
   /// (online::steps::Fallback); read by online episodes, not by the planner. evade: collided
   /// runs 10 -> 1 of 60 on families seeds 100-119 and 9 -> 1 on seeds 120-139, with
   /// switch_margin 0.1 (docs/benchmarks.md, "Fallback and class hysteresis").

@@ -70,7 +70,7 @@ Motion polylineMotion(std::vector<Eigen::Vector3d> plan, const Eigen::Vector3d& 
 /// (None), brake and hold, or evade along the predicted clearance gradient. Either fallback is
 /// executed only when the plan's step is predicted to collide and the fallback keeps more
 /// predicted clearance (fallbackWins()).
-enum class Fallback { None, Brake, Evade };
+enum class Fallback { None, Brake, Evade, Orca };
 /// The planner's `fallback` parameter; None for planners that do not declare it.
 Fallback plannerFallback(const ompl::base::Planner& planner);
 /// The planner's `prediction_window` parameter [s]; 0 for planners that do not declare it.
