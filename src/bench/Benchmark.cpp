@@ -14,10 +14,14 @@
 #include <sstream>
 #include <thread>
 
+#include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/ScopedState.h>
+#include <ompl/util/Console.h>
 
 #include "PlannerParams.h"
 #include "posh/ompl_bridge/OmplScene.h"
+#include "posh/planners/GraphPlanner.h"
+#include "posh/planners/ORCA.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/TrackImport.h"
 
@@ -83,6 +87,34 @@ std::string startProblem(const std::shared_ptr<const scene::Scene>& sc, std::uin
   s << "the start is in collision at t = 0 (run " << run << ", clearance " << std::setprecision(3)
     << si->getStateValidityChecker()->clearance(start.get()) << " m, robot radius included)";
   return s.str();
+}
+
+// Why `spec`'s planner cannot plan on scenes like `sc` ("" if it can): its setup() on the scene,
+// with the column's parameters. Asked once per planner and scene dimension before any episode,
+// so a 3D scene given to ORCA is an input error, not a run stopped after its other episodes.
+std::string setupProblem(const PlannerSpec& spec, const std::shared_ptr<const scene::Scene>& sc) {
+  auto dyn = std::make_shared<scene::DynamicScene>(sc);
+  const auto si = ompl_bridge::makeSpaceInformation(dyn);
+  ompl::base::PlannerPtr planner = planners::allocatePlanner(spec.planner, si);
+  planners::applyParameters(*planner, spec.parameters);
+  auto pdef = std::make_shared<ompl::base::ProblemDefinition>(si);
+  ompl::base::ScopedState<> start(si), goal(si);
+  ompl_bridge::fromPosition(sc->start, sc->dimension(), start.get());
+  ompl_bridge::fromPosition(sc->goal, sc->dimension(), goal.get());
+  pdef->setStartAndGoalStates(start, goal);
+  planner->setProblemDefinition(pdef);
+  const auto level = ompl::msg::getLogLevel();
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);  // the reason goes into the error instead
+  planner->setup();
+  ompl::msg::setLogLevel(level);
+  if (planner->isSetup()) return "";
+  if (const auto* g = dynamic_cast<const planners::GraphPlanner*>(planner.get())) {
+    return g->setupError();
+  }
+  if (const auto* orca = dynamic_cast<const planners::ORCA*>(planner.get())) {
+    return orca->setupError();
+  }
+  return "its setup() failed";
 }
 
 }  // namespace
@@ -211,6 +243,19 @@ BenchResult runBenchmark(const BenchOptions& options) {
   if (scenes.empty()) {
     throw BenchError("every scene was skipped: " + std::to_string(result.skipped.size()) +
                      " start(s) in collision at t = 0");
+  }
+  {
+    std::set<std::pair<std::size_t, int>> asked;  // (planner column, scene dimension)
+    for (const auto& sc : scenes) {
+      for (std::size_t p = 0; p < result.planners.size(); ++p) {
+        if (!asked.insert({p, sc->dimension()}).second) continue;
+        const std::string problem = setupProblem(result.planners[p], sc);
+        if (!problem.empty()) {
+          throw BenchError("planner " + result.planners[p].label + " cannot plan on scene " +
+                           sc->name + " (" + std::to_string(sc->dimension()) + "D): " + problem);
+        }
+      }
+    }
   }
   result.runs = options.runs;
   result.first_run = options.first_run;

@@ -705,3 +705,18 @@ TEST(BenchCli, StartInCollisionIsSkippedOrStrictStops) {
 }
 
 }  // namespace
+
+// A planner that cannot plan on a scene (ORCA is 2D only) is an input error before any episode
+// runs, naming planner, scene and reason, not a run stopped halfway by its third failed step.
+TEST(Benchmark, APlannerThatCannotPlanOnASceneIsRefusedUpFront) {
+  bench::BenchOptions o;
+  o.scenes = {std::make_shared<const posh::scene::Scene>(
+      posh::scene::loadScene(std::string(POSH_SOURCE_DIR) + "/scenes/pillars_3d.yaml"))};
+  o.planners = {"GPMP2", "ORCA"};
+  o.runs = 1;
+  o.limit = false;
+  expectError([&] { bench::runBenchmark(o); },
+              {"planner ORCA cannot plan on scene pillars_3d (3D)", "2D"});
+  o.planners = {"GPMP2"};  // the graph planners plan in 3D
+  EXPECT_EQ(bench::runBenchmark(o).episodes.size(), 1u);
+}

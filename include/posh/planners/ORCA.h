@@ -82,6 +82,8 @@ class ORCA final : public ompl::base::Planner {
   /// Whether the last solve's velocity satisfied every half-plane (no neighbour is predicted,
   /// at constant velocities, to come within the safety distance in its horizon).
   bool lastStepFeasible() const { return last_feasible_; }
+  /// Why setup() failed ("" when it did not).
+  const std::string& setupError() const { return setup_error_; }
   /// The last solve's velocity [m/s] (2 entries).
   const Eigen::Vector2d& lastVelocity() const { return velocity_; }
 
