@@ -19,7 +19,9 @@
 //   BM_PoshForestReplanKeepClasses: the same replan with class keeping attempting a regrowth at
 //   the commit (keep_classes 1, regrow_period 1), pooled forests, prediction none / cv.
 //   BM_PoshForest{FirstSolve,Replan}TunedLm, BM_PoshChainsTunedLm: the same with the opt-in LM
-//   damping (lm_lambda_policy gain_ratio, and for the replans lm_warm_damping 1).
+//   damping (lm_lambda_policy gain_ratio, and for the replans lm_warm_damping 1);
+//   BM_PoshForest{FirstSolve,Replan}FloorLm, BM_PoshChainsFloorLm: with lm_lambda_policy
+//   rejected_floor (opt-in).
 // - BM_PoshChains / BM_PoshLayers: POSH first-solve time vs chains {1, 2, 4, 8} and vs the number
 //   of layers (support states) on forest_01; BM_PoshChainsPooled: vs chains over all 13 forests.
 //
@@ -322,8 +324,7 @@ const char* const kPredictions[] = {"none", "constant_velocity", "oracle"};
 // keep: class keeping on, with an attempt at every commit (regrow_period 1), so the replan
 // includes the regrowth whenever the commit left fewer than N_I classes (counter grown_chains:
 // chains grown per replan).
-// tuned_lm: the opt-in damping of docs/performance.md "Replan damping" (lm_lambda_policy
-// gain_ratio, lm_warm_damping 1).
+// lm: the LM damping (LmVariant).
 // POSH on forest `index` (1..13), or on all 13 for 14.
 std::vector<std::unique_ptr<Setup>> forestSetups(int index,
                                                  const std::map<std::string, std::string>& params) {
@@ -334,12 +335,19 @@ std::vector<std::unique_ptr<Setup>> forestSetups(int index,
   return setups;
 }
 
-void poshForest(benchmark::State& st, bool replan, bool keep = false, bool tuned_lm = false) {
+// The LM damping of a benchmark: the shipped one, the opt-in pair of "Replan damping", or
+// lm_lambda_policy rejected_floor (docs/performance.md, "Rejected-damping floor").
+enum class LmVariant { Shipped, Tuned, RejectedFloor };
+
+void poshForest(benchmark::State& st, bool replan, bool keep = false,
+                LmVariant lm = LmVariant::Shipped) {
   std::map<std::string, std::string> params = kPoshParams;
   params["prediction"] = kPredictions[st.range(1)];
-  if (tuned_lm) {
+  if (lm == LmVariant::Tuned) {
     params["lm_lambda_policy"] = "gain_ratio";
     params["lm_warm_damping"] = "1";
+  } else if (lm == LmVariant::RejectedFloor) {
+    params["lm_lambda_policy"] = "rejected_floor";
   }
   if (keep) {
     params["keep_classes"] = "1";
@@ -401,11 +409,25 @@ BENCHMARK(BM_PoshForestReplanKeepClasses)
     ->Unit(benchmark::kMillisecond);
 
 void BM_PoshForestFirstSolveTunedLm(benchmark::State& st) {
-  poshForest(st, false, false, true);
+  poshForest(st, false, false, LmVariant::Tuned);
 }
 void BM_PoshForestReplanTunedLm(benchmark::State& st) {
-  poshForest(st, true, false, true);
+  poshForest(st, true, false, LmVariant::Tuned);
 }
+void BM_PoshForestFirstSolveFloorLm(benchmark::State& st) {
+  poshForest(st, false, false, LmVariant::RejectedFloor);
+}
+void BM_PoshForestReplanFloorLm(benchmark::State& st) {
+  poshForest(st, true, false, LmVariant::RejectedFloor);
+}
+BENCHMARK(BM_PoshForestFirstSolveFloorLm)
+    ->ArgsProduct({{14}, {0, 1}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoshForestReplanFloorLm)
+    ->ArgsProduct({{14}, {0, 1}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PoshForestFirstSolveTunedLm)
     ->ArgsProduct({{14}, {0, 1}})
     ->UseManualTime()
@@ -480,6 +502,12 @@ BENCHMARK(BM_PoshChainsPooled)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PoshChainsTunedLm)->Arg(1)->Arg(8)->UseManualTime()->Unit(benchmark::kMillisecond);
+void BM_PoshChainsFloorLm(benchmark::State& st) {
+  poshScaling(st, {{"chains", std::to_string(st.range(0))},
+                   {"interconnect_ratio", "0.5"},
+                   {"lm_lambda_policy", "rejected_floor"}});
+}
+BENCHMARK(BM_PoshChainsFloorLm)->Arg(1)->Arg(8)->UseManualTime()->Unit(benchmark::kMillisecond);
 
 // Layers = support states over the scene's 30 s horizon (the default is the scene's 60).
 void BM_PoshLayers(benchmark::State& st) {

@@ -207,14 +207,16 @@ std::vector<ParameterSpec> makeTable() {
                          "GP-interpolated states per edge in the returned path"));
   static_assert(static_cast<int>(solver::LambdaPolicy::Fixed) == 0 &&
                     static_cast<int>(solver::LambdaPolicy::Nielsen) == 1 &&
-                    static_cast<int>(solver::LambdaPolicy::GainRatio) == 2,
+                    static_cast<int>(solver::LambdaPolicy::GainRatio) == 2 &&
+                    static_cast<int>(solver::LambdaPolicy::RejectedFloor) == 3,
                 "lm_lambda_policy's names follow solver::LambdaPolicy");
   t.push_back(P::enumeration(
-      "lm_lambda_policy", {"fixed", "nielsen", "gain_ratio"},
+      "lm_lambda_policy", {"fixed", "nielsen", "gain_ratio", "rejected_floor"},
       {[](const S& s) { return static_cast<int>(s.graph.lm.lambda_policy); },
        [](S& s, int i) { s.graph.lm.lambda_policy = static_cast<solver::LambdaPolicy>(i); }},
       "LM damping after a step: fixed (x0.1 accepted, x10 rejected), nielsen, gain_ratio "
-      "(an accepted step lowers it by its gain ratio)"));
+      "(an accepted step lowers it by its gain ratio), rejected_floor (not back to a rejected "
+      "damping until a step's gain ratio is good)"));
   t.push_back(P::boolean("lm_warm_damping", POSH_PARAM_FIELD(graph.warm_damping),
                          "a replan's LM starts at the damping the last one converged with"));
   return t;

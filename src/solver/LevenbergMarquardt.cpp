@@ -183,12 +183,15 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
   double lambda = std::max(o.lambda_initial, o.lambda_min);
   s.initial_lambda = lambda;
   double nu = 2.0;
+  // RejectedFloor: an accepted step keeps lambda at or above this (0: no floor).
+  double rejected_floor = 0.0;
   // Raise lambda after a rejected step or a failed factorisation; false on overflow.
   auto raiseLambda = [&]() {
     if (o.lambda_policy == LambdaPolicy::Nielsen) {
       lambda *= nu;
       nu *= 2.0;
     } else {
+      if (o.lambda_policy == LambdaPolicy::RejectedFloor) rejected_floor = lambda * o.lambda_up;
       lambda *= o.lambda_up;
     }
     if (!(lambda <= o.lambda_max)) {
@@ -270,6 +273,10 @@ LevenbergMarquardtSummary LevenbergMarquardt::optimize(Problem& problem) {
           lambda *= o.lambda_down;
         else if (rho >= 0.25)
           lambda *= std::sqrt(o.lambda_down);
+      } else if (o.lambda_policy == LambdaPolicy::RejectedFloor) {
+        // A good model forgets the rejection; a fair or poor one keeps lambda where it worked.
+        if (rho >= 0.75) rejected_floor = 0.0;
+        lambda = std::max(lambda * o.lambda_down, rejected_floor);
       } else {
         lambda *= o.lambda_down;
       }

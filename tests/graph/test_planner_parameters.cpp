@@ -128,6 +128,8 @@ TEST(PlannerParameters, ValuesAreStoredInTheSettings) {
   EXPECT_EQ(s.graph.lm.lambda_policy, posh::solver::LambdaPolicy::Fixed);
   EXPECT_EQ(setPlannerParameter(s, "lm_lambda_policy", "gain_ratio"), "");
   EXPECT_EQ(s.graph.lm.lambda_policy, posh::solver::LambdaPolicy::GainRatio);
+  EXPECT_EQ(setPlannerParameter(s, "lm_lambda_policy", "rejected_floor"), "");
+  EXPECT_EQ(s.graph.lm.lambda_policy, posh::solver::LambdaPolicy::RejectedFloor);
   EXPECT_EQ(setPlannerParameter(s, "lm_lambda_policy", "nielsen"), "");
   EXPECT_EQ(s.graph.lm.lambda_policy, posh::solver::LambdaPolicy::Nielsen);
   EXPECT_NE(setPlannerParameter(s, "lm_lambda_policy", "fast"), "");

@@ -94,7 +94,7 @@ INSTANTIATE_TEST_SUITE_P(
     Modes, RosenbrockTest,
     ::testing::Combine(::testing::Values(DampingMode::Marquardt, DampingMode::Identity),
                        ::testing::Values(LambdaPolicy::Fixed, LambdaPolicy::Nielsen,
-                                         LambdaPolicy::GainRatio)));
+                                         LambdaPolicy::GainRatio, LambdaPolicy::RejectedFloor)));
 
 // One LM step from x = 0 on e = exp(x) - b, Marquardt damping, lambda_initial 1e-3 and no floor.
 // The expected lambda after the step follows from the gain ratio rho computed here by hand:
@@ -150,6 +150,64 @@ TEST(LevenbergMarquardt, GainRatioLowersDampingOnlyAsFarAsTheStepVouchesFor) {
   EXPECT_NEAR(bad.lambda_after, 1e-2, 1e-16);
   // Fixed lowers it tenfold whatever the ratio.
   EXPECT_NEAR(oneExpStep(2.2, LambdaPolicy::Fixed).lambda_after, 1e-4, 1e-18);
+}
+
+// The damping after `steps` LM step attempts from x = 0 on e = exp(x) - 2.5, Marquardt damping,
+// lambda_initial 1e-2, no floor, next to the steps computed here by hand (RejectedFloorTest).
+struct ExpRun {
+  double lambda_after = 0.0;
+  int accepted = 0;
+};
+ExpRun expRun(int steps, LambdaPolicy policy) {
+  Problem p(1);
+  p.addVariable(0, Eigen::VectorXd::Zero(1));
+  p.addFactor(std::make_shared<ExpFactor>(0, 2.5));
+  LevenbergMarquardtOptions o;
+  o.lambda_policy = policy;
+  o.lambda_initial = 1e-2;
+  o.lambda_min = 1e-12;
+  o.max_iterations = steps;
+  o.relative_tolerance = 0.0;
+  LevenbergMarquardt lm(o);
+  const auto s = lm.optimize(p);
+  EXPECT_EQ(s.iterations, steps);
+  return {s.final_lambda, s.accepted_steps};
+}
+
+// One Marquardt-damped step from x on e = exp(x) - b: its actual decrease and gain ratio.
+struct HandStep {
+  double x_after = 0.0, decrease = 0.0, rho = 0.0;
+};
+HandStep handStep(double x, double b, double lambda) {
+  const double j = std::exp(x), e = j - b;
+  const double dx = -e / (j * (1.0 + lambda));  // (H + lambda H) dx = -J e, H = J^2
+  const double e1 = std::exp(x + dx) - b;
+  const double model = 0.5 * (lambda * j * j * dx * dx - j * e * dx);
+  return {x + dx, 0.5 * e * e - 0.5 * e1 * e1, (0.5 * e * e - 0.5 * e1 * e1) / model};
+}
+
+TEST(LevenbergMarquardt, RejectedFloorDoesNotReturnToARejectedDampingUntilAStepIsGood) {
+  // By hand: at 1e-2 the first step raises the cost; at 1e-1 it is accepted with a poor ratio;
+  // the next step at 1e-1 is accepted with a good one.
+  const HandStep first = handStep(0.0, 2.5, 1e-2);
+  ASSERT_LT(first.decrease, 0.0);
+  const HandStep second = handStep(0.0, 2.5, 1e-1);
+  ASSERT_GT(second.decrease, 0.0);
+  ASSERT_LT(second.rho, 0.75);
+  const HandStep third = handStep(second.x_after, 2.5, 1e-1);
+  ASSERT_GT(third.decrease, 0.0);
+  ASSERT_GE(third.rho, 0.75);
+  // Fixed goes back to the rejected 1e-2 after the poor step; RejectedFloor stays at 1e-1.
+  EXPECT_NEAR(expRun(2, LambdaPolicy::Fixed).lambda_after, 1e-2, 1e-17);
+  const ExpRun floor2 = expRun(2, LambdaPolicy::RejectedFloor);
+  EXPECT_EQ(floor2.accepted, 1);
+  EXPECT_NEAR(floor2.lambda_after, 1e-1, 1e-16);
+  // The good step forgets the floor: lowered tenfold as Fixed would.
+  const ExpRun floor3 = expRun(3, LambdaPolicy::RejectedFloor);
+  EXPECT_EQ(floor3.accepted, 2);
+  EXPECT_NEAR(floor3.lambda_after, 1e-2, 1e-17);
+  // Before any rejection it is Fixed: a single good step from 1e-1 lowers it tenfold.
+  EXPECT_NEAR(oneExpStep(1.1, LambdaPolicy::RejectedFloor).lambda_after, 1e-4, 1e-18);
 }
 
 // Three unknown 2D points located by exact ranges to four anchors (pinned by tight priors) and

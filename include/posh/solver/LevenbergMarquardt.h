@@ -40,6 +40,14 @@ enum class LambdaPolicy {
   /// rho ~ 0.2, dropped lambda tenfold and had the next step rejected, every other iteration
   /// (docs/performance.md, "Replan damping").
   GainRatio,
+  /// Fixed, except that an accepted step does not lower lambda to or below a lambda that was
+  /// rejected since the last good step (gain ratio rho >= 0.75): lambda stays at the smallest
+  /// value that worked after that rejection, lambda_rejected * lambda_up, until a step's rho
+  /// says the model is good again. With the obstacle hinges, Fixed spent the slow tail of a
+  /// solve alternating an accepted step at lambda (rho ~ 0.3) with a rejected one at
+  /// lambda / 10 (docs/performance.md, "Rejected-damping floor"). Unlike GainRatio it leaves
+  /// every step before the first rejection as Fixed takes it.
+  RejectedFloor,
 };
 
 /// Why optimize() stopped.
