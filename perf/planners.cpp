@@ -20,7 +20,7 @@
 //   the commit (keep_classes 1, regrow_period 1), pooled forests, prediction none / cv.
 //   BM_PoshForest{FirstSolve,Replan}TunedLm, BM_PoshChainsTunedLm: the same with the opt-in LM
 //   damping (lm_lambda_policy gain_ratio, and for the replans lm_warm_damping 1);
-//   BM_PoshForest{FirstSolve,Replan}FloorLm, BM_PoshChainsFloorLm: with lm_lambda_policy
+//   BM_PoshForest{FirstSolve,Replan}FloorLm, BM_PoshChains{,Pooled}FloorLm: lm_lambda_policy
 //   rejected_floor (opt-in).
 // - BM_PoshChains / BM_PoshLayers: POSH first-solve time vs chains {1, 2, 4, 8} and vs the number
 //   of layers (support states) on forest_01; BM_PoshChainsPooled: vs chains over all 13 forests.
@@ -473,9 +473,9 @@ void BM_PoshChainsTunedLm(benchmark::State& st) {
 }
 // The same over all 13 forests (one first solve of each per iteration; counters are means per
 // solve): forest_01 alone is one problem, and its iteration counts are far from the pool's.
-void BM_PoshChainsPooled(benchmark::State& st) {
-  const std::map<std::string, std::string> params = {{"chains", std::to_string(st.range(0))},
-                                                     {"interconnect_ratio", "0.5"}};
+void poshChainsPooled(benchmark::State& st, std::map<std::string, std::string> params) {
+  params["chains"] = std::to_string(st.range(0));
+  params["interconnect_ratio"] = "0.5";
   const auto setups = forestSetups(14, params);
   Samples samples;
   LmPhases phases;
@@ -494,6 +494,17 @@ void BM_PoshChainsPooled(benchmark::State& st) {
   samples.report(st);
   phases.report(st);
 }
+void BM_PoshChainsPooled(benchmark::State& st) {
+  poshChainsPooled(st, {});
+}
+void BM_PoshChainsPooledFloorLm(benchmark::State& st) {
+  poshChainsPooled(st, {{"lm_lambda_policy", "rejected_floor"}});
+}
+BENCHMARK(BM_PoshChainsPooledFloorLm)
+    ->Arg(1)
+    ->Arg(8)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PoshChainsPooled)
     ->Arg(1)
     ->Arg(2)
