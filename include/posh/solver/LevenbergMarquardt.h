@@ -72,9 +72,12 @@ struct LevenbergMarquardtOptions {
   double lambda_initial = 1e-5;  ///< initial damping (as in the POSH paper)
   DampingMode damping = DampingMode::Marquardt;
   /// Fixed: GainRatio took 15-30 % fewer iterations on the forests but lowered the families'
-  /// success rates by 3-4 points (docs/performance.md, "Replan damping").
+  /// success rates by 3-4 points (docs/performance.md, "Replan damping"); RejectedFloor took
+  /// 14-27 % fewer replan iterations, with successes within noise but not "same or better"
+  /// (docs/performance.md, "Rejected-damping floor").
   LambdaPolicy lambda_policy = LambdaPolicy::Fixed;
-  double lambda_up = 10.0;  ///< factor on a rejected step / failed factorisation (Fixed, GainRatio)
+  /// Factor on a rejected step / failed factorisation (Fixed, GainRatio, RejectedFloor).
+  double lambda_up = 10.0;
   double lambda_down = 0.1;  ///< factor on an accepted step (Fixed; GainRatio: a good one)
   /// Lambda never goes below this. Default = lambda_initial: with hinge costs the Gauss-Newton
   /// model is over-optimistic whenever a step brings new points near an obstacle, and a lambda
