@@ -40,6 +40,14 @@ enum class LambdaPolicy {
   /// rho ~ 0.2, dropped lambda tenfold and had the next step rejected, every other iteration
   /// (docs/performance.md, "Replan damping").
   GainRatio,
+  /// Fixed, except that an accepted step does not lower lambda to or below a lambda that was
+  /// rejected since the last good step (gain ratio rho >= 0.75): lambda stays at the smallest
+  /// value that worked after that rejection, lambda_rejected * lambda_up, until a step's rho
+  /// says the model is good again. With the obstacle hinges, Fixed spent the slow tail of a
+  /// solve alternating an accepted step at lambda (rho ~ 0.3) with a rejected one at
+  /// lambda / 10 (docs/performance.md, "Rejected-damping floor"). Unlike GainRatio it leaves
+  /// every step before the first rejection as Fixed takes it.
+  RejectedFloor,
 };
 
 /// Why optimize() stopped.
@@ -64,9 +72,12 @@ struct LevenbergMarquardtOptions {
   double lambda_initial = 1e-5;  ///< initial damping (as in the POSH paper)
   DampingMode damping = DampingMode::Marquardt;
   /// Fixed: GainRatio took 15-30 % fewer iterations on the forests but lowered the families'
-  /// success rates by 3-4 points (docs/performance.md, "Replan damping").
+  /// success rates by 3-4 points (docs/performance.md, "Replan damping"); RejectedFloor took
+  /// 14-27 % fewer replan iterations, with successes within noise but not "same or better"
+  /// (docs/performance.md, "Rejected-damping floor").
   LambdaPolicy lambda_policy = LambdaPolicy::Fixed;
-  double lambda_up = 10.0;  ///< factor on a rejected step / failed factorisation (Fixed, GainRatio)
+  /// Factor on a rejected step / failed factorisation (Fixed, GainRatio, RejectedFloor).
+  double lambda_up = 10.0;
   double lambda_down = 0.1;  ///< factor on an accepted step (Fixed; GainRatio: a good one)
   /// Lambda never goes below this. Default = lambda_initial: with hinge costs the Gauss-Newton
   /// model is over-optimistic whenever a step brings new points near an obstacle, and a lambda
