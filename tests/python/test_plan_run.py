@@ -24,10 +24,11 @@ def test_plan_equals_the_cli(tmp_path, planner, params):
     assert result.time_ms > 0
 
 
-def test_run_equals_the_cli(tmp_path, multi_obstacle):
-    expected = cli_json(tmp_path, "run", scene_path("multi_obstacle.yaml"), "--planner", "POSH",
+@pytest.mark.parametrize("planner", ["POSH", "ORCA"])
+def test_run_equals_the_cli(tmp_path, multi_obstacle, planner):
+    expected = cli_json(tmp_path, "run", scene_path("multi_obstacle.yaml"), "--planner", planner,
                         "--seed", 3, "--budget", 0.5)
-    result = posh.run(multi_obstacle, planner="POSH", seed=3, budget=0.5)
+    result = posh.run(multi_obstacle, planner=planner, seed=3, budget=0.5)
     assert without_timing(result.json) == without_timing(expected)
     assert set(result.metrics) == set(expected) - {"trajectory", "steps_detail"}
     assert result.success == expected["success"] and result.collided == expected["collided"]
