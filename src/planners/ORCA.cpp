@@ -27,9 +27,11 @@ using Eigen::Vector3d;
 
 namespace {
 
-// A parameter's range, the one source of its check and of its OMPL range suggestion.
+// A parameter: its settings field and range, the one source of its check and of its OMPL range
+// suggestion.
 struct Range {
   const char* name;
+  double OrcaSettings::*field;
   double lo, hi;
   bool lo_open;  // lo itself is outside
   const char* suggestion;
@@ -43,11 +45,13 @@ struct Range {
   }
 };
 
-constexpr Range kSafetyDistance{"safety_distance", 0.0, 10.0, false, "0.:0.05:10."};
-constexpr Range kTimeHorizon{"time_horizon", 0.0, 60.0, true, "0.1:0.1:60."};
-constexpr Range kStaticTimeHorizon{"static_time_horizon", 0.0, 60.0, true, "0.1:0.1:60."};
-constexpr Range kNeighborDistance{"neighbor_distance", 0.0, 1000.0, true, "0.1:0.5:1000."};
-constexpr Range kResponsibility{"responsibility", 0.0, 1.0, true, "0.05:0.05:1."};
+constexpr Range kParameters[] = {
+    {"safety_distance", &OrcaSettings::safety_distance, 0.0, 10.0, false, "0.:0.05:10."},
+    {"time_horizon", &OrcaSettings::time_horizon, 0.0, 60.0, true, "0.1:0.1:60."},
+    {"static_time_horizon", &OrcaSettings::static_time_horizon, 0.0, 60.0, true, "0.1:0.1:60."},
+    {"neighbor_distance", &OrcaSettings::neighbor_distance, 0.0, 1000.0, true, "0.1:0.5:1000."},
+    {"responsibility", &OrcaSettings::responsibility, 0.0, 1.0, true, "0.05:0.05:1."},
+};
 
 // The occupancy map's walls have no bounding disc: the disc tangent at their nearest point is
 // this large, a tangent line within the robot's reach. [m]
@@ -132,39 +136,21 @@ ORCA::ORCA(const ob::SpaceInformationPtr& si) : ob::Planner(si, "ORCA") {
   specs_.optimizingPaths = false;
   specs_.directed = true;
   specs_.multithreaded = false;
-  const auto declare = [this](const Range& r, void (ORCA::*set)(double),
-                              double (ORCA::*get)() const) {
-    declareParam<double>(r.name, this, set, get, r.suggestion);
-  };
-  declare(kSafetyDistance, &ORCA::setSafetyDistance, &ORCA::getSafetyDistance);
-  declare(kTimeHorizon, &ORCA::setTimeHorizon, &ORCA::getTimeHorizon);
-  declare(kStaticTimeHorizon, &ORCA::setStaticTimeHorizon, &ORCA::getStaticTimeHorizon);
-  declare(kNeighborDistance, &ORCA::setNeighborDistance, &ORCA::getNeighborDistance);
-  declare(kResponsibility, &ORCA::setResponsibility, &ORCA::getResponsibility);
+  // A value outside its range throws std::invalid_argument naming it, which OMPL's setParam
+  // logs and reports as false (applyParameters then names the planner, key and range).
+  for (const Range& r : kParameters) {
+    params().declareParam<double>(
+        r.name,
+        [this, &r](double v) {
+          r.check(v);
+          settings_.*r.field = v;
+        },
+        [this, &r] { return settings_.*r.field; });
+    params()[r.name].setRangeSuggestion(r.suggestion);
+  }
 }
 
 ORCA::~ORCA() = default;
-
-void ORCA::setSafetyDistance(double metres) {
-  kSafetyDistance.check(metres);
-  settings_.safety_distance = metres;
-}
-void ORCA::setTimeHorizon(double seconds) {
-  kTimeHorizon.check(seconds);
-  settings_.time_horizon = seconds;
-}
-void ORCA::setStaticTimeHorizon(double seconds) {
-  kStaticTimeHorizon.check(seconds);
-  settings_.static_time_horizon = seconds;
-}
-void ORCA::setNeighborDistance(double metres) {
-  kNeighborDistance.check(metres);
-  settings_.neighbor_distance = metres;
-}
-void ORCA::setResponsibility(double share) {
-  kResponsibility.check(share);
-  settings_.responsibility = share;
-}
 
 std::string ORCA::makeWorld() {
   const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(si_->getStateSpace().get());

@@ -20,6 +20,22 @@ inline std::shared_ptr<const scene::Scene> loadCommittedScene(const std::string&
       scene::loadScene(std::string(POSH_SOURCE_DIR) + "/scenes/" + name + ".yaml"));
 }
 
+/// An empty 2D world of 20 m x 20 m from `start` to `goal` over `duration` seconds in steps of
+/// 0.5 s, with the scene's default robot; tests add their obstacles and robot.
+inline scene::Scene emptySquareScene(const std::string& name, const scene::Vec3& start,
+                                     const scene::Vec3& goal, double duration) {
+  scene::Scene s;
+  s.name = name;
+  s.workspace.dimension = 2;
+  s.workspace.lower = scene::Vec3(0, 0, 0);
+  s.workspace.upper = scene::Vec3(20, 20, 0);
+  s.start = start;
+  s.goal = goal;
+  s.horizon.duration = duration;
+  s.horizon.dt = 0.5;
+  return s;
+}
+
 /// A problem definition with the scene's start and goal.
 inline ompl::base::ProblemDefinitionPtr makeProblem(const ompl::base::SpaceInformationPtr& si,
                                                     const scene::Scene& s) {

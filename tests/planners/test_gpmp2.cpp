@@ -49,15 +49,8 @@ PlanRun runGpmp2(const std::shared_ptr<const Scene>& s,
 
 // A disc blocking the straight line from start to goal (slightly off-axis so the side is clear).
 std::shared_ptr<const Scene> blockedLineScene() {
-  Scene s;
-  s.name = "blocked_line";
-  s.workspace.dimension = 2;
-  s.workspace.upper = Vec3(20, 20, 0);
+  Scene s = posh::testing::emptySquareScene("blocked_line", Vec3(2, 10, 0), Vec3(18, 10, 0), 10);
   s.robot.radius = 0.5;
-  s.start = Vec3(2, 10, 0);
-  s.goal = Vec3(18, 10, 0);
-  s.horizon.duration = 10;
-  s.horizon.dt = 0.5;
   posh::scene::Obstacle o;
   o.name = "blocker";
   o.shape.kind = posh::scene::ShapeKind::Circle;

@@ -28,17 +28,9 @@ using posh::scene::Vec3;
 namespace {
 
 Scene corridorScene() {
-  Scene s;
-  s.name = "orca_head_on";
-  s.workspace.dimension = 2;
-  s.workspace.lower = Vec3(0, 0, 0);
-  s.workspace.upper = Vec3(20, 20, 0);
-  s.start = Vec3(2, 10, 0);
-  s.goal = Vec3(18, 10, 0);
+  Scene s = posh::testing::emptySquareScene("orca_head_on", Vec3(2, 10, 0), Vec3(18, 10, 0), 20.0);
   s.robot.radius = 0.3;
   s.robot.max_speed = 1.5;
-  s.horizon.duration = 20.0;
-  s.horizon.dt = 0.5;
   return s;
 }
 
@@ -201,8 +193,8 @@ TEST(ORCA, RejectsParametersOutsideTheirRanges) {
   posh::planners::applyParameters(*planner, {{"time_horizon", "4"}, {"responsibility", "0.5"}});
   const auto* orca = dynamic_cast<const posh::planners::ORCA*>(planner.get());
   ASSERT_NE(orca, nullptr);
-  EXPECT_DOUBLE_EQ(orca->getTimeHorizon(), 4.0);
-  EXPECT_DOUBLE_EQ(orca->getResponsibility(), 0.5);
+  EXPECT_DOUBLE_EQ(orca->settings().time_horizon, 4.0);
+  EXPECT_DOUBLE_EQ(orca->settings().responsibility, 0.5);
 }
 
 // The README names ORCA's defaults; they must be the planner's (as the graph planners' table is

@@ -412,15 +412,7 @@ namespace {
 
 // One disc moving +x at 1 m/s from (3, 5); at t = 3 s it reaches (6, 5) and turns to +y.
 std::shared_ptr<const Scene> turningObstacleScene() {
-  Scene s;
-  s.name = "turn";
-  s.workspace.dimension = 2;
-  s.workspace.lower = Vec3(0, 0, 0);
-  s.workspace.upper = Vec3(20, 20, 0);
-  s.start = Vec3(1, 1, 0);
-  s.goal = Vec3(19, 19, 0);
-  s.horizon.duration = 10.0;
-  s.horizon.dt = 0.5;
+  Scene s = posh::testing::emptySquareScene("turn", Vec3(1, 1, 0), Vec3(19, 19, 0), 10.0);
   posh::scene::Obstacle o;
   o.name = "turner";
   o.shape.kind = posh::scene::ShapeKind::Circle;
@@ -493,17 +485,9 @@ namespace {
 std::shared_ptr<const Scene> discTrackScene(const std::string& name, const Vec3& start,
                                             const Vec3& goal, double radius, double until,
                                             const std::function<double(double)>& x_at) {
-  Scene s;
-  s.name = name;
-  s.workspace.dimension = 2;
-  s.workspace.lower = Vec3(0, 0, 0);
-  s.workspace.upper = Vec3(20, 20, 0);
-  s.start = start;
-  s.goal = goal;
+  Scene s = posh::testing::emptySquareScene(name, start, goal, 20.0);
   s.robot.radius = 0.3;
   s.robot.max_speed = 1.5;
-  s.horizon.duration = 20.0;
-  s.horizon.dt = 0.5;
   posh::scene::Obstacle o;
   o.name = "disc";
   o.shape.kind = posh::scene::ShapeKind::Circle;

@@ -87,18 +87,9 @@ class ORCA final : public ompl::base::Planner {
   /// The last solve's velocity [m/s] (2 entries).
   const Eigen::Vector2d& lastVelocity() const { return velocity_; }
 
-  // Parameters (declared as OMPL parameters of the same names; setters throw
-  // std::invalid_argument outside the ranges in the declarations).
-  void setSafetyDistance(double metres);
-  double getSafetyDistance() const { return settings_.safety_distance; }
-  void setTimeHorizon(double seconds);
-  double getTimeHorizon() const { return settings_.time_horizon; }
-  void setStaticTimeHorizon(double seconds);
-  double getStaticTimeHorizon() const { return settings_.static_time_horizon; }
-  void setNeighborDistance(double metres);
-  double getNeighborDistance() const { return settings_.neighbor_distance; }
-  void setResponsibility(double share);
-  double getResponsibility() const { return settings_.responsibility; }
+  /// The parameters, set through OMPL's params() (safety_distance, time_horizon,
+  /// static_time_horizon, neighbor_distance, responsibility; a value outside its range is
+  /// rejected, the range in the message and in the parameter's range suggestion).
   const OrcaSettings& settings() const { return settings_; }
 
  private:
