@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
+#include <cstdlib>
+#include <sstream>
 #include <stdexcept>
 
 #include <ompl/base/PlannerData.h>
@@ -38,9 +39,9 @@ struct Range {
 
   void check(double v) const {
     if (!std::isfinite(v) || v > hi || (lo_open ? v <= lo : v < lo)) {
-      throw std::invalid_argument(std::string("ORCA: ") + name + " must be in " +
-                                  (lo_open ? "(" : "[") + std::to_string(lo) + ", " +
-                                  std::to_string(hi) + "], not " + std::to_string(v));
+      std::ostringstream s;
+      s << name << " must be in " << (lo_open ? "(" : "[") << lo << ", " << hi << "], not " << v;
+      throw std::invalid_argument(s.str());
     }
   }
 };
@@ -65,6 +66,8 @@ struct ORCA::World {
   double dt = 0.0, max_speed = 0.0;                         // [s], [m/s]
   Vector2d from = Vector2d::Zero(), to = Vector2d::Zero();  // the last step [m]
   bool has_step = false;
+  const ob::Goal* sampled_goal_of = nullptr;  // the sampleable goal region sampled_goal is of
+  Vector2d sampled_goal = Vector2d::Zero();
 };
 
 OrcaStep::OrcaStep(const scene::DynamicScene& scene, const Vector2d& lower, const Vector2d& upper)
@@ -152,6 +155,25 @@ ORCA::ORCA(const ob::SpaceInformationPtr& si) : ob::Planner(si, "ORCA") {
 
 ORCA::~ORCA() = default;
 
+std::string ORCA::setParameter(const std::string& name, const std::string& value) {
+  for (const Range& r : kParameters) {
+    if (name != r.name) continue;
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(v)) {
+      return name + ": '" + value + "' is not a finite number";
+    }
+    try {
+      r.check(v);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    settings_.*r.field = v;
+    return "";
+  }
+  return "no parameter '" + name + "'";
+}
+
 std::string ORCA::makeWorld() {
   const auto* rv = dynamic_cast<const ob::RealVectorStateSpace*>(si_->getStateSpace().get());
   if (rv == nullptr || rv->getDimension() != 2) return "plans in a 2D RealVectorStateSpace only";
@@ -190,7 +212,10 @@ void ORCA::clear() {
   velocity_.setZero();
   velocity_time_ = -1.0;
   last_feasible_ = false;
-  if (world_) world_->has_step = false;
+  if (world_) {
+    world_->has_step = false;
+    world_->sampled_goal_of = nullptr;
+  }
 }
 
 ob::PlannerStatus ORCA::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -217,8 +242,15 @@ ob::PlannerStatus ORCA::solve(const ob::PlannerTerminationCondition& ptc) {
   if (auto* gs = dynamic_cast<const ob::GoalState*>(goal.get())) {
     si_->copyState(goal_state.get(), gs->getState());
   } else if (auto* region = dynamic_cast<const ob::GoalSampleableRegion*>(goal.get());
-             region != nullptr && region->canSample()) {
-    region->sampleGoal(goal_state.get());
+             region != nullptr && (w.sampled_goal_of == goal.get() || region->canSample())) {
+    // One sample per goal object: a goal drawn anew at every step would move the target.
+    if (w.sampled_goal_of != goal.get()) {
+      region->sampleGoal(goal_state.get());
+      w.sampled_goal = ompl_bridge::toPosition(goal_state.get(), 2).head<2>();
+      w.sampled_goal_of = goal.get();
+    }
+    ompl_bridge::fromPosition(Vector3d(w.sampled_goal.x(), w.sampled_goal.y(), 0.0), 2,
+                              goal_state.get());
   } else {
     OMPL_ERROR("%s: the goal must be a GoalState or a sampleable goal region", getName().c_str());
     return ob::PlannerStatus::UNRECOGNIZED_GOAL_TYPE;

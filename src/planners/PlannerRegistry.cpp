@@ -128,6 +128,12 @@ void applyParameters(ob::Planner& planner, const std::map<std::string, std::stri
       }
       continue;
     }
+    if (auto* orca = dynamic_cast<ORCA*>(&planner)) {
+      const std::string error = orca->setParameter(key, value);
+      if (!error.empty())
+        throw std::invalid_argument("planner " + planner.getName() + ": " + error);
+      continue;
+    }
     // The declared range (e.g. "0.:1.:10000.") says what would be accepted.
     const std::string range = params.getParam(key)->getRangeSuggestion();
     checkOmplNumber(planner, key, value, range);

@@ -12,6 +12,7 @@
 #include <string>
 
 #include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/goals/GoalStates.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/util/Console.h>
 
@@ -170,6 +171,33 @@ TEST(ORCA, AnswersOneStepAndSaysWhatItCannotPlanOn) {
   EXPECT_EQ(wall_planner->solve(1.0), ob::PlannerStatus::INVALID_GOAL);
 }
 
+// A sampleable goal region is sampled once per goal object: OMPL's GoalStates hands out its
+// states in turn, and a reactive planner that drew anew at every step would zig-zag between them.
+TEST(ORCA, KeepsOneSampleOfAGoalRegion) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto sc = headOnScene();
+  auto dyn = std::make_shared<DynamicScene>(sc);
+  const auto si = posh::ompl_bridge::makeSpaceInformation(dyn);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(si);
+  posh::ompl_bridge::fromPosition(sc->start, 2, start.get());
+  pdef->addStartState(start);
+  auto goals = std::make_shared<ob::GoalStates>(si);
+  for (const Vec3& g : {Vec3(18, 10, 0), Vec3(2, 18, 0)}) {
+    ob::ScopedState<> s(si);
+    posh::ompl_bridge::fromPosition(g, 2, s.get());
+    goals->addState(s);
+  }
+  pdef->setGoal(goals);
+  posh::planners::ORCA orca(si);
+  orca.setProblemDefinition(pdef);
+  orca.setup();
+  ASSERT_EQ(orca.solve(1.0), ob::PlannerStatus::APPROXIMATE_SOLUTION);
+  const Eigen::Vector2d first = orca.lastVelocity();
+  ASSERT_EQ(orca.solve(1.0), ob::PlannerStatus::APPROXIMATE_SOLUTION);
+  EXPECT_GT(first.dot(orca.lastVelocity()), 0.9 * first.squaredNorm());
+}
+
 TEST(ORCA, RejectsParametersOutsideTheirRanges) {
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   const auto sc = headOnScene();
@@ -187,7 +215,11 @@ TEST(ORCA, RejectsParametersOutsideTheirRanges) {
       posh::planners::applyParameters(*planner, {{key, value}});
       ADD_FAILURE() << key << "=" << value << " accepted";
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      const std::string what = e.what();
+      EXPECT_NE(what.find("planner ORCA: " + key), std::string::npos) << what;
+      EXPECT_TRUE(what.find("must be in") != std::string::npos ||
+                  what.find("not a finite number") != std::string::npos)
+          << what;
     }
   }
   posh::planners::applyParameters(*planner, {{"time_horizon", "4"}, {"responsibility", "0.5"}});

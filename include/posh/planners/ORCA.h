@@ -91,6 +91,9 @@ class ORCA final : public ompl::base::Planner {
   /// static_time_horizon, neighbor_distance, responsibility; a value outside its range is
   /// rejected, the range in the message and in the parameter's range suggestion).
   const OrcaSettings& settings() const { return settings_; }
+  /// Sets one parameter from text; "" on success, else why not (unknown name, not a finite
+  /// number, outside the range), without changing it. OMPL's params().setParam says only false.
+  std::string setParameter(const std::string& name, const std::string& value);
 
  private:
   struct World;  // the scene, its distances and the obstacles' kinds, made in setup()
