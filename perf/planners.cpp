@@ -22,6 +22,10 @@
 //   damping (lm_lambda_policy gain_ratio, and for the replans lm_warm_damping 1);
 //   BM_PoshForest{FirstSolve,Replan}FloorLm, BM_PoshChains{,Pooled}FloorLm: lm_lambda_policy
 //   rejected_floor (opt-in).
+// - BM_OrcaCrowdStep: one ORCA solve (neighbours, half-planes, velocity program) on
+//   scenes/tracks/building_recording.yaml, the robot on its straight line at every 0.5 s of the
+//   recording, the people at that time: Time is the whole recording (360 solves), median_ms /
+//   p95_ms per solve, neighbours the obstacles within 10 m per solve.
 // - BM_PoshChains / BM_PoshLayers: POSH first-solve time vs chains {1, 2, 4, 8} and vs the number
 //   of layers (support states) on forest_01; BM_PoshChainsPooled: vs chains over all 13 forests.
 //
@@ -533,6 +537,54 @@ BENCHMARK(BM_PoshLayers)
     ->Arg(120)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
+
+// ---- (f) ORCA, the reactive baseline ----------------------------------------------------------
+
+void BM_OrcaCrowdStep(benchmark::State& st) {
+  const auto sc = loadScene("tracks/building_recording");
+  auto dyn = std::make_shared<scene::DynamicScene>(sc);
+  const auto si = ompl_bridge::makeSpaceInformation(dyn);
+  const auto planner = planners::allocatePlanner("ORCA", si);
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  ob::ScopedState<> start(si), goal(si);
+  ompl_bridge::fromPosition(sc->goal, 2, goal.get());
+  pdef->setGoalState(goal);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  scene::SceneDistance distance(*dyn);
+  std::vector<distance::ObstacleDistance> near;
+  const int steps = sc->horizon.layers();
+  Samples samples;
+  double neighbours = 0.0;
+  int solves = 0;
+  for (auto _ : st) {
+    double total = 0.0;
+    dyn->reset();
+    for (int k = 0; k < steps; ++k) {
+      const double s = static_cast<double>(k) / steps;
+      const scene::Vec3 p = sc->start + s * (sc->goal - sc->start);
+      ompl_bridge::fromPosition(p, 2, start.get());
+      pdef->clearStartStates();
+      pdef->addStartState(start);
+      pdef->clearSolutionPaths();
+      const double t0 = threadSeconds();
+      planner->solve(ob::PlannerTerminationCondition([] { return false; }));
+      const double t = threadSeconds() - t0;
+      samples.add(t);
+      total += t;
+      distance.distances(p, sc->robot.radius + 10.0, dyn->time(), near);
+      neighbours += static_cast<double>(near.size());
+      ++solves;
+      dyn->advance(sc->horizon.dt);
+    }
+    // The whole recording per iteration (a mean per solve would ask Google Benchmark for
+    // a hundred thousand iterations of it); the counters give the per-solve figures.
+    st.SetIterationTime(total);
+  }
+  samples.report(st);
+  st.counters["neighbours"] = neighbours / std::max(1, solves);
+}
+BENCHMARK(BM_OrcaCrowdStep)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
