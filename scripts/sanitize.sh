@@ -26,7 +26,7 @@ case "$mode" in
     export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$POSH_ROOT/scripts/tsan.supp ${TSAN_OPTIONS:-}"
     # The benchmark with 4 threads: the one place where episodes of several planners run
     # concurrently (the suite's bench test uses 2).
-    read -r -a bench_args <<<"${POSH_TSAN_BENCH:---scenes scenes/forest_01.yaml scenes/narrow_passage.yaml --planners POSH,GPMP2,GPMPGraph,RRTConnect,RRTstar --runs 2 --threads 4 --budget 0.05 --quiet}"
+    read -r -a bench_args <<<"${POSH_TSAN_BENCH:---scenes scenes/forest_01.yaml scenes/narrow_passage.yaml --planners POSH,GPMP2,GPMPGraph,ORCA,RRTConnect,RRTstar --runs 2 --threads 4 --budget 0.05 --quiet}"
     status=0
     (cd "$POSH_ROOT" && "$build/posh" bench "${bench_args[@]}") || status=$?
     if [ "$status" -ne 0 ]; then
