@@ -390,6 +390,15 @@ void poshForest(benchmark::State& st, bool replan, bool keep = false,
               std::string(", prediction ") + kPredictions[st.range(1)]);
 }
 
+// The variants' registrations: pooled forests with prediction none and constant_velocity, and
+// one against eight chains.
+void pooledNoneAndCv(benchmark::internal::Benchmark* b) {
+  b->ArgsProduct({{14}, {0, 1}})->UseManualTime()->Unit(benchmark::kMillisecond);
+}
+void oneAndEightChains(benchmark::internal::Benchmark* b) {
+  b->Arg(1)->Arg(8)->UseManualTime()->Unit(benchmark::kMillisecond);
+}
+
 void BM_PoshForestFirstSolve(benchmark::State& st) {
   poshForest(st, false);
 }
@@ -407,10 +416,7 @@ BENCHMARK(BM_PoshForestReplan)
 void BM_PoshForestReplanKeepClasses(benchmark::State& st) {
   poshForest(st, true, true);
 }
-BENCHMARK(BM_PoshForestReplanKeepClasses)
-    ->ArgsProduct({{14}, {0, 1}})
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoshForestReplanKeepClasses)->Apply(pooledNoneAndCv);
 
 void BM_PoshForestFirstSolveTunedLm(benchmark::State& st) {
   poshForest(st, false, false, LmVariant::Tuned);
@@ -424,22 +430,10 @@ void BM_PoshForestFirstSolveFloorLm(benchmark::State& st) {
 void BM_PoshForestReplanFloorLm(benchmark::State& st) {
   poshForest(st, true, false, LmVariant::RejectedFloor);
 }
-BENCHMARK(BM_PoshForestFirstSolveFloorLm)
-    ->ArgsProduct({{14}, {0, 1}})
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PoshForestReplanFloorLm)
-    ->ArgsProduct({{14}, {0, 1}})
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PoshForestFirstSolveTunedLm)
-    ->ArgsProduct({{14}, {0, 1}})
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PoshForestReplanTunedLm)
-    ->ArgsProduct({{14}, {0, 1}})
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoshForestFirstSolveFloorLm)->Apply(pooledNoneAndCv);
+BENCHMARK(BM_PoshForestReplanFloorLm)->Apply(pooledNoneAndCv);
+BENCHMARK(BM_PoshForestFirstSolveTunedLm)->Apply(pooledNoneAndCv);
+BENCHMARK(BM_PoshForestReplanTunedLm)->Apply(pooledNoneAndCv);
 
 // ---- (e) POSH vs chains and vs layers ----------------------------------------------------------
 
@@ -504,11 +498,7 @@ void BM_PoshChainsPooled(benchmark::State& st) {
 void BM_PoshChainsPooledFloorLm(benchmark::State& st) {
   poshChainsPooled(st, {{"lm_lambda_policy", "rejected_floor"}});
 }
-BENCHMARK(BM_PoshChainsPooledFloorLm)
-    ->Arg(1)
-    ->Arg(8)
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoshChainsPooledFloorLm)->Apply(oneAndEightChains);
 BENCHMARK(BM_PoshChainsPooled)
     ->Arg(1)
     ->Arg(2)
@@ -516,13 +506,13 @@ BENCHMARK(BM_PoshChainsPooled)
     ->Arg(8)
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_PoshChainsTunedLm)->Arg(1)->Arg(8)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoshChainsTunedLm)->Apply(oneAndEightChains);
 void BM_PoshChainsFloorLm(benchmark::State& st) {
   poshScaling(st, {{"chains", std::to_string(st.range(0))},
                    {"interconnect_ratio", "0.5"},
                    {"lm_lambda_policy", "rejected_floor"}});
 }
-BENCHMARK(BM_PoshChainsFloorLm)->Arg(1)->Arg(8)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PoshChainsFloorLm)->Apply(oneAndEightChains);
 
 // Layers = support states over the scene's 30 s horizon (the default is the scene's 60).
 void BM_PoshLayers(benchmark::State& st) {
