@@ -20,8 +20,7 @@
 
 #include "PlannerParams.h"
 #include "posh/ompl_bridge/OmplScene.h"
-#include "posh/planners/GraphPlanner.h"
-#include "posh/planners/ORCA.h"
+#include "posh/planners/ExplainedPlanner.h"
 #include "posh/planners/PlannerRegistry.h"
 #include "posh/scene/TrackImport.h"
 
@@ -108,11 +107,8 @@ std::string setupProblem(const PlannerSpec& spec, const std::shared_ptr<const sc
   planner->setup();
   ompl::msg::setLogLevel(level);
   if (planner->isSetup()) return "";
-  if (const auto* g = dynamic_cast<const planners::GraphPlanner*>(planner.get())) {
-    return g->setupError();
-  }
-  if (const auto* orca = dynamic_cast<const planners::ORCA*>(planner.get())) {
-    return orca->setupError();
+  if (const auto* explained = dynamic_cast<const planners::ExplainedPlanner*>(planner.get())) {
+    return explained->setupError();
   }
   return "its setup() failed";
 }

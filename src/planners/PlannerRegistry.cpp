@@ -120,18 +120,12 @@ void applyParameters(ob::Planner& planner, const std::map<std::string, std::stri
       throw std::invalid_argument("planner " + planner.getName() + " has no parameter '" + key +
                                   "'; its parameters: " + join(names));
     }
-    // The graph planners say why a value is rejected; OMPL's setParam only says that it was.
-    if (auto* graph_planner = dynamic_cast<GraphPlanner*>(&planner)) {
-      const std::string error = graph_planner->setParameter(key, value);
+    // POSH's planners say why a value is rejected; OMPL's setParam only says that it was.
+    if (auto* explained = dynamic_cast<ExplainedPlanner*>(&planner)) {
+      const std::string error = explained->setParameter(key, value);
       if (!error.empty()) {
         throw std::invalid_argument("planner " + planner.getName() + ": " + error);
       }
-      continue;
-    }
-    if (auto* orca = dynamic_cast<ORCA*>(&planner)) {
-      const std::string error = orca->setParameter(key, value);
-      if (!error.empty())
-        throw std::invalid_argument("planner " + planner.getName() + ": " + error);
       continue;
     }
     // The declared range (e.g. "0.:1.:10000.") says what would be accepted.

@@ -62,6 +62,7 @@
 #include "posh/graph/PlannerParameters.h"
 #include "posh/graph/SpaceTimeSeeder.h"
 #include "posh/graph/TrajectoryGraph.h"
+#include "posh/planners/ExplainedPlanner.h"
 
 namespace posh::planners {
 
@@ -99,7 +100,7 @@ struct PlanCheck {
 };
 
 /// The base of the graph planners POSH, GPMP2 and GPMPGraph (see the file comment).
-class GraphPlanner : public ompl::base::Planner {
+class GraphPlanner : public ompl::base::Planner, public ExplainedPlanner {
  public:
   ~GraphPlanner() override;
 
@@ -114,7 +115,7 @@ class GraphPlanner : public ompl::base::Planner {
   /// This planner's name and features (which parameters it declares).
   const graph::GraphPlannerKind& kind() const { return kind_; }
   /// Why the last setup() failed ("" when it succeeded or has not run).
-  const std::string& setupError() const { return setup_error_; }
+  const std::string& setupError() const override { return setup_error_; }
 
   /// Declares that solve() is called in an online loop that steps the plan (commitStep), so a
   /// receding horizon's window applies from the first solve. Without it, a solve before the
@@ -169,7 +170,7 @@ class GraphPlanner : public ompl::base::Planner {
   /// Sets a declared parameter from text, strictly parsed and range-checked.
   /// @return "" on success, else the reason (naming the parameter and its range); nothing
   /// changes then.
-  std::string setParameter(const std::string& name, const std::string& value);
+  std::string setParameter(const std::string& name, const std::string& value) override;
   /// The current value as text ("" for a parameter this planner does not declare).
   std::string getParameter(const std::string& name) const;
   /// Every parameter's current value.

@@ -24,6 +24,7 @@
 #include <ompl/base/Planner.h>
 
 #include "posh/distance/DistanceSource.h"
+#include "posh/planners/ExplainedPlanner.h"
 #include "posh/solver/VelocityProgram.h"
 
 namespace posh::scene {
@@ -68,7 +69,7 @@ class OrcaStep {
   std::vector<solver::HalfPlane> hard_, soft_;    // scratch
 };
 
-class ORCA final : public ompl::base::Planner {
+class ORCA final : public ompl::base::Planner, public ExplainedPlanner {
  public:
   explicit ORCA(const ompl::base::SpaceInformationPtr& si);
   ~ORCA() override;
@@ -83,7 +84,7 @@ class ORCA final : public ompl::base::Planner {
   /// at constant velocities, to come within the safety distance in its horizon).
   bool lastStepFeasible() const { return last_feasible_; }
   /// Why setup() failed ("" when it did not).
-  const std::string& setupError() const { return setup_error_; }
+  const std::string& setupError() const override { return setup_error_; }
   /// The last solve's velocity [m/s] (2 entries).
   const Eigen::Vector2d& lastVelocity() const { return velocity_; }
 
@@ -93,7 +94,7 @@ class ORCA final : public ompl::base::Planner {
   const OrcaSettings& settings() const { return settings_; }
   /// Sets one parameter from text; "" on success, else why not (unknown name, not a finite
   /// number, outside the range), without changing it. OMPL's params().setParam says only false.
-  std::string setParameter(const std::string& name, const std::string& value);
+  std::string setParameter(const std::string& name, const std::string& value) override;
 
  private:
   struct World;  // the scene, its distances and the obstacles' kinds, made in setup()
