@@ -290,7 +290,8 @@ ChainGraph::Removed ChainGraph::collapseTo(const std::vector<int>& path) {
 }
 
 GraphPath bestPath(const ChainGraph& graph, const std::vector<double>& edge_cost,
-                   const std::vector<char>& edge_feasible) {
+                   const std::vector<char>& edge_feasible,
+                   const std::vector<char>* edge_clear_of_static) {
   const auto& nodes = graph.nodes();
   const auto& edges = graph.edges();
   const double inf = std::numeric_limits<double>::infinity();
@@ -306,7 +307,11 @@ GraphPath bestPath(const ChainGraph& graph, const std::vector<double>& edge_cost
 
   std::vector<double> dist(nodes.size());
   std::vector<int> via(nodes.size());
-  for (const bool feasible_only : {true, false}) {
+  // Passes from the strictest admission to none: feasible edges, edges clear of static
+  // obstacles, every alive edge.
+  enum class Admit { Feasible, ClearOfStatic, Any };
+  for (const Admit admit : {Admit::Feasible, Admit::ClearOfStatic, Admit::Any}) {
+    if (admit == Admit::ClearOfStatic && !edge_clear_of_static) continue;
     std::fill(dist.begin(), dist.end(), inf);
     std::fill(via.begin(), via.end(), -1);
     dist[graph.root()] = 0.0;
@@ -315,7 +320,8 @@ GraphPath bestPath(const ChainGraph& graph, const std::vector<double>& edge_cost
       for (int e : nodes[n].out_edges) {
         const GraphEdge& edge = edges[e];
         if (!edge.alive || !nodes[edge.to].alive) continue;
-        if (feasible_only && !edge_feasible[e]) continue;
+        if (admit == Admit::Feasible && !edge_feasible[e]) continue;
+        if (admit == Admit::ClearOfStatic && !(*edge_clear_of_static)[e]) continue;
         const double d = dist[n] + edge_cost[e];
         if (d < dist[edge.to]) {
           dist[edge.to] = d;
@@ -326,7 +332,8 @@ GraphPath bestPath(const ChainGraph& graph, const std::vector<double>& edge_cost
     if (dist[graph.goal()] == inf) continue;
     GraphPath path;
     path.cost = dist[graph.goal()];
-    path.feasible = feasible_only;
+    path.feasible = admit == Admit::Feasible;
+    path.clear_of_static = admit != Admit::Any;
     for (int n = graph.goal(); n != graph.root(); n = edges[via[n]].from) {
       path.nodes.push_back(n);
       path.edges.push_back(via[n]);

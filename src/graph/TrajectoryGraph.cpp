@@ -234,6 +234,7 @@ bool TrajectoryGraph::build(const VectorXd& start_state, const VectorXd& goal, d
       std::make_shared<factors::PriorFactor>(root, start_state, settings_.fix_sigma));
   edge_cost_.assign(topology_->edges().size(), 0.0);
   edge_feasible_.assign(topology_->edges().size(), 0);
+  edge_clear_of_static_.assign(topology_->edges().size(), 0);
   retired_.clear();
   error_scratch_.assign(std::max(2 * dim_, settings_.max_obstacles), 0.0);
   best_ = {};
@@ -421,9 +422,15 @@ const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& sh
   const std::size_t nodes = topology_->nodes().size();
   node_hinge_cost_.assign(nodes, 0.0);
   node_feasible_.assign(nodes, 0);
+  // Per node: its position and its clearance from the static obstacles beyond the robot radius
+  // (a lower bound; 0 where unknown: the root, which has no obstacle factor).
+  node_static_clearance_.assign(nodes, 0.0);
+  node_point_.assign(nodes, Eigen::Vector3d::Zero());
   node_values_.assign(nodes, nullptr);
   for (std::size_t n = 0; n < nodes; ++n) {
-    if (topology_->node(n).alive) node_values_[n] = base + values.slot(n) * block;
+    if (!topology_->node(n).alive) continue;
+    node_values_[n] = base + values.slot(n) * block;
+    for (int a = 0; a < dim_; ++a) node_point_[n][a] = node_values_[n][a];
   }
   for (std::size_t n = 0; n < nodes; ++n) {
     if (stop(n)) return nullptr;
@@ -432,6 +439,12 @@ const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& sh
     const factors::HingeCost h = node_obstacle_[n]->evaluateCost(x);
     node_hinge_cost_[n] = h.cost;
     node_feasible_[n] = h.min_distance >= radius && inBounds(h.point) ? 1 : 0;
+    node_static_clearance_[n] = inBounds(h.point) ? h.static_distance_bound - radius : -1.0;
+  }
+  {
+    // The root has no obstacle factor (its prior pins it).
+    const auto root = static_cast<std::size_t>(topology_->root());
+    node_static_clearance_[root] = staticClearance(node_point_[root], query_->cutoff());
   }
   for (std::size_t e = 0; e < topology_->edges().size(); ++e) {
     if (stop(e)) return nullptr;
@@ -442,18 +455,67 @@ const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& sh
                           node_values_[static_cast<std::size_t>(edge.to)]};
     double cost = ef.gp_factor ? factorCost(*ef.gp_factor, x) : 0.0;
     bool ok = node_feasible_[edge.to] != 0 && withinSpeed(x[0], x[1]);
+    // Clear of static obstacles when the straight pieces between consecutive hinge points
+    // (from the edge's start to its end) are (staticClearPiece). The check points alone prove
+    // nothing about an edge long enough to jump a wall between them (an edge over the speed
+    // limit between two chains, passage family seed 10).
+    Eigen::Vector3d last = node_point_[static_cast<std::size_t>(edge.from)];
+    double last_clearance = node_static_clearance_[static_cast<std::size_t>(edge.from)];
+    const auto covered = [&](const Eigen::Vector3d& p, double clearance) {
+      const bool ok_piece = staticClearPiece(last, last_clearance, p, clearance);
+      last = p;
+      last_clearance = clearance;
+      return ok_piece;
+    };
+    bool clear = true;
     for (const auto& f : edge_obstacle_[e]) {
       const factors::HingeCost h = f->evaluateCost(x);
       cost += h.cost;
       ok = ok && h.min_distance >= radius && inBounds(h.point);
+      clear =
+          covered(h.point, inBounds(h.point) ? h.static_distance_bound - radius : -1.0) && clear;
     }
+    clear = covered(node_point_[static_cast<std::size_t>(edge.to)],
+                    node_static_clearance_[static_cast<std::size_t>(edge.to)]) &&
+            clear;
     cost += node_hinge_cost_[edge.to];
     cost += factorCost(node_factors_[edge.to].prior);
     edge_cost_[e] = std::isfinite(cost) ? cost : 1e300;
     edge_feasible_[e] = ok ? 1 : 0;
+    edge_clear_of_static_[e] = ok || clear ? 1 : 0;
   }
-  best_ = holdClass(bestPath(*topology_, edge_cost_, edge_feasible_));
+  best_ = holdClass(bestPath(*topology_, edge_cost_, edge_feasible_, &edge_clear_of_static_));
   return &best_;
+}
+
+double TrajectoryGraph::staticClearance(const Eigen::Vector3d& p, double cutoff) const {
+  if (!inBounds(p)) return -1.0;
+  if (!source().hasStaticObstacles()) return std::numeric_limits<double>::infinity();
+  source().distances(p, cutoff, time(), static_hits_);
+  double bound = cutoff;
+  for (const auto& h : static_hits_) {
+    if (source().isStatic(h.obstacle)) bound = std::min(bound, h.distance);
+  }
+  return bound - settings_.robot_radius;
+}
+
+bool TrajectoryGraph::staticClearPiece(const Eigen::Vector3d& p, double p_clearance,
+                                       const Eigen::Vector3d& q, double q_clearance,
+                                       int depth) const {
+  // A point with clearance c (beyond the robot radius, from every static obstacle) proves the
+  // ball of radius c around it free for the robot's centre, so two balls that meet cover the
+  // piece between their centres. Otherwise the piece is halved and its midpoint queried, down
+  // to 1/16 of it: a graph's pieces are a fraction of an edge, and a tight gap between walls
+  // leaves balls too small to meet at first.
+  if (!(p_clearance >= 0.0) || !(q_clearance >= 0.0)) return false;
+  const double length = (q - p).norm();
+  if (length <= p_clearance + q_clearance) return true;
+  if (depth >= 4) return false;
+  const Eigen::Vector3d mid = 0.5 * (p + q);
+  const double m_clearance =
+      staticClearance(mid, settings_.robot_radius + std::max(settings_.safety_distance, length));
+  return staticClearPiece(p, p_clearance, mid, m_clearance, depth + 1) &&
+         staticClearPiece(mid, m_clearance, q, q_clearance, depth + 1);
 }
 
 bool TrajectoryGraph::incumbentUses(int chain) const {
@@ -508,16 +570,20 @@ GraphPath TrajectoryGraph::holdClass(GraphPath candidate) {
   GraphPath kept = incumbent_;
   kept.cost = 0.0;
   kept.feasible = true;
+  kept.clear_of_static = true;
   for (int e : kept.edges) {
     if (!topology_->edge(e).alive) return candidate;
     kept.cost += edge_cost_[e];
     kept.feasible = kept.feasible && edge_feasible_[e] != 0;
+    kept.clear_of_static = kept.clear_of_static && edge_clear_of_static_[e] != 0;
   }
   for (int n : kept.nodes) {
     if (!topology_->node(n).alive) return candidate;
   }
-  // Feasibility first, as bestPath() ranks: a feasible candidate beats an infeasible incumbent.
+  // Feasibility first, as bestPath() ranks: a feasible candidate beats an infeasible incumbent,
+  // one clear of static obstacles an incumbent through a wall.
   if (candidate.feasible && !kept.feasible) return candidate;
+  if (candidate.clear_of_static && !kept.clear_of_static) return candidate;
   if (!(candidate.cost < (1.0 - settings_.switch_margin) * kept.cost) && classObstacles(discs_)) {
     centres_.clear();
     for (const auto& d : discs_) centres_.push_back(d.centre.head<2>());
@@ -633,6 +699,7 @@ void TrajectoryGraph::growPerElementArrays() {
   edge_obstacle_.resize(edges);
   edge_cost_.resize(edges, 0.0);
   edge_feasible_.resize(edges, 0);
+  edge_clear_of_static_.resize(edges, 0);
 }
 
 ChainGraph::Added TrajectoryGraph::addChain(const std::vector<VectorXd>& layer_positions,

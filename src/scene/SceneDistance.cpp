@@ -1208,6 +1208,16 @@ int SceneDistance::dimension() const {
   return impl_->dim;
 }
 
+bool SceneDistance::isStatic(std::size_t obstacle) const {
+  if (obstacle == impl_->bodies.size()) return impl_->map != nullptr;
+  return obstacle < impl_->bodies.size() && !impl_->bodies[obstacle].moving;
+}
+
+bool SceneDistance::hasStaticObstacles() const {
+  return impl_->map != nullptr || std::any_of(impl_->bodies.begin(), impl_->bodies.end(),
+                                              [](const Impl::Body& b) { return !b.moving; });
+}
+
 void SceneDistance::distances(const Eigen::Vector3d& p, double cutoff, double t,
                               std::vector<ObstacleDistance>& out) const {
   out.clear();

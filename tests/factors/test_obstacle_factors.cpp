@@ -651,4 +651,59 @@ TYPED_TEST(ObstacleFactorTest, PredictionGrowthWidensTheMarginWithLookAheadUpToI
   EXPECT_DOUBLE_EQ(query->maxCutoff(), plain + 1.0);
 }
 
+TYPED_TEST(ObstacleFactorTest, StaticDistanceBoundSeesOnlyObstaclesThatNeverMove) {
+  constexpr int D = TypeParam::D;
+  // A mover of radius 1 at the origin (sliding along +y) and a still disc / ball of radius 1 at
+  // x = 3. The point (1.6, 0): 0.6 from the mover, 0.4 from the still one; cut-off 0.9.
+  const auto disc = [](const char* name, const Vec3& centre) {
+    scene::Obstacle o;
+    o.name = name;
+    o.shape.kind = D == 2 ? scene::ShapeKind::Circle : scene::ShapeKind::Sphere;
+    o.shape.radius = 1.0;
+    o.center = centre;
+    return o;
+  };
+  scene::Scene moving_only = baseScene(D);
+  scene::Obstacle mover = disc("mover", Vec3::Zero());
+  mover.motion.kind = scene::MotionKind::Bounce;
+  mover.motion.velocity = Vec3(0, 1.0, 0);
+  mover.motion.lower = Vec3(-19, -19, D == 3 ? -19 : 0);
+  mover.motion.upper = Vec3(19, 19, D == 3 ? 19 : 0);
+  moving_only.obstacles.push_back(mover);
+  scene::Scene both = moving_only;
+  both.obstacles.push_back(disc("still", Vec3(3, 0, 0)));
+
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * D);
+  x[0] = 1.6;
+  const double* xs[1] = {x.data()};
+  {
+    const scene::DynamicScene dyn(std::make_shared<const scene::Scene>(both));
+    const scene::SceneDistance distance(dyn);
+    EXPECT_TRUE(distance.hasStaticObstacles());
+    EXPECT_FALSE(distance.isStatic(0));
+    EXPECT_TRUE(distance.isStatic(1));
+    const auto query = makeQuery(distance);
+    const factors::HingeCost h = ObstacleFactor<D>(1, query, 0.0, 2).evaluateCost(xs);
+    EXPECT_NEAR(h.min_distance, 0.4, 1e-9);
+    EXPECT_NEAR(h.static_distance_bound, 0.4, 1e-9);
+    // Far from the still one: nothing static within the cut-off, so the cut-off is the bound.
+    Eigen::VectorXd away = x;
+    away[0] = -1.6;
+    const double* as[1] = {away.data()};
+    const factors::HingeCost far = ObstacleFactor<D>(1, query, 0.0, 2).evaluateCost(as);
+    EXPECT_NEAR(far.min_distance, 0.6, 1e-9);
+    EXPECT_DOUBLE_EQ(far.static_distance_bound, query->cutoff());
+  }
+  {
+    // Nothing static in the scene: no bound at all, wherever the point is.
+    const scene::DynamicScene dyn(std::make_shared<const scene::Scene>(moving_only));
+    const scene::SceneDistance distance(dyn);
+    EXPECT_FALSE(distance.hasStaticObstacles());
+    const auto query = makeQuery(distance);
+    const factors::HingeCost h = ObstacleFactor<D>(1, query, 0.0, 2).evaluateCost(xs);
+    EXPECT_NEAR(h.min_distance, 0.6, 1e-9);
+    EXPECT_EQ(h.static_distance_bound, std::numeric_limits<double>::infinity());
+  }
+}
+
 }  // namespace

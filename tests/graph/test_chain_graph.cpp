@@ -169,6 +169,57 @@ TEST(ChainGraph, BestPathIsOptimalAgainstBruteForce) {
   EXPECT_GT(infeasible_cases, 0);  // the fallback branch was exercised
 }
 
+// Three admissions, strictest first: every edge feasible; every edge clear of static obstacles
+// (feasible implies clear, as TrajectoryGraph marks them); any. Brute force ranks every path by
+// its admission, then by cost.
+TEST(ChainGraph, BestPathPrefersPathsClearOfStaticObstaclesAgainstBruteForce) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> cost(0.0, 10.0), u(0.0, 1.0);
+  int clear_cases = 0, any_cases = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    ChainGraph g(1 + static_cast<int>(rng() % 4), 2 + static_cast<int>(rng() % 6),
+                 (rng() % 5) / 4.0);
+    std::vector<double> c(g.edges().size());
+    std::vector<char> f(g.edges().size()), clear(g.edges().size());
+    for (std::size_t e = 0; e < c.size(); ++e) {
+      c[e] = cost(rng);
+      f[e] = u(rng) >= 0.5;
+      clear[e] = f[e] || u(rng) >= 0.3;
+    }
+    GraphPath expected;
+    int expected_grade = -1;
+    expected.cost = std::numeric_limits<double>::infinity();
+    std::vector<int> edges;
+    enumeratePaths(g, g.root(), edges, [&](const std::vector<int>& path) {
+      double sum = 0;
+      bool all_feasible = true, all_clear = true;
+      for (int e : path) {
+        sum += c[e];
+        all_feasible = all_feasible && f[e];
+        all_clear = all_clear && clear[e];
+      }
+      const int grade = all_feasible ? 2 : all_clear ? 1 : 0;
+      if (grade > expected_grade || (grade == expected_grade && sum < expected.cost)) {
+        expected_grade = grade;
+        expected.cost = sum;
+      }
+    });
+    const GraphPath got = bestPath(g, c, f, &clear);
+    ASSERT_FALSE(got.nodes.empty());
+    EXPECT_EQ(got.feasible, expected_grade == 2);
+    EXPECT_EQ(got.clear_of_static, expected_grade >= 1);
+    EXPECT_NEAR(got.cost, expected.cost, 1e-9);
+    clear_cases += expected_grade == 1 ? 1 : 0;
+    any_cases += expected_grade == 0 ? 1 : 0;
+    // Without the second vector, the two-admission search of before.
+    const GraphPath plain = bestPath(g, c, f);
+    EXPECT_EQ(plain.feasible, expected_grade == 2);
+    EXPECT_NEAR(plain.cost, bruteForce(g, c, f).cost, 1e-9);
+  }
+  EXPECT_GT(clear_cases, 0);  // both fallbacks were exercised
+  EXPECT_GT(any_cases, 0);
+}
+
 TEST(ChainGraph, CollapseKeepsOnlyThePath) {
   ChainGraph g(3, 6, 1.0);
   std::vector<double> c(g.edges().size(), 1.0);

@@ -10,6 +10,7 @@
 
 #include "TestTime.h"
 #include "posh/online/Episode.h"
+#include "posh/scene/SceneFamilies.h"
 #include "posh/scene/SceneLoader.h"
 
 using posh::online::EpisodeOptions;
@@ -82,6 +83,24 @@ TEST(Online, PoshDoesAtLeastAsWellAsRRTXstaticInTheNarrowPassage) {
   // POSH must succeed at all (0 >= 0 would pass with both failing) and not trail RRTXstatic.
   EXPECT_GE(posh_successes, 1);
   EXPECT_GE(posh_successes, rrtx_successes);
+}
+
+// Passage family seed 10, run 0: every plan of the first seconds meets a guard's prediction, and
+// the cheapest of them took a cross edge over the speed limit that jumps the lower wall between
+// its check points. The robot followed it into the dead end behind the wall and stayed there to
+// the horizon. A path whose collisions are predictions now ranks above one that is not proven
+// clear of the walls (graph::bestPath), and the robot takes the gap.
+TEST(Online, PoshDoesNotFollowAPathOverAWallIntoADeadEnd) {
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto scene =
+      std::make_shared<const posh::scene::Scene>(posh::scene::generateFamilyScene("passage", 10));
+  EpisodeOptions o;
+  o.run = 0;
+  o.budget = posh::test::planningBudget(0.5);
+  o.planner = "POSH";
+  const EpisodeResult r = runEpisode(scene, o);
+  EXPECT_TRUE(r.metrics.success) << "final goal distance " << r.metrics.final_goal_distance;
+  EXPECT_FALSE(r.metrics.collided);
 }
 
 // A start inside an obstacle used to give 30 steps of "the start state is invalid", one error

@@ -89,6 +89,14 @@ class DistanceSource {
     return true;
   }
 
+  /// True when obstacle `obstacle` (an index as reported by distances()) never moves, so that a
+  /// collision with it is certain, not a prediction's: the best-path search ranks a path that
+  /// meets only predicted obstacles above one through a wall (graph::bestPath). Default: false,
+  /// for a source that knows no kinds (an app's checker).
+  virtual bool isStatic(std::size_t /*obstacle*/) const { return false; }
+  /// Whether isStatic() holds for any obstacle (so a point near none is not proven far from
+  /// one by a query's cut-off alone). Default: false.
+  virtual bool hasStaticObstacles() const { return false; }
   /// Workspace dimension, 2 or 3.
   virtual int dimension() const = 0;
 };

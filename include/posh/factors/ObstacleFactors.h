@@ -114,6 +114,10 @@ struct HingeCost {
   /// point is in collision (docs/design.md §3: d < r) iff this is below the robot radius, because
   /// the cut-off r + eps is never below r.
   double min_distance = 0.0;
+  /// A lower bound on the signed distance to every static obstacle (DistanceSource::isStatic),
+  /// whose pose no prediction can get wrong: the nearest reported one's, the cut-off when none
+  /// is within it, +inf when the source has none.
+  double static_distance_bound = 0.0;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< where it was evaluated (z = 0 in 2D)
 };
 
@@ -152,11 +156,16 @@ class ObstacleFactorBase : public solver::Factor {
     const double inv_sigma = 1.0 / query_->sigma;
     double sum = 0.0;
     out.min_distance = std::numeric_limits<double>::infinity();
+    out.static_distance_bound =
+        query_->source->hasStaticObstacles() ? cutoff : std::numeric_limits<double>::infinity();
     for (int r = 0; r < rows; ++r) {
       // The same expression as writeHinge, so the cost equals the optimiser's to the bit.
       const double e = (cutoff - hits[r].distance) * inv_sigma;
       sum += e * e;
       out.min_distance = std::min(out.min_distance, hits[r].distance);
+      if (query_->source->isStatic(hits[r].obstacle)) {
+        out.static_distance_bound = std::min(out.static_distance_bound, hits[r].distance);
+      }
     }
     out.cost = 0.5 * sum;
     return out;

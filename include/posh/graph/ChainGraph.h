@@ -140,15 +140,25 @@ struct GraphPath {
   std::vector<int> edges;  ///< nodes.size() - 1 edges
   double cost = 0.0;
   bool feasible = false;  ///< every edge on it is feasible
+  /// No edge on it meets a static obstacle or leaves the workspace (true when feasible): what
+  /// collisions it has, if any, are predictions, which can be wrong, not walls, which cannot.
+  bool clear_of_static = false;
 };
 
 /// Optimal path from the root to the goal of a layered DAG by dynamic programming in layer order
 /// (every edge goes from layer j to j+1, so this is exact: docs/design.md §4 allows it in place of
 /// A*). Paths made only of feasible edges are preferred; if none reaches the goal, the cheapest
-/// path over all alive edges is returned with feasible = false.
+/// path over the edges clear of static obstacles (when `edge_clear_of_static` is given), and
+/// failing that over all alive edges, is returned with feasible = false. A GP chain pushed
+/// through a thin wall costs no more than one that meets a moving obstacle's prediction, but
+/// only the second can turn out free (passage family seed 10: the robot followed the first into
+/// a dead end).
 /// @param edge_cost cost of each edge (by edge index; dead edges ignored), finite.
 /// @param edge_feasible feasibility of each edge, same indexing.
+/// @param edge_clear_of_static per edge, nonzero when it meets no static obstacle and stays in
+///        the workspace (implied by feasible); null: no edge is known to be.
 GraphPath bestPath(const ChainGraph& graph, const std::vector<double>& edge_cost,
-                   const std::vector<char>& edge_feasible);
+                   const std::vector<char>& edge_feasible,
+                   const std::vector<char>* edge_clear_of_static = nullptr);
 
 }  // namespace posh::graph

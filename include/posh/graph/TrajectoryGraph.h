@@ -259,6 +259,15 @@ class TrajectoryGraph {
   // 0.5 ||e||^2 of `factor` at the given variable values (as in its evaluate()).
   double factorCost(const solver::Factor& factor, const double* const* x) const;
   bool inBounds(const Eigen::Vector3d& p) const;
+  /// Lower bound on the clearance beyond the robot radius of `p` from the static obstacles
+  /// (DistanceSource::isStatic), from one query with `cutoff` [m]: -1 outside the workspace,
+  /// +inf when the source has no static obstacles.
+  double staticClearance(const Eigen::Vector3d& p, double cutoff) const;
+  /// Whether the straight piece p-q keeps the robot clear of the static obstacles, given the
+  /// two ends' staticClearance(); halves the piece up to four times where the ends' balls do
+  /// not meet. Conservative: true is proven, false may be a tight but free gap.
+  bool staticClearPiece(const Eigen::Vector3d& p, double p_clearance, const Eigen::Vector3d& q,
+                        double q_clearance, int depth = 0) const;
   /// The edge between support states `from` and `to` (their values) is at most max_speed fast.
   bool withinSpeed(const double* from, const double* to) const;
   void initialValues(const Eigen::VectorXd& start_state, const Eigen::VectorXd& goal,
@@ -305,6 +314,7 @@ class TrajectoryGraph {
   std::vector<std::vector<std::shared_ptr<factors::ObstacleFactorBase>>> edge_obstacle_;
   std::vector<double> edge_cost_;
   std::vector<char> edge_feasible_;
+  std::vector<char> edge_clear_of_static_;  // bestPath()'s second admission
   GraphPath best_;
   // The committed best path from the new root on (commit()), for the class hysteresis; empty
   // when there is none or hysteresis is off.
@@ -318,6 +328,9 @@ class TrajectoryGraph {
   // into it (kept as members so repeated calls do not allocate).
   std::vector<double> node_hinge_cost_;
   std::vector<char> node_feasible_;
+  std::vector<double> node_static_clearance_;  // beyond the robot radius [m], a lower bound
+  std::vector<Eigen::Vector3d> node_point_;    // z = 0 in 2D
+  mutable std::vector<distance::ObstacleDistance> static_hits_;  // staticClearance() scratch
   std::vector<const double*> node_values_;  // each alive node's values (one slot lookup each)
   // Pruned nodes whose variables are still in the problem, without factors: removing only the
   // factors keeps every slot, so the solver keeps its pattern and symbolic analysis. They are

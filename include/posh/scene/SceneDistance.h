@@ -113,6 +113,9 @@ class SceneDistance final : public DistanceSource {
   double minDistance(const Eigen::Vector3d& p, double t,
                      ObstacleDistance* nearest = nullptr) const override;
   int dimension() const override;
+  /// The scene's static obstacles and its occupancy map (index obstacles.size()).
+  bool isStatic(std::size_t obstacle) const override;
+  bool hasStaticObstacles() const override;
   /// The present obstacles' reference points at time t (true poses: at the scene's current
   /// time the prediction is the same) with their shapes' bounding radii; false for a scene with
   /// an occupancy map, whose walls have no centre.
