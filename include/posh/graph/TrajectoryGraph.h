@@ -227,6 +227,9 @@ class TrajectoryGraph {
   Eigen::VectorXd state(int node) const;
   double edgeCost(int edge) const { return edge_cost_[edge]; }
   bool edgeFeasible(int edge) const { return edge_feasible_[edge] != 0; }
+  /// Clear of static obstacles and in bounds at the last updateBestPath() (implied by
+  /// edgeFeasible; graph::bestPath's second admission).
+  bool edgeClearOfStatic(int edge) const { return edge_clear_of_static_[edge] != 0; }
 
   /// States along a path: every support state plus `per_edge` GP-interpolated states between
   /// consecutive ones. Times (seconds after the root) go to `times` if given.
