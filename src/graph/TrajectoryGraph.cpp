@@ -423,7 +423,7 @@ const GraphPath* TrajectoryGraph::updateBestPath(const std::function<bool()>& sh
   node_hinge_cost_.assign(nodes, 0.0);
   node_feasible_.assign(nodes, 0);
   // Per node: its position and its clearance from the static obstacles beyond the robot radius
-  // (a lower bound; 0 where unknown: the root, which has no obstacle factor).
+  // (a lower bound, from its hinge's query; the root, which has no hinge, is queried below).
   node_static_clearance_.assign(nodes, 0.0);
   node_point_.assign(nodes, Eigen::Vector3d::Zero());
   node_values_.assign(nodes, nullptr);
