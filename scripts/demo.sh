@@ -11,10 +11,12 @@ POSH="$POSH_BUILD/posh"
 echo "== Validating every scene in scenes/"
 "$POSH" scene validate scenes/*.yaml
 "$POSH" scene draw scenes/narrow_passage.yaml --svg out/narrow_passage.svg >/dev/null
+# Run 1 of the scene's Monte-Carlo runs: the typical outcome of the shipped settings (over runs
+# 0-4 POSH succeeds in 5, GPMP2 in 1: docs/results/paper.md; run 0 is GPMP2's one success).
 for planner in POSH GPMP2; do
   echo
   echo "== narrow_passage online with $planner"
-  "$POSH" run scenes/narrow_passage.yaml --planner "$planner" --seed 0 \
+  "$POSH" run scenes/narrow_passage.yaml --planner "$planner" --seed 1 \
     --svg "out/narrow_passage_${planner}.svg" --json "out/narrow_passage_${planner}.json"
 done
 echo
@@ -24,6 +26,18 @@ echo "== building: POSH crossing a corridor of recorded people (occupancy map + 
 echo
 echo "Pictures (open in a browser; the episodes are animated):"
 echo "  $POSH_ROOT/out/narrow_passage.svg         the scene at t = 0"
-echo "  $POSH_ROOT/out/narrow_passage_POSH.svg    POSH switching homotopy class around the guard"
-echo "  $POSH_ROOT/out/narrow_passage_GPMP2.svg   GPMP2 pushed into the guard"
+# What an episode's JSON says happened, in a few words.
+outcome() {
+  local json=$1
+  field() { grep -o "\"$1\":[^,}]*" "$json" | head -1 | cut -d: -f2; }
+  if [ "$(field success)" = true ]; then
+    echo "at the goal after $(field time_to_goal) s, no collision"
+  elif [ "$(field collided)" = true ]; then
+    echo "collided"
+  else
+    printf '%.1f m short of the goal at the end\n' "$(field final_goal_distance)"
+  fi
+}
+echo "  $POSH_ROOT/out/narrow_passage_POSH.svg    POSH, several homotopy classes: $(outcome out/narrow_passage_POSH.json)"
+echo "  $POSH_ROOT/out/narrow_passage_GPMP2.svg   GPMP2, one chain: $(outcome out/narrow_passage_GPMP2.json)"
 echo "  $POSH_ROOT/out/building_POSH.svg         POSH through the building's corridor of walking people"
