@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "WideGraph.h"
 #include "posh/graph/TrajectoryGraph.h"
 
 namespace {
@@ -22,22 +23,9 @@ class FreeSpace final : public posh::distance::DistanceSource {
   int dimension() const override { return 2; }
 };
 
-// Two chains on wide half-ellipses on either side of the straight line, cross edges at every
-// layer (R_I = 1) with a weak prior (Q_I = 1e6), so cross edges span metres in one dt.
-posh::graph::TrajectoryGraphSettings wideGraph(double max_speed) {
-  posh::graph::TrajectoryGraphSettings s;
-  s.chains = 2;
-  s.interconnect_ratio = 1.0;
-  s.interconnect_noise = 1e6;
-  s.ellipse_ratio = 1.0;
-  s.support_states = 20;
-  s.dt = 0.5;  // 10 s from start to goal, 10 m apart: 1 m/s in a straight line
-  s.max_speed = max_speed;
-  return s;
-}
-
-const Eigen::Vector4d kStart(-5, 0, 0, 0);
-const Eigen::Vector2d kGoal(5, 0);
+using posh::testing::wideGraph;
+const Eigen::Vector4d& kStart = posh::testing::kWideStart;
+const Eigen::Vector2d& kGoal = posh::testing::kWideGoal;
 
 }  // namespace
 

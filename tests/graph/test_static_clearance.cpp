@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "WideGraph.h"
 #include "posh/graph/TrajectoryGraph.h"
 
 namespace {
@@ -64,23 +65,14 @@ class ThinWall final : public posh::distance::DistanceSource {
   bool fixed_;
 };
 
-// Two chains on wide half-ellipses either side of the wall (5 m from it at mid-way), cross
-// edges at every layer with a weak prior, so a cross edge spans metres across the wall in one
-// dt: over the 2.5 m/s limit, and its check points, about 1.7 m apart, lie off the wall.
+// The wide two-chain graph (WideGraph.h) with a 2.5 m/s limit: a cross edge spans metres
+// across the wall in one dt, over the limit, and its check points, about 1.7 m apart, lie off
+// the wall.
 posh::graph::TrajectoryGraphSettings wideGraph() {
-  posh::graph::TrajectoryGraphSettings s;
-  s.chains = 2;
-  s.interconnect_ratio = 1.0;
-  s.interconnect_noise = 1e6;
-  s.ellipse_ratio = 1.0;
-  s.support_states = 20;
-  s.dt = 0.5;
-  s.max_speed = 2.5;
-  return s;
+  return posh::testing::wideGraph(2.5);
 }
-
-const Eigen::Vector4d kStart(-5, 0, 0, 0);
-const Eigen::Vector2d kGoal(5, 0);
+const Eigen::Vector4d& kStart = posh::testing::kWideStart;
+const Eigen::Vector2d& kGoal = posh::testing::kWideGoal;
 
 }  // namespace
 
